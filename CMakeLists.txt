@@ -1,0 +1,34 @@
+cmake_minimum_required(VERSION 3.25)
+project(jamlab VERSION 0.1.0 LANGUAGES CXX)
+
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(JAMLAB_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(JAMLAB_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+
+find_package(SUMO REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(fmt REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+
+# Shared compile settings: C++20 and warnings on every jamlab target.
+add_library(jamlab_settings INTERFACE)
+target_compile_features(jamlab_settings INTERFACE cxx_std_20)
+target_compile_options(jamlab_settings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+
+add_subdirectory(src)
+
+if(JAMLAB_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+if(JAMLAB_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,90 @@
+// jamlab: experiments on congestion of circulating robots, driven through SUMO.
+//
+//   jamlab run experiments/<name>.toml [--set key=value]... [--out DIR]
+//
+// Exit status: 0 done, 2 bad input (nothing written), 1 the simulation failed.
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "circuit/circuit_run.hpp"
+#include "common/errors.hpp"
+#include "config/experiment.hpp"
+#include "output/run_directory.hpp"
+#include "output/summary.hpp"
+#include "sumo/session.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace jamlab;
+
+struct RunRequest {
+  fs::path experiment;
+  std::vector<std::string> overrides;
+  fs::path out;
+};
+
+int runExperiment(const RunRequest& request) {
+  const config::Experiment experiment = config::loadExperiment(request.experiment, request.overrides);
+  const fs::path destination = request.out.empty() ? fs::path("runs") / experiment.name : request.out;
+
+  const auto started = std::chrono::steady_clock::now();
+  output::RunDirectory directory(destination);
+  circuit::CircuitRun run(experiment, directory.path());
+  run.run();
+  run.finish();
+  const circuit::CircuitResults results = run.results();
+  const double wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+
+  nlohmann::ordered_json results_json = results.toJson();
+  results_json["wall_time"] = wall_time;
+  output::writeJson(directory.path() / "summary.json",
+                    output::runSummary(experiment, sumo::Session::version(), std::move(results_json)));
+  directory.commit();
+
+  fmt::print("{}: {} robots, {} laps, control {}: circulating time {:.0f} s, mean velocity {:.3f} m/s, "
+             "{} collisions, {} teleports ({:.1f} s wall) -> {}\n",
+             experiment.name, experiment.circuit.robots, experiment.circuit.laps,
+             control::lawName(experiment.run.control), results.circulating_time, results.mean_velocity,
+             results.collisions, results.teleports, wall_time, destination.string());
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"jamlab: congestion experiments with circulating robots in SUMO"};
+  app.require_subcommand(1);
+
+  RunRequest request;
+  CLI::App* run = app.add_subcommand("run", "Run one experiment file");
+  run->add_option("experiment", request.experiment, "Experiment file (TOML)")->required();
+  run->add_option("--set", request.overrides, "Override a parameter: key=value (repeatable)")->take_all();
+  run->add_option("--out", request.out, "Run directory (default: runs/<experiment name>); replaced if it exists");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::Success& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    fmt::print(stderr, "jamlab: error: {}\n", e.what());
+    return kExitInputError;
+  }
+
+  try {
+    return runExperiment(request);
+  } catch (const InputError& e) {
+    fmt::print(stderr, "jamlab: error: {}\n", e.what());
+    return kExitInputError;
+  } catch (const SimulationError& e) {
+    fmt::print(stderr, "jamlab: simulation failed: {}\n", e.what());
+    return kExitSimulationError;
+  }
+}

@@ -1,0 +1,222 @@
+#include "circuit/circuit_run.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "circuit/scenario_files.hpp"
+#include "common/errors.hpp"
+
+namespace jamlab::circuit {
+namespace {
+
+// How far SUMO may put a robot from where the placement asked before we call it a mismatch [m].
+constexpr double kPlacementTolerance = 1e-6;
+
+std::vector<std::string> vehicleIds(int robots) {
+  std::vector<std::string> ids;
+  for (int i = 0; i < robots; ++i) ids.push_back(vehicleId(static_cast<std::size_t>(i)));
+  return ids;
+}
+
+}  // namespace
+
+nlohmann::ordered_json CircuitResults::toJson() const {
+  return {{"status", "completed"},
+          {"circulating_time", circulating_time},
+          {"mean_velocity", mean_velocity},
+          {"stopped_fraction", stopped_fraction},
+          {"stop_events", stop_events},
+          {"collisions", collisions},
+          {"teleports", teleports},
+          {"steps", steps},
+          {"laps", {{"min", min_laps}, {"max", max_laps}}},
+          {"units",
+           {{"circulating_time", "s"}, {"mean_velocity", "m/s"}, {"stopped_fraction", "1"}, {"wall_time", "s"}}}};
+}
+
+CircuitRun::CircuitRun(const config::Experiment& experiment, const std::filesystem::path& directory)
+    : experiment_(experiment),
+      law_(experiment.run.control, experiment.control, experiment.run.step_length),
+      noise_source_(experiment.run.seed),
+      noise_(0.0, experiment.noise.sigma > 0.0 ? experiment.noise.sigma : 1.0) {
+  const auto intended = initialPositions(experiment);
+  const auto configuration = writeScenarioFiles(experiment, intended, directory);
+  session_ = std::make_unique<sumo::Session>(sumo::SessionOptions{
+      configuration, directory / "sumo.log", vehicleIds(experiment.circuit.robots), experiment.circuit.edges});
+  checkLoopMatchesNet(intended);
+  if (experiment.output.trajectory) trajectory_.emplace(directory / "trajectories.csv");
+  observations_.resize(experiment.circuit.robots);
+  sense();
+}
+
+void CircuitRun::checkLoopMatchesNet(const std::vector<double>& intended) {
+  const auto& c = experiment_.circuit;
+  const double edge_length = c.perimeter / static_cast<double>(c.edges.size());
+  double around = 0.0;
+  for (std::size_t k = 0; k < c.edges.size(); ++k) {
+    edge_offsets_.push_back(around);
+    const double length = session_->edgeLength(static_cast<int>(k));
+    if (std::abs(length - edge_length) > kPlacementTolerance) {
+      throw InputError(fmt::format("{}: circuit.net: edge '{}' of {} is {} m long, but circuit.perimeter = {} m over {} "
+                                   "edges needs {} m each",
+                                   experiment_.source.string(), c.edges[k], c.net.string(), length, c.perimeter,
+                                   c.edges.size(), edge_length));
+    }
+    around += length;
+  }
+  session_->read(readings_);
+  for (std::size_t i = 0; i < readings_.size(); ++i) {
+    const auto& r = readings_[i];
+    const double s = r.edge < 0 ? -1.0 : edge_offsets_[static_cast<std::size_t>(r.edge)] + r.lane_position;
+    if (std::abs(s - intended[i]) > kPlacementTolerance) {
+      throw SimulationError(fmt::format("SUMO placed robot {} at {} m instead of {} m", i, s, intended[i]));
+    }
+  }
+}
+
+double CircuitRun::time() const { return static_cast<double>(steps_) * experiment_.run.step_length; }
+
+bool CircuitRun::advance() {
+  decide();
+  record();
+  if (finished()) return false;
+  if (time() >= experiment_.run.max_time) {
+    throw SimulationError(fmt::format("run.max_time = {} s reached with a robot still short of its {} laps",
+                                      experiment_.run.max_time, experiment_.circuit.laps));
+  }
+  actuate();
+  sense();
+  return true;
+}
+
+void CircuitRun::run() {
+  while (advance()) {
+  }
+}
+
+void CircuitRun::finish() {
+  if (trajectory_) trajectory_->close();
+  session_->close();
+}
+
+void CircuitRun::sense() {
+  session_->read(readings_);
+  const double perimeter = experiment_.circuit.perimeter;
+  positions_.resize(static_cast<Eigen::Index>(readings_.size()));
+  for (std::size_t i = 0; i < readings_.size(); ++i) {
+    const auto& r = readings_[i];
+    if (r.edge < 0) throw SimulationError(fmt::format("robot {} left the loop's edges", i));
+    const double s = edge_offsets_[static_cast<std::size_t>(r.edge)] + r.lane_position;
+    positions_[static_cast<Eigen::Index>(i)] = s >= perimeter ? s - perimeter : s;
+  }
+  if (ring_) {
+    ring_->update(positions_);
+  } else {
+    ring_.emplace(perimeter, experiment_.robot.length, positions_);
+  }
+
+  const double stopped = experiment_.control.stopped_speed;
+  for (Eigen::Index i = 0; i < ring_->size(); ++i) {
+    const double previous_speed = observations_.speed[i];
+    const double speed = readings_[static_cast<std::size_t>(i)].speed;
+    observations_.speed[i] = speed;
+    observations_.gap[i] = ring_->gap()[i];
+    const int leader = ring_->leader(i);
+    observations_.leader_speed[i] = leader >= 0 ? readings_[static_cast<std::size_t>(leader)].speed : 0.0;
+    if (steps_ > 0 && speed < stopped) {
+      ++stopped_robot_steps_;
+      if (previous_speed >= stopped) ++stop_events_;
+    }
+  }
+}
+
+void CircuitRun::decide() {
+  law_.decide(observations_, decisions_);
+
+  const auto& p = experiment_.perturbation;
+  const double t = time();
+  const double dt = experiment_.run.step_length;
+  if (experiment_.noise.sigma > 0.0) {
+    for (Eigen::Index i = 0; i < decisions_.command.size(); ++i) {
+      const double noise = noise_(noise_source_);  // drawn for every robot, so the stream never depends on modes
+      if (decisions_.mode[i] == 3) {
+        decisions_.command[i] = std::clamp(decisions_.command[i] + noise, 0.0, experiment_.control.speed_limit);
+      }
+    }
+  }
+  if (p.duration > 0.0 && t >= p.start && t < p.start + p.duration) {
+    const Eigen::Index i = p.robot;
+    decisions_.command[i] = std::max(0.0, observations_.speed[i] - experiment_.control.braking_rate * dt);
+    decisions_.mode[i] = 1;
+    decisions_.damper[i] = static_cast<int>(control::Damper::none);
+    decisions_.stickiness[i] = 0.0;
+  }
+}
+
+void CircuitRun::record() {
+  if (!trajectory_) return;
+  const double t = time();
+  const auto& window = experiment_.output;
+  if (t < window.trajectory_from - 1e-9 || t > window.trajectory_until + 1e-9) return;
+  const auto& edges = experiment_.circuit.edges;
+  for (Eigen::Index i = 0; i < ring_->size(); ++i) {
+    const auto& r = readings_[static_cast<std::size_t>(i)];
+    output::TrajectoryRow row;
+    row.time = t;
+    row.robot = static_cast<int>(i);
+    row.lap = ring_->laps(i);
+    row.s = ring_->position()[i];
+    row.distance = ring_->distance()[i];
+    row.x = r.x;
+    row.y = r.y;
+    row.edge = edges[static_cast<std::size_t>(r.edge)];
+    row.speed = r.speed;
+    row.accel = r.acceleration;
+    row.mode = decisions_.mode[i];
+    row.damper = control::damperName(static_cast<control::Damper>(decisions_.damper[i]));
+    row.stickiness = decisions_.stickiness[i];
+    row.gap = observations_.gap[i];
+    row.leader = ring_->leader(i);
+    row.leader_speed = observations_.leader_speed[i];
+    row.command = decisions_.command[i];
+    trajectory_->write(row);
+  }
+}
+
+void CircuitRun::actuate() {
+  session_->command(decisions_.command.data());
+  session_->step();
+  ++steps_;
+  collisions_ += session_->collisions();
+  teleports_ += session_->teleports();
+}
+
+bool CircuitRun::finished() const {
+  for (Eigen::Index i = 0; i < ring_->size(); ++i) {
+    if (ring_->laps(i) < experiment_.circuit.laps) return false;
+  }
+  return true;
+}
+
+CircuitResults CircuitRun::results() const {
+  CircuitResults r;
+  const auto robots = static_cast<double>(ring_->size());
+  r.steps = steps_;
+  r.circulating_time = time();
+  r.mean_velocity = r.circulating_time > 0.0 ? ring_->distance().sum() / (robots * r.circulating_time) : 0.0;
+  r.stopped_fraction = steps_ > 0 ? static_cast<double>(stopped_robot_steps_) / (robots * static_cast<double>(steps_)) : 0.0;
+  r.stop_events = stop_events_;
+  r.collisions = collisions_;
+  r.teleports = teleports_;
+  r.min_laps = ring_->laps(0);
+  r.max_laps = r.min_laps;
+  for (Eigen::Index i = 1; i < ring_->size(); ++i) {
+    r.min_laps = std::min(r.min_laps, ring_->laps(i));
+    r.max_laps = std::max(r.max_laps, ring_->laps(i));
+  }
+  return r;
+}
+
+}  // namespace jamlab::circuit

@@ -1,0 +1,82 @@
+#pragma once
+// A run of the circuit (IV-B): N robots circulate the loop under one control until every
+// robot has completed its laps. Each step reads like a table of contents: decide from the
+// sensed state, record it, actuate (command speeds, let SUMO move), sense the new state.
+
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <random>
+#include <vector>
+
+#include "circuit/ring.hpp"
+#include "config/experiment.hpp"
+#include "control/control_law.hpp"
+#include "output/trajectory.hpp"
+#include "sumo/session.hpp"
+
+namespace jamlab::circuit {
+
+struct CircuitResults {
+  double circulating_time = 0.0;  // s, when the last robot completed its laps
+  double mean_velocity = 0.0;     // m/s, all robots' distance / (robots × circulating time)
+  double stopped_fraction = 0.0;  // of robot-steps driven below damper.stopped_speed
+  long long stop_events = 0;      // a robot coming to a stop
+  long long collisions = 0;       // as SUMO reports them, summed over steps
+  long long teleports = 0;
+  long long steps = 0;
+  int min_laps = 0;
+  int max_laps = 0;
+
+  nlohmann::ordered_json toJson() const;
+};
+
+class CircuitRun {
+ public:
+  // Writes the SUMO files into `directory`, starts SUMO and senses the robots at rest.
+  CircuitRun(const config::Experiment& experiment, const std::filesystem::path& directory);
+
+  // One step. Returns false, after recording the final state, once every robot has done
+  // its laps; throws SimulationError past run.max_time.
+  bool advance();
+  void run();
+  // Flushes the trajectory and closes SUMO.
+  void finish();
+
+  double time() const;  // s since the robots were inserted
+  const Ring& ring() const { return *ring_; }
+  const sumo::Session& session() const { return *session_; }
+  const control::Decisions& decisions() const { return decisions_; }
+  CircuitResults results() const;
+
+ private:
+  void sense();
+  void decide();
+  void record();
+  void actuate();
+  bool finished() const;
+  void checkLoopMatchesNet(const std::vector<double>& intended_positions);
+
+  const config::Experiment& experiment_;
+  control::ControlLaw law_;
+  std::unique_ptr<sumo::Session> session_;
+  std::vector<double> edge_offsets_;  // m, loop position of each edge's start
+  std::vector<sumo::RobotReading> readings_;
+  Eigen::ArrayXd positions_;
+  std::optional<Ring> ring_;
+  control::Observations observations_;
+  control::Decisions decisions_;
+  std::optional<output::TrajectoryWriter> trajectory_;
+  std::mt19937_64 noise_source_;
+  std::normal_distribution<double> noise_;
+
+  long long steps_ = 0;
+  long long collisions_ = 0;
+  long long teleports_ = 0;
+  long long stopped_robot_steps_ = 0;
+  long long stop_events_ = 0;
+};
+
+}  // namespace jamlab::circuit

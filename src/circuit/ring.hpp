@@ -1,0 +1,52 @@
+#pragma once
+// Geometry of robots on a closed single-lane loop, free of any simulator: who precedes whom,
+// the bumper gap to it, and each robot's odometer and lap count from its loop position.
+//
+// On a loop a simulator's own leader query can return the robot itself, or nothing beyond
+// its look-ahead; here the leader is the next robot ahead in loop order, found once by
+// sorting and re-checked each step in O(N) (robots cannot pass on one lane, so the order
+// only changes after a collision).
+
+#include <Eigen/Core>
+
+#include <vector>
+
+namespace jamlab::circuit {
+
+class Ring {
+ public:
+  // perimeter [m]; robot_length [m] (front to back bumper); positions: each robot's front
+  // bumper along the loop [m], in [0, perimeter).
+  Ring(double perimeter, double robot_length, const Eigen::ArrayXd& initial_positions);
+
+  // Takes each robot's new loop position and advances odometers, laps, leaders and gaps.
+  void update(const Eigen::ArrayXd& positions);
+
+  double perimeter() const { return perimeter_; }
+  Eigen::Index size() const { return position_.size(); }
+  const Eigen::ArrayXd& position() const { return position_; }  // s [m]
+  const Eigen::ArrayXd& distance() const { return distance_; }  // cumulative odometer [m]
+  int laps(Eigen::Index robot) const;                            // completed laps
+  // Index of the preceding robot, or -1 when the robot is alone on the loop.
+  int leader(Eigen::Index robot) const { return leader_[robot]; }
+  // Bumper-to-bumper gap to the preceding robot [m]; +inf when alone.
+  const Eigen::ArrayXd& gap() const { return gap_; }
+
+  // Forward distance from a to b along the loop, in [0, perimeter).
+  double ahead(double from, double to) const;
+
+ private:
+  void sortOrder();
+  bool orderStillValid() const;
+  void computeLeadersAndGaps();
+
+  double perimeter_;
+  double robot_length_;
+  Eigen::ArrayXd position_;
+  Eigen::ArrayXd distance_;
+  Eigen::ArrayXd gap_;
+  std::vector<int> order_;   // robot indices by increasing loop position
+  std::vector<int> leader_;  // per robot
+};
+
+}  // namespace jamlab::circuit

@@ -1,0 +1,119 @@
+#include "circuit/scenario_files.hpp"
+
+#include <fmt/format.h>
+#include <fmt/os.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "common/errors.hpp"
+
+namespace jamlab::circuit {
+namespace fs = std::filesystem;
+
+std::vector<double> initialPositions(const config::Experiment& e) {
+  const auto& c = e.circuit;
+  const auto n = static_cast<std::size_t>(c.robots);
+  std::vector<double> positions(n);
+  switch (c.placement) {
+    case config::Placement::even:
+      for (std::size_t k = 0; k < n; ++k) positions[k] = c.perimeter * static_cast<double>(k) / static_cast<double>(n);
+      break;
+    case config::Placement::queue:
+      for (std::size_t k = 0; k < n; ++k) {
+        const double s = c.queue_head - static_cast<double>(k) * (e.robot.length + c.queue_gap);
+        positions[k] = std::fmod(std::fmod(s, c.perimeter) + c.perimeter, c.perimeter);
+      }
+      break;
+    case config::Placement::list:
+      positions = c.positions;
+      break;
+  }
+  return positions;
+}
+
+std::string vehicleId(std::size_t robot) { return fmt::format("r{}", robot); }
+
+namespace {
+
+// The route of a robot starting on edge `first`: the loop from there, repeated so that no
+// robot reaches its route's end before the last one has done its laps (without passing,
+// robots' odometers differ by less than one lap, and the start adds less than one more).
+std::string loopFrom(const std::vector<std::string>& edges, std::size_t first) {
+  std::string route;
+  for (std::size_t k = 0; k < edges.size(); ++k) {
+    if (k > 0) route += ' ';
+    route += edges[(first + k) % edges.size()];
+  }
+  return route;
+}
+
+}  // namespace
+
+fs::path writeScenarioFiles(const config::Experiment& e, const std::vector<double>& positions, const fs::path& directory) {
+  const auto& c = e.circuit;
+  const auto& p = e.control;
+
+  std::error_code ec;
+  fs::copy_file(c.net, directory / "circuit.net.xml", fs::copy_options::overwrite_existing, ec);
+  if (ec) throw InputError(fmt::format("{}: circuit.net: cannot copy {}: {}", e.source.string(), c.net.string(), ec.message()));
+
+  const double edge_length = c.perimeter / static_cast<double>(c.edges.size());
+  {
+    auto out = fmt::output_file((directory / "circuit.rou.xml").string());
+    out.print("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<!-- Written by jamlab for experiment {} -->\n<routes>\n",
+              e.name);
+    // SUMO's own model (Krauss) only drives these robots when nobody overrides their speed,
+    // as in a plain `sumo -c circuit.sumocfg`; minGap = d_min keeps the same safety margin.
+    out.print(
+        "    <vType id=\"robot\" length=\"{}\" width=\"0.4\" minGap=\"{}\" maxSpeed=\"{}\" accel=\"{}\" decel=\"{}\" "
+        "emergencyDecel=\"{}\" tau=\"{}\" sigma=\"0\" speedFactor=\"1\" speedDev=\"0\"/>\n",
+        e.robot.length, p.min_safety_distance, p.speed_limit,
+        *std::max_element(p.acceleration.accelerations.begin(), p.acceleration.accelerations.end()), p.braking_rate,
+        p.braking_rate, std::max(p.response_time, e.run.step_length));
+    for (std::size_t k = 0; k < c.edges.size(); ++k) {
+      out.print("    <route id=\"loop_from_{}\" edges=\"{}\" repeat=\"{}\"/>\n", c.edges[k], loopFrom(c.edges, k),
+                c.laps + 2);
+    }
+    for (std::size_t i = 0; i < positions.size(); ++i) {
+      const auto edge = std::min(static_cast<std::size_t>(positions[i] / edge_length), c.edges.size() - 1);
+      const double depart_pos = positions[i] - static_cast<double>(edge) * edge_length;
+      out.print(
+          "    <vehicle id=\"{}\" type=\"robot\" route=\"loop_from_{}\" depart=\"0\" departLane=\"0\" "
+          "departPos=\"{:.6f}\" departSpeed=\"0\"/>\n",
+          vehicleId(i), c.edges[edge], depart_pos);
+    }
+    out.print("</routes>\n");
+  }
+
+  const fs::path sumocfg = directory / "circuit.sumocfg";
+  {
+    auto out = fmt::output_file(sumocfg.string());
+    out.print(R"(<?xml version="1.0" encoding="UTF-8"?>
+<!-- Written by jamlab for experiment {name}. Opens in sumo-gui as it is; without jamlab the
+     robots drive by SUMO's default model (Krauss) instead of the experiment's control. -->
+<configuration>
+    <input>
+        <net-file value="circuit.net.xml"/>
+        <route-files value="circuit.rou.xml"/>
+    </input>
+    <time>
+        <step-length value="{step}"/>
+    </time>
+    <processing>
+        <collision.action value="warn"/>
+        <collision.mingap-factor value="0"/>
+        <collision.check-junctions value="false"/>
+        <time-to-teleport value="-1"/>
+    </processing>
+    <random_number>
+        <seed value="{seed}"/>
+    </random_number>
+</configuration>
+)",
+              fmt::arg("name", e.name), fmt::arg("step", e.run.step_length), fmt::arg("seed", e.run.seed % 2147483648ULL));
+  }
+  return sumocfg;
+}
+
+}  // namespace jamlab::circuit

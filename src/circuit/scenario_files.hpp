@@ -1,0 +1,25 @@
+#pragma once
+// The SUMO files of a circuit run, written into its run directory so that the same
+// scenario opens in sumo-gui: a copy of the network, the robots' routes and a .sumocfg.
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "config/experiment.hpp"
+
+namespace jamlab::circuit {
+
+// Front-bumper loop position of each robot at the start [m], from circuit.placement.
+// Robot k+1 is ahead of robot k for the even placement; robot 0 heads a queue.
+std::vector<double> initialPositions(const config::Experiment& experiment);
+
+std::string vehicleId(std::size_t robot);
+
+// Writes circuit.net.xml, circuit.rou.xml and circuit.sumocfg into `directory` and returns
+// the path of the .sumocfg. The loop's edges are taken as equally long (perimeter / edges);
+// the run checks that against the net once SUMO has loaded it.
+std::filesystem::path writeScenarioFiles(const config::Experiment& experiment, const std::vector<double>& positions,
+                                         const std::filesystem::path& directory);
+
+}  // namespace jamlab::circuit

@@ -1,0 +1,86 @@
+#pragma once
+// An experiment: every parameter of a run, with its default and unit, filled from an
+// experiment file (TOML) and `--set key=value` overrides in one place (experiment.cpp).
+// Unknown keys, wrong types and bad values are InputErrors naming the file and the key.
+
+#include <nlohmann/json.hpp>
+
+#include <cstdint>
+#include <filesystem>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "control/control_law.hpp"
+
+namespace jamlab::config {
+
+enum class Placement {
+  even,   // evenly spaced around the loop, at rest
+  queue,  // one queue at rest, bumper gaps of circuit.queue_gap behind circuit.queue_head
+  list,   // circuit.positions, one front-bumper position per robot
+};
+
+struct RunSettings {
+  std::string scenario = "circuit";
+  control::Law control = control::Law::acc1;
+  std::uint64_t seed = 1;   // seeds SUMO and the speed noise
+  double step_length = 1.0; // s; also the control's sampling time Δt (III-C)
+  double max_time = 1e6;    // s; a run still going then fails rather than run forever
+};
+
+struct CircuitSettings {
+  int robots = 20;
+  int laps = 200;                       // laps every robot must complete (IV-B)
+  std::filesystem::path net;            // default: net/circuit.net.xml of this checkout
+  std::vector<std::string> edges{"top", "right", "bottom", "left"};  // the loop, in driving order
+  double perimeter = 120.0;             // m; must match the net's loop length
+  Placement placement = Placement::even;
+  double queue_head = 0.0;              // m, front bumper of the first robot of a queue
+  double queue_gap = 3.0;               // m, bumper gap between queued robots
+  std::vector<double> positions;        // m, front bumpers for the list placement
+};
+
+struct RobotSettings {
+  double length = 0.5;  // m, front to back bumper (design.md §2)
+};
+
+// Brakes one robot at b for a while, overriding its control, to seed a jam.
+struct PerturbationSettings {
+  int robot = 0;          // index of the robot
+  double start = 0.0;     // s
+  double duration = 0.0;  // s; 0 means no perturbation
+};
+
+// Gaussian noise on the commanded speed in free driving (mode 3), to seed jams; never
+// in modes 1 and 2, so noise cannot defeat the safety layer.
+struct NoiseSettings {
+  double sigma = 0.0;  // m/s
+};
+
+struct OutputSettings {
+  bool trajectory = true;                                             // write trajectories.csv
+  double trajectory_from = 0.0;                                       // s, first time written
+  double trajectory_until = std::numeric_limits<double>::infinity();  // s, last time written
+};
+
+struct Experiment {
+  std::filesystem::path source;  // the experiment file
+  std::string name;              // its stem
+  RunSettings run;
+  CircuitSettings circuit;
+  RobotSettings robot;
+  control::ControlParameters control;
+  PerturbationSettings perturbation;
+  NoiseSettings noise;
+  OutputSettings output;
+};
+
+// Reads `file` and applies `overrides` ("key=value", value in TOML syntax, bare words taken
+// as strings), then validates the whole; throws InputError naming the file, key and problem.
+Experiment loadExperiment(const std::filesystem::path& file, const std::vector<std::string>& overrides = {});
+
+// Every parameter as resolved, keyed as in the experiment file.
+nlohmann::ordered_json resolvedConfiguration(const Experiment& experiment);
+
+}  // namespace jamlab::config

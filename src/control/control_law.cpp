@@ -1,0 +1,142 @@
+#include "control/control_law.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace jamlab::control {
+namespace {
+
+// Speeds reached by adding the profile's accelerations step by step carry round-off
+// (14 × 0.05 is not exactly 0.7 in binary); a band starts this much below its bound.
+constexpr double kSpeedTolerance = 1e-9;  // m/s
+
+}  // namespace
+
+bool parseLaw(std::string_view name, Law& law) {
+  if (name == "previous") {
+    law = Law::previous;
+  } else if (name == "acc1") {
+    law = Law::acc1;
+  } else if (name == "acc2") {
+    law = Law::acc2;
+  } else {
+    return false;
+  }
+  return true;
+}
+
+std::string_view lawName(Law law) {
+  switch (law) {
+    case Law::previous: return "previous";
+    case Law::acc1: return "acc1";
+    case Law::acc2: return "acc2";
+  }
+  return "?";
+}
+
+std::string_view damperName(Damper damper) {
+  switch (damper) {
+    case Damper::none: return "none";
+    case Damper::stopped: return "stopped";
+    case Damper::moving: return "moving";
+  }
+  return "?";
+}
+
+double AccelerationProfile::at(double speed) const {
+  std::size_t band = 0;
+  while (band < band_speeds.size() && speed >= band_speeds[band] - kSpeedTolerance) {
+    ++band;
+  }
+  return accelerations[band];
+}
+
+void Observations::resize(Eigen::Index robots) {
+  speed.resize(robots);
+  gap.resize(robots);
+  leader_speed.resize(robots);
+}
+
+void Decisions::resize(Eigen::Index robots) {
+  command.resize(robots);
+  mode.resize(robots);
+  damper.resize(robots);
+  stickiness.resize(robots);
+}
+
+ControlLaw::ControlLaw(Law law, ControlParameters parameters, double step)
+    : law_(law), parameters_(std::move(parameters)), step_(step) {
+  if (!(step_ > 0.0)) {
+    throw std::invalid_argument("control step must be positive");
+  }
+  if (parameters_.acceleration.accelerations.size() != parameters_.acceleration.band_speeds.size() + 1) {
+    throw std::invalid_argument("acceleration profile needs one more acceleration than band speeds");
+  }
+}
+
+double ControlLaw::stoppingDistance(double speed) const {
+  return speed * parameters_.response_time + speed * speed / (2.0 * parameters_.braking_rate);
+}
+
+double ControlLaw::objectiveAreaEnd(double speed) const {
+  return parameters_.min_safety_distance + stoppingDistance(speed);
+}
+
+double ControlLaw::freeAcceleration(double speed) const {
+  const double to_limit = (parameters_.speed_limit - speed) / step_;
+  return std::clamp(parameters_.acceleration.at(speed), 0.0, std::max(0.0, to_limit));
+}
+
+ControlLaw::Decision ControlLaw::decideOne(double v, double gap, double leader_speed) const {
+  const ControlParameters& p = parameters_;
+  const double dt = step_;
+
+  // Mode 1: the leader is inside the minimum safety distance; brake at b.
+  if (gap < p.min_safety_distance) {
+    return {std::max(0.0, v - p.braking_rate * dt), 1, Damper::none, 0.0};
+  }
+  // Mode 2: the leader is inside the objective control area; brake so as to stop d_min
+  // short of it, judged from its position alone (the previous control knows no leader speed).
+  if (gap < objectiveAreaEnd(v)) {
+    const double room = gap - p.min_safety_distance;  // m, > 0 here unless v = 0
+    const double deceleration = room > 0.0 ? std::min(p.braking_rate, v * v / (2.0 * room)) : p.braking_rate;
+    return {std::max(0.0, v - deceleration * dt), 2, Damper::none, 0.0};
+  }
+
+  // Mode 3: accelerate at a(v) up to the limit, or hold it; ACC adds its damper here only.
+  const double a = freeAcceleration(v);
+  const double free_speed = v + a * dt;
+  const bool has_leader = std::isfinite(gap);
+  if (law_ == Law::previous || !has_leader || v <= 0.0) {
+    return {free_speed, 3, Damper::none, 0.0};
+  }
+  if (leader_speed < p.stopped_speed) {
+    // Eq. (1), D = gain / inter-robot distance, bounded by (3) so the speed stays >= 0.
+    const double bound = 1.0 / dt + a / v;
+    const double d = std::min(p.stopped_damper_gain / gap, bound);
+    return {std::max(0.0, free_speed - d * v * dt), 3, Damper::stopped, d};
+  }
+  if (law_ == Law::acc2 && v > leader_speed) {
+    // Eq. (2), D fixed, bounded by (4); no damper when the robot is not faster than its leader.
+    const double relative = v - leader_speed;
+    const double bound = v / (relative * dt) + a / relative;
+    const double d = std::min(p.moving_damper, bound);
+    return {std::max(0.0, free_speed - d * relative * dt), 3, Damper::moving, d};
+  }
+  return {free_speed, 3, Damper::none, 0.0};
+}
+
+void ControlLaw::decide(const Observations& observations, Decisions& decisions) const {
+  const Eigen::Index robots = observations.speed.size();
+  decisions.resize(robots);
+  for (Eigen::Index i = 0; i < robots; ++i) {
+    const Decision d = decideOne(observations.speed[i], observations.gap[i], observations.leader_speed[i]);
+    decisions.command[i] = d.command;
+    decisions.mode[i] = d.mode;
+    decisions.damper[i] = static_cast<int>(d.damper);
+    decisions.stickiness[i] = d.stickiness;
+  }
+}
+
+}  // namespace jamlab::control

@@ -1,0 +1,19 @@
+#pragma once
+// summary.json (design.md §4): the resolved configuration, the versions, the seed and the
+// results of one run.
+
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <string>
+
+#include "config/experiment.hpp"
+
+namespace jamlab::output {
+
+nlohmann::ordered_json runSummary(const config::Experiment& experiment, const std::string& sumo_version,
+                                  nlohmann::ordered_json results);
+
+void writeJson(const std::filesystem::path& path, const nlohmann::ordered_json& json);
+
+}  // namespace jamlab::output

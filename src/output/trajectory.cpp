@@ -1,0 +1,58 @@
+#include "output/trajectory.hpp"
+
+#include <cmath>
+#include <iterator>
+
+#include "common/errors.hpp"
+
+namespace jamlab::output {
+namespace {
+
+constexpr std::size_t kFlushBytes = 1 << 16;
+
+}  // namespace
+
+TrajectoryWriter::TrajectoryWriter(const std::filesystem::path& path) : path_(path) {
+  file_ = std::fopen(path.c_str(), "wb");
+  if (!file_) throw SimulationError(fmt::format("cannot write {}", path.string()));
+  buffer_.append(kHeader);
+}
+
+TrajectoryWriter::~TrajectoryWriter() {
+  if (file_) std::fclose(file_);
+}
+
+void TrajectoryWriter::write(const TrajectoryRow& r) {
+  auto out = std::back_inserter(buffer_);
+  fmt::format_to(out, "{:.2f},{},{},{:.4f},{:.4f},{:.4f},{:.4f},{},{:.6f},{:.6f},", r.time, r.robot, r.lap, r.s,
+                 r.distance, r.x, r.y, r.edge, r.speed, r.accel);
+  if (r.mode > 0) fmt::format_to(out, "{}", r.mode);
+  fmt::format_to(out, ",{},", r.damper);
+  if (r.damper == "stopped" || r.damper == "moving") fmt::format_to(out, "{:.6f}", r.stickiness);
+  buffer_.push_back(',');
+  if (std::isfinite(r.gap)) fmt::format_to(out, "{:.4f}", r.gap);
+  if (r.leader >= 0) {
+    fmt::format_to(out, ",{},{:.6f},", r.leader, r.leader_speed);
+  } else {
+    fmt::format_to(out, ",,,");
+  }
+  fmt::format_to(out, "{:.6f}\n", r.command);
+  if (buffer_.size() >= kFlushBytes) flush();
+}
+
+void TrajectoryWriter::flush() {
+  if (std::fwrite(buffer_.data(), 1, buffer_.size(), file_) != buffer_.size()) {
+    throw SimulationError(fmt::format("cannot write {}", path_.string()));
+  }
+  buffer_.clear();
+}
+
+void TrajectoryWriter::close() {
+  if (!file_) return;
+  flush();
+  const int status = std::fclose(file_);
+  file_ = nullptr;
+  if (status != 0) throw SimulationError(fmt::format("cannot write {}", path_.string()));
+}
+
+}  // namespace jamlab::output

@@ -1,0 +1,69 @@
+#pragma once
+// The one thin layer over SUMO. Everything jamlab asks of the simulator goes through here:
+// start, step, read each robot's raw state, command speeds, count collisions and
+// teleports, close. Any error SUMO raises comes out as a jamlab::SimulationError.
+//
+// Robots are addressed by index into the vehicle ids given at start; their ids are kept
+// as strings once, so no id is built per step.
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace jamlab::sumo {
+
+// What SUMO says of one robot at the current time.
+struct RobotReading {
+  int edge = -1;               // index into the edges given at start; -1 off them
+  double lane_position = 0.0;  // m from the start of the edge to the front bumper
+  double speed = 0.0;          // m/s
+  double acceleration = 0.0;   // m/s², over the last step
+  double x = 0.0;              // m, network coordinates of the front bumper
+  double y = 0.0;
+};
+
+struct SessionOptions {
+  std::filesystem::path configuration;  // the .sumocfg
+  std::filesystem::path log;            // SUMO's messages go here, not to the terminal
+  std::vector<std::string> vehicles;    // robot ids, all departing at the first step
+  std::vector<std::string> edges;       // edges whose names a reading resolves to indices
+};
+
+class Session {
+ public:
+  // Loads the scenario, runs the first step so every robot is inserted at rest, and hands
+  // their speed to the client: speed mode 0 turns off all of SUMO's own checks (safe
+  // speed, acceleration and deceleration bounds), so the commanded speed is the speed
+  // driven and safety is the control law's alone (modes 1 and 2).
+  explicit Session(const SessionOptions& options);
+  ~Session();
+  Session(const Session&) = delete;
+  Session& operator=(const Session&) = delete;
+
+  static std::string version();
+
+  double time() const;  // s, SUMO's clock
+  std::size_t robots() const { return vehicles_.size(); }
+  double edgeLength(int edge) const;  // m, length of the edge's first lane
+
+  void read(std::vector<RobotReading>& readings) const;
+  // Speeds to hold during the next step, one per robot [m/s].
+  void command(const double* speeds);
+  void step();
+
+  // Since the last step.
+  int collisions() const;
+  int teleports() const;
+
+  // SUMO's own odometer for a robot [m], to check ours against.
+  double odometer(std::size_t robot) const;
+
+  void close();
+
+ private:
+  std::vector<std::string> vehicles_;
+  std::vector<std::string> edges_;
+  bool open_ = false;
+};
+
+}  // namespace jamlab::sumo
