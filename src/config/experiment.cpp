@@ -1,8 +1,6 @@
 #include "config/experiment.hpp"
 
 #include <fmt/format.h>
-#include <fmt/ranges.h>
-#include <fmt/std.h>
 
 #include <algorithm>
 #include <cmath>
@@ -30,6 +28,10 @@ struct Origin {
   std::string where;  // printed first in every error
   fs::path base;      // relative paths resolve against this directory
 };
+
+class Value;
+void requirePositive(const Value& v, double x);
+void requireNonNegative(const Value& v, double x);
 
 // One value being read, with everything an error message needs.
 class Value {
@@ -72,9 +74,13 @@ class Value {
     return fs::absolute(origin_.base / given).lexically_normal();
   }
 
-  std::vector<double> reals() const {
+  // check, if given, runs on each element so an error names it (key[k]).
+  std::vector<double> reals(void (*check)(const Value&, double) = nullptr) const {
     std::vector<double> values;
-    forEachElement([&](const Value& element) { values.push_back(element.real()); });
+    forEachElement([&](const Value& element) {
+      values.push_back(element.real());
+      if (check) check(element, values.back());
+    });
     return values;
   }
 
@@ -231,9 +237,7 @@ const std::vector<Binding>& bindings() {
       bind("circuit.queue_gap", JAMLAB_FIELD(circuit.queue_gap), nonNegativeReal),
       bind("circuit.positions", JAMLAB_FIELD(circuit.positions),
            [](const Value& v) {
-             auto xs = v.reals();
-             for (double x : xs) requireNonNegative(v, x);
-             return xs;
+             return v.reals(requireNonNegative);
            }),
 
       bind("robot.length", JAMLAB_FIELD(robot.length), positiveReal),
@@ -243,18 +247,14 @@ const std::vector<Binding>& bindings() {
       bind("robot.speed_limit", JAMLAB_FIELD(control.speed_limit), positiveReal),
       bind("robot.acceleration_band_speeds", JAMLAB_FIELD(control.acceleration.band_speeds),
            [](const Value& v) {
-             auto xs = v.reals();
-             for (std::size_t k = 0; k < xs.size(); ++k) {
-               requirePositive(v, xs[k]);
-               if (k > 0 && xs[k] <= xs[k - 1]) v.fail("must be strictly increasing");
-             }
+             auto xs = v.reals(requirePositive);
+             if (!std::is_sorted(xs.begin(), xs.end(), std::less_equal<>())) v.fail("must be strictly increasing");
              return xs;
            }),
       bind("robot.accelerations", JAMLAB_FIELD(control.acceleration.accelerations),
            [](const Value& v) {
-             auto xs = v.reals();
+             auto xs = v.reals(requirePositive);
              if (xs.empty()) v.fail("must list at least one acceleration");
-             for (double x : xs) requirePositive(v, x);
              return xs;
            }),
 
@@ -402,7 +402,7 @@ void validate(const Experiment& e) {
     fail("output.trajectory_until", "must not come before output.trajectory_from");
   }
   std::ifstream net(c.net);
-  if (!net) fail("circuit.net", fmt::format("cannot read the network file {}", c.net));
+  if (!net) fail("circuit.net", fmt::format("cannot read the network file {}", c.net.string()));
 }
 
 }  // namespace

@@ -26,8 +26,10 @@ auto guarded(std::string_view what, Call&& call) {
 
 Session::Session(const SessionOptions& options) : vehicles_(options.vehicles), edges_(options.edges) {
   guarded("load the scenario", [&] {
+    // SUMO's warnings would go to the terminal whatever --log says; what they report that
+    // matters (collisions, teleports) is counted through the API instead.
     libsumo::Simulation::load({"-c", options.configuration.string(), "--log", options.log.string(), "--no-step-log",
-                               "true", "--duration-log.disable", "true"});
+                               "true", "--duration-log.disable", "true", "--no-warnings", "true"});
   });
   open_ = true;
   step();

@@ -1,0 +1,165 @@
+// Loading experiment files: defaults, overrides, and bad input naming file and key.
+
+#include <gtest/gtest.h>
+
+#include "common/errors.hpp"
+#include "config/experiment.hpp"
+#include "test_support.hpp"
+
+namespace jamlab::config {
+namespace {
+
+using jamlab::testing::ScratchDirectory;
+using jamlab::testing::writeFile;
+
+// Loads `text` as an experiment file and returns the InputError's message ("" if none).
+std::string loadError(const ScratchDirectory& dir, const std::string& text, const std::vector<std::string>& overrides = {}) {
+  const auto file = dir / "x.toml";
+  writeFile(file, text);
+  try {
+    loadExperiment(file, overrides);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Experiment, DefaultsAreThoseOfTheDesign) {
+  ScratchDirectory dir;
+  writeFile(dir / "x.toml", "scenario = \"circuit\"\n");
+  const Experiment e = loadExperiment(dir / "x.toml");
+  EXPECT_EQ(e.name, "x");
+  EXPECT_EQ(e.run.control, control::Law::acc1);
+  EXPECT_EQ(e.run.step_length, 1.0);
+  EXPECT_EQ(e.circuit.robots, 20);
+  EXPECT_EQ(e.circuit.laps, 200);
+  EXPECT_EQ(e.circuit.perimeter, 120.0);
+  EXPECT_EQ(e.circuit.placement, Placement::even);
+  EXPECT_EQ(e.robot.length, 0.5);
+  EXPECT_EQ(e.control.min_safety_distance, 3.0);
+  EXPECT_EQ(e.control.response_time, 1.0);
+  EXPECT_EQ(e.control.braking_rate, 0.2);
+  EXPECT_EQ(e.control.speed_limit, 2.1);
+  EXPECT_EQ(e.control.acceleration.band_speeds, (std::vector<double>{0.7, 1.4}));
+  EXPECT_EQ(e.control.acceleration.accelerations, (std::vector<double>{0.05, 0.08, 0.12}));
+  EXPECT_EQ(e.control.stopped_damper_gain, 1.0);
+  EXPECT_EQ(e.control.moving_damper, 1.0);
+  EXPECT_EQ(e.control.stopped_speed, 1e-3);
+  EXPECT_EQ(e.perturbation.duration, 0.0);
+  EXPECT_EQ(e.noise.sigma, 0.0);
+  EXPECT_TRUE(e.output.trajectory);
+  EXPECT_TRUE(std::filesystem::exists(e.circuit.net));
+}
+
+TEST(Experiment, FileValuesAndOverrides) {
+  ScratchDirectory dir;
+  writeFile(dir / "x.toml", "control = \"previous\"\n[circuit]\nrobots = 12\nlaps = 3\n[noise]\nsigma = 0.01\n");
+  const Experiment e =
+      loadExperiment(dir / "x.toml", {"circuit.robots=14", "control=acc2", "robot.length=0.4", "output.trajectory=false"});
+  EXPECT_EQ(e.circuit.robots, 14);
+  EXPECT_EQ(e.circuit.laps, 3);
+  EXPECT_EQ(e.run.control, control::Law::acc2);
+  EXPECT_EQ(e.robot.length, 0.4);
+  EXPECT_EQ(e.noise.sigma, 0.01);
+  EXPECT_FALSE(e.output.trajectory);
+}
+
+TEST(Experiment, ListPlacementTakesOnePositionPerRobot) {
+  ScratchDirectory dir;
+  writeFile(dir / "x.toml", "[circuit]\nrobots = 3\nplacement = \"list\"\npositions = [0, 10, 20.5]\n");
+  const Experiment e = loadExperiment(dir / "x.toml");
+  EXPECT_EQ(e.circuit.positions, (std::vector<double>{0.0, 10.0, 20.5}));
+}
+
+TEST(Experiment, ResolvedConfigurationHoldsEveryKey) {
+  ScratchDirectory dir;
+  writeFile(dir / "x.toml", "[circuit]\nrobots = 7\n");
+  const auto json = resolvedConfiguration(loadExperiment(dir / "x.toml"));
+  EXPECT_EQ(json["circuit"]["robots"], 7);
+  EXPECT_EQ(json["control"], "acc1");
+  EXPECT_EQ(json["robot"]["accelerations"].size(), 3u);
+  EXPECT_EQ(json["output"]["trajectory_until"], "inf");
+  EXPECT_EQ(json["damper"]["stopped_speed"], 1e-3);
+}
+
+TEST(ExperimentErrors, UnknownKeySuggestsTheNearest) {
+  ScratchDirectory dir;
+  const std::string file = (dir / "x.toml").string();
+  EXPECT_EQ(loadError(dir, "[circuit]\nrobts = 3\n"),
+            file + ": unknown key 'circuit.robts' (did you mean 'circuit.robots'?)");
+  EXPECT_EQ(loadError(dir, "colour = 3\n"), file + ": unknown key 'colour'");
+}
+
+TEST(ExperimentErrors, WrongTypeNamesKeyAndType) {
+  ScratchDirectory dir;
+  EXPECT_EQ(loadError(dir, "[circuit]\nrobots = \"many\"\n"),
+            (dir / "x.toml").string() + ": circuit.robots: expected an integer, got a string");
+  EXPECT_EQ(loadError(dir, "step_length = true\n"),
+            (dir / "x.toml").string() + ": step_length: expected a number, got a boolean");
+}
+
+TEST(ExperimentErrors, BadValues) {
+  ScratchDirectory dir;
+  const std::string file = (dir / "x.toml").string();
+  EXPECT_EQ(loadError(dir, "control = \"pid\"\n"), file + ": control: unknown control 'pid' (known: previous, acc1, acc2)");
+  EXPECT_EQ(loadError(dir, "[circuit]\nrobots = 0\n"), file + ": circuit.robots: must be at least 1, got 0");
+  EXPECT_EQ(loadError(dir, "step_length = 0\n"), file + ": step_length: must be positive, got 0");
+  EXPECT_EQ(loadError(dir, "step_length = -0.5\n"), file + ": step_length: must be positive, got -0.5");
+  EXPECT_EQ(loadError(dir, "[robot]\naccelerations = [0.1, -1]\n"),
+            file + ": robot.accelerations[1]: must be positive, got -1");
+}
+
+TEST(ExperimentErrors, TooManyRobotsToFitAtTheMinimumSafetyDistance) {
+  ScratchDirectory dir;
+  // Each robot needs 0.5 + 3.0 m: 34 fit on 120 m, 35 do not.
+  EXPECT_EQ(loadError(dir, "[circuit]\nrobots = 34\n"), "");
+  EXPECT_EQ(loadError(dir, "[circuit]\nrobots = 35\n"),
+            (dir / "x.toml").string() +
+                ": circuit.robots: 35 robots of 0.5 m do not fit on the 120 m loop at d_min = 3 m (at most 34)");
+}
+
+TEST(ExperimentErrors, OverridesAreCheckedLikeTheFile) {
+  ScratchDirectory dir;
+  const std::string file = (dir / "x.toml").string();
+  EXPECT_EQ(loadError(dir, "", {"circuit.robts=3"}),
+            file + " (--set circuit.robts=3): unknown key 'circuit.robts' (did you mean 'circuit.robots'?)");
+  EXPECT_EQ(loadError(dir, "", {"control=pid"}),
+            file + " (--set control=pid): control: unknown control 'pid' (known: previous, acc1, acc2)");
+  EXPECT_EQ(loadError(dir, "", {"robots"}), file + " (--set robots): expected key=value");
+}
+
+TEST(ExperimentErrors, InconsistentPlacements) {
+  ScratchDirectory dir;
+  const std::string file = (dir / "x.toml").string();
+  EXPECT_EQ(loadError(dir, "[circuit]\nrobots = 2\nplacement = \"list\"\npositions = [0]\n"),
+            file + ": circuit.positions: lists 1 positions for 2 robots");
+  EXPECT_EQ(loadError(dir, "[circuit]\nrobots = 2\nplacement = \"list\"\npositions = [0, 3]\n"),
+            file + ": circuit.positions: robots at 0 m and 3 m are closer than d_min = 3 m");
+  EXPECT_EQ(loadError(dir, "[circuit]\nrobots = 2\nplacement = \"list\"\npositions = [0, 130]\n"),
+            file + ": circuit.positions: position 130 lies off the loop [0, 120)");
+  EXPECT_EQ(loadError(dir, "[perturbation]\nrobot = 20\nduration = 5\n"),
+            file + ": perturbation.robot: there is no robot 20 among 20 (robots count from 0)");
+}
+
+TEST(ExperimentErrors, MissingFiles) {
+  ScratchDirectory dir;
+  const auto missing = dir / "absent.toml";
+  try {
+    loadExperiment(missing);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), missing.string() + ": no such experiment file");
+  }
+  EXPECT_EQ(loadError(dir, "[circuit]\nnet = \"nowhere.net.xml\"\n"),
+            (dir / "x.toml").string() + ": circuit.net: cannot read the network file " +
+                (dir / "nowhere.net.xml").string());
+}
+
+TEST(ExperimentErrors, SyntaxErrorGivesLineAndColumn) {
+  ScratchDirectory dir;
+  const std::string message = loadError(dir, "[circuit]\nrobots = = 3\n");
+  EXPECT_EQ(message.rfind((dir / "x.toml").string() + ":2:", 0), 0u) << message;
+}
+
+}  // namespace
+}  // namespace jamlab::config
