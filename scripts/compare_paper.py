@@ -1,0 +1,43 @@
+#!/usr/bin/python3
+"""Sets circuit runs beside the numbers the paper states in its text (design.md §1).
+
+    scripts/compare_paper.py RUN_DIR [RUN_DIR ...] [-o results/circuit-comparison.md]
+
+Prints a Markdown table and writes it to the output file.
+"""
+
+import argparse
+import json
+import pathlib
+
+# Section IV-B: mean velocity of the 20 robots [m/s].
+PAPER_MEAN_VELOCITY_20 = {"previous": 0.21, "acc1": 0.89, "acc2": 0.75}
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("runs", nargs="+", type=pathlib.Path)
+    parser.add_argument("-o", "--output", type=pathlib.Path, default=pathlib.Path("results/circuit-comparison.md"))
+    args = parser.parse_args()
+
+    lines = [
+        "| control | robots | laps | circulating time [h] | mean velocity [m/s] | paper's mean velocity [m/s] | stopped fraction | collisions |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
+    for run in args.runs:
+        summary = json.loads((run / "summary.json").read_text())
+        config, results = summary["configuration"], summary["results"]
+        control, robots = config["control"], config["circuit"]["robots"]
+        paper = PAPER_MEAN_VELOCITY_20.get(control) if robots == 20 else None
+        lines.append(
+            f"| {control} | {robots} | {config['circuit']['laps']} | {results['circulating_time'] / 3600:.2f} | "
+            f"{results['mean_velocity']:.3f} | {'' if paper is None else f'{paper:.2f}'} | "
+            f"{results['stopped_fraction']:.3f} | {results['collisions']} |")
+    table = "\n".join(lines) + "\n"
+    print(table, end="")
+    args.output.parent.mkdir(parents=True, exist_ok=True)
+    args.output.write_text(table)
+
+
+if __name__ == "__main__":
+    main()
