@@ -119,3 +119,27 @@ TEST(Cli, RunWritesTrajectorySummaryAndSumoFiles) {
 
 }  // namespace
 }  // namespace jamlab
+
+namespace jamlab {
+namespace {
+
+TEST(Cli, SameSeedGivesTheSameOutputsBarWallTime) {
+  ScratchDirectory dir;
+  const auto file = dir / "exp.toml";
+  writeFile(file, "seed = 3\ncontrol = \"acc1\"\n[circuit]\nrobots = 10\nlaps = 2\n[noise]\nsigma = 0.05\n");
+  auto run = [&](const std::string& name) {
+    const Outcome o = runJamlab(dir, "run " + file.string() + " --out " + (dir / name).string());
+    EXPECT_EQ(o.status, 0) << o.stderr_text;
+    auto summary = nlohmann::json::parse(readFile(dir / name / "summary.json"));
+    EXPECT_GT(summary["results"]["wall_time"].get<double>(), 0.0);
+    summary["results"].erase("wall_time");
+    return std::make_pair(readFile(dir / name / "trajectories.csv"), summary.dump());
+  };
+  const auto first = run("a");
+  const auto second = run("b");
+  EXPECT_EQ(first.first, second.first);
+  EXPECT_EQ(first.second, second.second);
+}
+
+}  // namespace
+}  // namespace jamlab
