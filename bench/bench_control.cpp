@@ -23,6 +23,7 @@ control::Observations randomObservations(Eigen::Index n) {
     o.speed[i] = speed(random);
     o.gap[i] = gap(random);
     o.leader_speed[i] = i % 5 == 0 ? 0.0 : speed(random);
+    o.destination[i] = control::kNoDestination;
   }
   return o;
 }

@@ -3,10 +3,15 @@ add_library(jamlab_control control/control_law.cpp)
 target_include_directories(jamlab_control PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(jamlab_control PUBLIC Eigen3::Eigen PRIVATE jamlab_settings)
 
+# The plant's layout, route rule, tasks and assignment, free of SUMO.
+add_library(jamlab_plant plant/layout.cpp plant/tasks.cpp)
+target_include_directories(jamlab_plant PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(jamlab_plant PRIVATE jamlab_settings)
+
 # Experiment files and their parameters.
 add_library(jamlab_config config/experiment.cpp)
 target_include_directories(jamlab_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(jamlab_config PUBLIC jamlab_control nlohmann_json::nlohmann_json
+target_link_libraries(jamlab_config PUBLIC jamlab_control jamlab_plant nlohmann_json::nlohmann_json
                       PRIVATE fmt::fmt tomlplusplus::tomlplusplus jamlab_settings)
 target_compile_definitions(jamlab_config PRIVATE JAMLAB_DATA_DIR="${PROJECT_SOURCE_DIR}")
 

@@ -6,6 +6,8 @@
 
 #include "control/control_law.hpp"
 
+#include <cmath>
+
 namespace jamlab::control {
 namespace {
 
@@ -18,12 +20,14 @@ struct One {
   double stickiness;
 };
 
-One decideOne(const ControlLaw& law, double speed, double gap, double leader_speed) {
+One decideOne(const ControlLaw& law, double speed, double gap, double leader_speed,
+              double destination = kNoDestination) {
   Observations in;
   in.resize(1);
   in.speed << speed;
   in.gap << gap;
   in.leader_speed << leader_speed;
+  in.destination << destination;
   Decisions out;
   law.decide(in, out);
   return {out.command[0], out.mode[0], static_cast<Damper>(out.damper[0]), out.stickiness[0]};
@@ -210,6 +214,7 @@ TEST(Arrays, DecidesEveryRobotAtOnce) {
   in.speed << 1.0, 1.0, 1.0, 0.0;
   in.gap << 2.0, 6.0, 10.0, kNoLeader;
   in.leader_speed << 0.0, 1.0, 0.5, 0.0;
+  in.destination.setConstant(kNoDestination);
   Decisions out;
   law.decide(in, out);
   EXPECT_EQ(out.mode[0], 1);
@@ -222,6 +227,41 @@ TEST(Arrays, DecidesEveryRobotAtOnce) {
   EXPECT_NEAR(out.command[3], 0.05, kTight);
   EXPECT_EQ(out.damper[2], static_cast<int>(Damper::moving));
   EXPECT_EQ(out.damper[3], static_cast<int>(Damper::none));
+}
+
+TEST(Destination, SpeedToStopWithinLandsExactly) {
+  const ControlLaw law = makeLaw(Law::previous);
+  EXPECT_EQ(law.speedToStopWithin(0.0), 0.0);
+  EXPECT_NEAR(law.speedToStopWithin(0.1), 0.1, kTight);  // one step of 0.1 m, then 0
+  // 1.0 m: 0.5333 + 0.3333 + 0.1333 = 1.0 m, each step b·Δt = 0.2 m/s slower.
+  EXPECT_NEAR(law.speedToStopWithin(1.0), 1.6 / 3.0, kTight);
+  EXPECT_NEAR(law.speedToStopWithin(1.0 - 1.6 / 3.0), 1.6 / 3.0 - 0.2, 1e-12);
+  EXPECT_TRUE(std::isinf(law.speedToStopWithin(kNoDestination)));
+}
+
+TEST(Destination, CapsTheCommandAsModeTwo) {
+  const ControlLaw law = makeLaw(Law::acc2);
+  const One d = decideOne(law, 0.6, kNoLeader, 0.0, 1.0);
+  EXPECT_EQ(d.mode, 2);
+  EXPECT_EQ(d.damper, Damper::none);
+  EXPECT_NEAR(d.command, 1.6 / 3.0, kTight);
+  // Far from it the destination changes nothing.
+  EXPECT_NEAR(decideOne(law, 0.6, kNoLeader, 0.0, 50.0).command, 0.65, kTight);
+  // Mode 1 stays mode 1 when it is the stricter.
+  EXPECT_EQ(decideOne(law, 0.6, 2.0, 0.0, 1.0).mode, 1);
+}
+
+TEST(Destination, ARobotDrivenByTheRuleStopsOnThePoint) {
+  const ControlLaw law = makeLaw(Law::acc1);
+  double v = 0.0;
+  double left = 20.0;  // m to the station
+  for (int k = 0; k < 200; ++k) {
+    v = decideOne(law, v, kNoLeader, 0.0, left).command;
+    left -= v * 1.0;  // Euler, as SUMO: the new speed is driven for the whole step
+    ASSERT_GE(left, -1e-9);
+  }
+  EXPECT_NEAR(left, 0.0, 1e-9);
+  EXPECT_EQ(v, 0.0);
 }
 
 TEST(Laws, NamesRoundTrip) {

@@ -48,6 +48,7 @@ CircuitRun::CircuitRun(const config::Experiment& experiment, const std::filesyst
   checkLoopMatchesNet(intended);
   if (experiment.output.trajectory) trajectory_.emplace(directory / "trajectories.csv");
   observations_.resize(experiment.circuit.robots);
+  observations_.destination.setConstant(control::kNoDestination);  // robots never stop on the circuit
   sense();
 }
 

@@ -56,6 +56,7 @@ void Observations::resize(Eigen::Index robots) {
   speed.resize(robots);
   gap.resize(robots);
   leader_speed.resize(robots);
+  destination.resize(robots);
 }
 
 void Decisions::resize(Eigen::Index robots) {
@@ -86,6 +87,17 @@ double ControlLaw::objectiveAreaEnd(double speed) const {
 double ControlLaw::freeAcceleration(double speed) const {
   const double to_limit = (parameters_.speed_limit - speed) / step_;
   return std::clamp(parameters_.acceleration.at(speed), 0.0, std::max(0.0, to_limit));
+}
+
+double ControlLaw::speedToStopWithin(double distance) const {
+  if (!std::isfinite(distance)) return std::numeric_limits<double>::infinity();
+  if (distance <= 0.0) return 0.0;
+  // With n full braking steps after the next one (v in [n·bΔt, (n+1)·bΔt)), the distance
+  // is Δt·((n+1)·v − bΔt·n(n+1)/2); the n that fits is the largest with bΔt²·n(n+1)/2 ≤ distance.
+  const double dt = step_;
+  const double per_step = parameters_.braking_rate * dt;  // m/s shed per braking step
+  const double n = std::floor((-1.0 + std::sqrt(1.0 + 8.0 * distance / (per_step * dt))) / 2.0);
+  return (distance / dt + per_step * n * (n + 1.0) / 2.0) / (n + 1.0);
 }
 
 ControlLaw::Decision ControlLaw::decideOne(double v, double gap, double leader_speed) const {
@@ -131,7 +143,10 @@ void ControlLaw::decide(const Observations& observations, Decisions& decisions) 
   const Eigen::Index robots = observations.speed.size();
   decisions.resize(robots);
   for (Eigen::Index i = 0; i < robots; ++i) {
-    const Decision d = decideOne(observations.speed[i], observations.gap[i], observations.leader_speed[i]);
+    Decision d = decideOne(observations.speed[i], observations.gap[i], observations.leader_speed[i]);
+    // Braking to stand still at the destination is mode 2's job there: stop short of a point.
+    const double at_most = speedToStopWithin(observations.destination[i]);
+    if (at_most < d.command) d = {at_most, std::min(d.mode, 2), Damper::none, 0.0};
     decisions.command[i] = d.command;
     decisions.mode[i] = d.mode;
     decisions.damper[i] = static_cast<int>(d.damper);

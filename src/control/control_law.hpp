@@ -52,6 +52,9 @@ struct Observations {
   Eigen::ArrayXd speed;         // v_R(t)
   Eigen::ArrayXd gap;           // bumper-to-bumper distance to the preceding robot
   Eigen::ArrayXd leader_speed;  // v_R'(t); ignored where gap is infinite
+  // Distance the front may still travel before the robot must stand still (its station,
+  // or a merge it has to yield at); +inf on the circuit, where robots never stop.
+  Eigen::ArrayXd destination;
 
   void resize(Eigen::Index robots);
 };
@@ -66,7 +69,8 @@ struct Decisions {
   void resize(Eigen::Index robots);
 };
 
-inline constexpr double kNoLeader = std::numeric_limits<double>::infinity();
+inline constexpr double kNoLeader = std::numeric_limits<double>::infinity();       // gap
+inline constexpr double kNoDestination = std::numeric_limits<double>::infinity();  // destination
 
 class ControlLaw {
  public:
@@ -79,6 +83,10 @@ class ControlLaw {
   double objectiveAreaEnd(double speed) const;
   // The acceleration mode 3 applies: a(v), cut so the speed lands on the limit.
   double freeAcceleration(double speed) const;
+  // The highest speed to drive next step from which braking at b, step by step, still
+  // stops within `distance` [m]: v·Δt + Δt·Σ_j max(0, v − j·b·Δt) ≤ distance. Landing
+  // exactly: after it, the same rule gives v − b·Δt each step down to 0 at the point.
+  double speedToStopWithin(double distance) const;
 
   // Decides every robot at once; `decisions` is resized to match.
   void decide(const Observations& observations, Decisions& decisions) const;
