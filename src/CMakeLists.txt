@@ -25,6 +25,8 @@ add_library(jamlab_core
   circuit/ring.cpp
   circuit/scenario_files.cpp
   circuit/circuit_run.cpp
+  plant/plant_run.cpp
+  scenario/sumo_files.cpp
   output/trajectory.cpp
   output/run_directory.cpp
   output/summary.cpp)

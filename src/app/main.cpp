@@ -18,6 +18,7 @@
 #include "config/experiment.hpp"
 #include "output/run_directory.hpp"
 #include "output/summary.hpp"
+#include "plant/plant_run.hpp"
 #include "sumo/session.hpp"
 
 namespace {
@@ -31,29 +32,36 @@ struct RunRequest {
   fs::path out;
 };
 
+// Runs one scenario to its end in `directory` and returns its results for the summary.
+template <class Run>
+nlohmann::ordered_json execute(const config::Experiment& experiment, const fs::path& directory) {
+  Run run(experiment, directory);
+  run.run();
+  run.finish();
+  return run.results().toJson();
+}
+
 int runExperiment(const RunRequest& request) {
   const config::Experiment experiment = config::loadExperiment(request.experiment, request.overrides);
   const fs::path destination = request.out.empty() ? fs::path("runs") / experiment.name : request.out;
 
   const auto started = std::chrono::steady_clock::now();
   output::RunDirectory directory(destination);
-  circuit::CircuitRun run(experiment, directory.path());
-  run.run();
-  run.finish();
-  const circuit::CircuitResults results = run.results();
+  const bool plant = experiment.run.scenario == "plant";
+  nlohmann::ordered_json results = plant ? execute<plant::PlantRun>(experiment, directory.path())
+                                         : execute<circuit::CircuitRun>(experiment, directory.path());
   const double wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-
-  nlohmann::ordered_json results_json = results.toJson();
-  results_json["wall_time"] = wall_time;
-  output::writeJson(directory.path() / "summary.json",
-                    output::runSummary(experiment, sumo::Session::version(), std::move(results_json)));
+  results["wall_time"] = wall_time;
+  output::writeJson(directory.path() / "summary.json", output::runSummary(experiment, sumo::Session::version(), results));
   directory.commit();
 
-  fmt::print("{}: {} robots, {} laps, control {}: circulating time {:.0f} s, mean velocity {:.3f} m/s, "
-             "{} collisions, {} teleports ({:.1f} s wall) -> {}\n",
-             experiment.name, experiment.circuit.robots, experiment.circuit.laps,
-             control::lawName(experiment.run.control), results.circulating_time, results.mean_velocity,
-             results.collisions, results.teleports, wall_time, destination.string());
+  const char* time_key = plant ? "operation_time" : "circulating_time";
+  fmt::print("{}: {} {} robots, control {}: {} {:.0f} s, mean velocity {:.3f} m/s, {} collisions, {} teleports "
+             "({:.1f} s wall) -> {}\n",
+             experiment.name, experiment.run.scenario, plant ? experiment.plant.robots : experiment.circuit.robots,
+             control::lawName(experiment.run.control), time_key, results[time_key].get<double>(),
+             results["mean_velocity"].get<double>(), results["collisions"].get<long long>(),
+             results["teleports"].get<long long>(), wall_time, destination.string());
   return 0;
 }
 

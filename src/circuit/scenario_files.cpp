@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "common/errors.hpp"
+#include "scenario/sumo_files.hpp"
 
 namespace jamlab::circuit {
 namespace fs = std::filesystem;
@@ -52,7 +53,6 @@ std::string loopFrom(const std::vector<std::string>& edges, std::size_t first) {
 
 fs::path writeScenarioFiles(const config::Experiment& e, const std::vector<double>& positions, const fs::path& directory) {
   const auto& c = e.circuit;
-  const auto& p = e.control;
 
   std::error_code ec;
   fs::copy_file(c.net, directory / "circuit.net.xml", fs::copy_options::overwrite_existing, ec);
@@ -63,14 +63,7 @@ fs::path writeScenarioFiles(const config::Experiment& e, const std::vector<doubl
     auto out = fmt::output_file((directory / "circuit.rou.xml").string());
     out.print("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<!-- Written by jamlab for experiment {} -->\n<routes>\n",
               e.name);
-    // SUMO's own model (Krauss) only drives these robots when nobody overrides their speed,
-    // as in a plain `sumo -c circuit.sumocfg`; minGap = d_min keeps the same safety margin.
-    out.print(
-        "    <vType id=\"robot\" length=\"{}\" width=\"0.4\" minGap=\"{}\" maxSpeed=\"{}\" accel=\"{}\" decel=\"{}\" "
-        "emergencyDecel=\"{}\" tau=\"{}\" sigma=\"0\" speedFactor=\"1\" speedDev=\"0\"/>\n",
-        e.robot.length, p.min_safety_distance, p.speed_limit,
-        *std::max_element(p.acceleration.accelerations.begin(), p.acceleration.accelerations.end()), p.braking_rate,
-        p.braking_rate, std::max(p.response_time, e.run.step_length));
+    out.print("{}", scenario::robotVType(e));
     for (std::size_t k = 0; k < c.edges.size(); ++k) {
       out.print("    <route id=\"loop_from_{}\" edges=\"{}\" repeat=\"{}\"/>\n", c.edges[k], loopFrom(c.edges, k),
                 c.laps + 2);
@@ -87,32 +80,7 @@ fs::path writeScenarioFiles(const config::Experiment& e, const std::vector<doubl
   }
 
   const fs::path sumocfg = directory / "circuit.sumocfg";
-  {
-    auto out = fmt::output_file(sumocfg.string());
-    out.print(R"(<?xml version="1.0" encoding="UTF-8"?>
-<!-- Written by jamlab for experiment {name}. Opens in sumo-gui as it is; without jamlab the
-     robots drive by SUMO's default model (Krauss) instead of the experiment's control. -->
-<configuration>
-    <input>
-        <net-file value="circuit.net.xml"/>
-        <route-files value="circuit.rou.xml"/>
-    </input>
-    <time>
-        <step-length value="{step}"/>
-    </time>
-    <processing>
-        <collision.action value="warn"/>
-        <collision.mingap-factor value="0"/>
-        <collision.check-junctions value="false"/>
-        <time-to-teleport value="-1"/>
-    </processing>
-    <random_number>
-        <seed value="{seed}"/>
-    </random_number>
-</configuration>
-)",
-              fmt::arg("name", e.name), fmt::arg("step", e.run.step_length), fmt::arg("seed", e.run.seed % 2147483648ULL));
-  }
+  scenario::writeSumoConfiguration(sumocfg, e, {"circuit.net.xml", "circuit.rou.xml", "", ""});
   return sumocfg;
 }
 

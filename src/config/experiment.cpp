@@ -23,6 +23,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
+constexpr double kPlantMainLoop = 120.0;  // m, the plant's main lane (IV-A)
+
 // Where a value came from: the experiment file or an override of it.
 struct Origin {
   std::string where;  // printed first in every error
@@ -80,6 +82,16 @@ class Value {
     forEachElement([&](const Value& element) {
       values.push_back(element.real());
       if (check) check(element, values.back());
+    });
+    return values;
+  }
+
+  std::vector<int> integers() const {
+    std::vector<int> values;
+    forEachElement([&](const Value& element) {
+      const std::int64_t x = element.integer();
+      if (x < std::numeric_limits<int>::min() || x > std::numeric_limits<int>::max()) element.fail("is out of range");
+      values.push_back(static_cast<int>(x));
     });
     return values;
   }
@@ -163,6 +175,20 @@ std::string_view placementName(Placement p) {
   return "?";
 }
 nlohmann::ordered_json toJson(Placement p) { return std::string(placementName(p)); }
+nlohmann::ordered_json toJson(const plant::DwellRange& r) { return {r.min, r.max}; }
+std::string_view assignmentName(plant::AssignmentRule rule) {
+  return rule == plant::AssignmentRule::even ? "even" : "fifo";
+}
+nlohmann::ordered_json toJson(plant::AssignmentRule rule) { return std::string(assignmentName(rule)); }
+
+plant::DwellRange dwellRange(const Value& v) {
+  const std::vector<double> xs = v.reals();
+  if (xs.size() != 2) v.fail(fmt::format("expected [min, max] in s, got {} numbers", xs.size()));
+  if (xs[0] < 0.0 || xs[1] < xs[0] || !std::isfinite(xs[1])) {
+    v.fail(fmt::format("needs 0 <= min <= max, got [{}, {}]", xs[0], xs[1]));
+  }
+  return {xs[0], xs[1]};
+}
 
 struct Binding {
   std::string_view key;
@@ -196,7 +222,7 @@ const std::vector<Binding>& bindings() {
       bind("scenario", JAMLAB_FIELD(run.scenario),
            [](const Value& v) {
              std::string s = v.text();
-             if (s != "circuit") v.fail(fmt::format("unknown scenario '{}' (known: circuit)", s));
+             if (s != "circuit" && s != "plant") v.fail(fmt::format("unknown scenario '{}' (known: circuit, plant)", s));
              return s;
            }),
       bind("control", JAMLAB_FIELD(run.control),
@@ -239,6 +265,42 @@ const std::vector<Binding>& bindings() {
            [](const Value& v) {
              return v.reals(requireNonNegative);
            }),
+
+      bind("plant.robots", JAMLAB_FIELD(plant.robots), [](const Value& v) { return requireInt(v, v.integer(), 1); }),
+      bind("plant.net", JAMLAB_FIELD(plant.net), [](const Value& v) { return v.path(); }),
+      bind("plant.stations_file", JAMLAB_FIELD(plant.stations), [](const Value& v) { return v.path(); }),
+      bind("plant.products", JAMLAB_FIELD(plant.tasks.products), [](const Value& v) { return requireInt(v, v.integer(), 1); }),
+      bind("plant.probability", JAMLAB_FIELD(plant.tasks.probability),
+           [](const Value& v) {
+             const double p = v.real();
+             if (!(p >= 0.0 && p <= 1.0)) v.fail(fmt::format("must lie in [0, 1], got {}", p));
+             return p;
+           }),
+      bind("plant.station_dwell", JAMLAB_FIELD(plant.tasks.station_dwell), dwellRange),
+      bind("plant.discharge_dwell", JAMLAB_FIELD(plant.tasks.discharge_dwell), dwellRange),
+      bind("plant.initial_dwell", JAMLAB_FIELD(plant.tasks.initial_dwell), dwellRange),
+      bind("plant.stations", JAMLAB_FIELD(plant.tasks.stations),
+           [](const Value& v) {
+             std::vector<int> stations = v.integers();
+             for (int station : stations) {
+               if (station < 1 || station > plant::kStations) {
+                 v.fail(fmt::format("unknown station {} (stations are 1 to {})", station, plant::kStations));
+               }
+               if (std::count(stations.begin(), stations.end(), station) > 1) {
+                 v.fail(fmt::format("lists station {} twice", station));
+               }
+             }
+             return stations;
+           }),
+      bind("plant.assignment", JAMLAB_FIELD(plant.assignment),
+           [](const Value& v) {
+             const std::string s = v.text();
+             for (auto rule : {plant::AssignmentRule::even, plant::AssignmentRule::fifo}) {
+               if (s == assignmentName(rule)) return rule;
+             }
+             v.fail(fmt::format("unknown assignment '{}' (known: even, fifo)", s));
+           }),
+      bind("plant.passing_lanes", JAMLAB_FIELD(plant.passing_lanes), [](const Value& v) { return v.boolean(); }),
 
       bind("robot.length", JAMLAB_FIELD(robot.length), positiveReal),
       bind("robot.min_safety_distance", JAMLAB_FIELD(control.min_safety_distance), positiveReal),
@@ -348,28 +410,31 @@ toml::table parseOverride(const std::string& assignment, const Origin& origin) {
 
 // --- checks across keys ------------------------------------------------------------------
 
-void validate(const Experiment& e) {
-  const std::string where = e.source.string();
-  auto fail = [&](std::string_view key, const std::string& problem) {
-    throw InputError(fmt::format("{}: {}: {}", where, key, problem));
-  };
+[[noreturn]] void fail(const Experiment& e, std::string_view key, const std::string& problem) {
+  throw InputError(fmt::format("{}: {}: {}", e.source.string(), key, problem));
+}
+
+void requireReadable(const Experiment& e, std::string_view key, const fs::path& file) {
+  std::ifstream in(file);
+  if (!in) fail(e, key, fmt::format("cannot read the file {}", file.string()));
+}
+
+// Robots queued at rest, d_min apart, must fit on a loop of `loop` m.
+void requireRobotsFit(const Experiment& e, std::string_view key, int robots, double loop) {
+  const double slot = e.robot.length + e.control.min_safety_distance;  // m each robot needs at rest
+  if (static_cast<double>(robots) * slot > loop + 1e-9) {
+    fail(e, key,
+         fmt::format("{} robots of {} m do not fit on the {} m loop at d_min = {} m (at most {})", robots,
+                     e.robot.length, loop, e.control.min_safety_distance,
+                     static_cast<int>(std::floor(loop / slot + 1e-9))));
+  }
+}
+
+void validateCircuit(const Experiment& e) {
+  auto fail = [&](std::string_view key, const std::string& problem) { config::fail(e, key, problem); };
   const auto& c = e.circuit;
   const double d_min = e.control.min_safety_distance;
-  const double slot = e.robot.length + d_min;  // m of loop each robot needs at rest
-
-  if (static_cast<double>(c.robots) * slot > c.perimeter + 1e-9) {
-    fail("circuit.robots",
-         fmt::format("{} robots of {} m do not fit on the {} m loop at d_min = {} m (at most {})", c.robots,
-                     e.robot.length, c.perimeter, d_min, static_cast<int>(std::floor(c.perimeter / slot + 1e-9))));
-  }
-  if (e.control.acceleration.accelerations.size() != e.control.acceleration.band_speeds.size() + 1) {
-    fail("robot.accelerations", fmt::format("needs one more entry than robot.acceleration_band_speeds ({}), got {}",
-                                            e.control.acceleration.band_speeds.size(),
-                                            e.control.acceleration.accelerations.size()));
-  }
-  if (!e.control.acceleration.band_speeds.empty() && e.control.acceleration.band_speeds.back() >= e.control.speed_limit) {
-    fail("robot.acceleration_band_speeds", "must all lie below robot.speed_limit");
-  }
+  requireRobotsFit(e, "circuit.robots", c.robots, c.perimeter);
   switch (c.placement) {
     case Placement::even: break;
     case Placement::queue:
@@ -398,11 +463,33 @@ void validate(const Experiment& e) {
   if (e.perturbation.duration > 0.0 && e.perturbation.robot >= c.robots) {
     fail("perturbation.robot", fmt::format("there is no robot {} among {} (robots count from 0)", e.perturbation.robot, c.robots));
   }
-  if (e.output.trajectory_until < e.output.trajectory_from) {
-    fail("output.trajectory_until", "must not come before output.trajectory_from");
+  requireReadable(e, "circuit.net", c.net);
+}
+
+void validatePlant(const Experiment& e) {
+  requireRobotsFit(e, "plant.robots", e.plant.robots, kPlantMainLoop);
+  if (e.perturbation.duration > 0.0) fail(e, "perturbation.duration", "perturbations are for the circuit only");
+  requireReadable(e, "plant.net", e.plant.net);
+  requireReadable(e, "plant.stations_file", e.plant.stations);
+}
+
+void validate(const Experiment& e) {
+  if (e.control.acceleration.accelerations.size() != e.control.acceleration.band_speeds.size() + 1) {
+    fail(e, "robot.accelerations", fmt::format("needs one more entry than robot.acceleration_band_speeds ({}), got {}",
+                                               e.control.acceleration.band_speeds.size(),
+                                               e.control.acceleration.accelerations.size()));
   }
-  std::ifstream net(c.net);
-  if (!net) fail("circuit.net", fmt::format("cannot read the network file {}", c.net.string()));
+  if (!e.control.acceleration.band_speeds.empty() && e.control.acceleration.band_speeds.back() >= e.control.speed_limit) {
+    fail(e, "robot.acceleration_band_speeds", "must all lie below robot.speed_limit");
+  }
+  if (e.output.trajectory_until < e.output.trajectory_from) {
+    fail(e, "output.trajectory_until", "must not come before output.trajectory_from");
+  }
+  if (e.run.scenario == "plant") {
+    validatePlant(e);
+  } else {
+    validateCircuit(e);
+  }
 }
 
 }  // namespace
@@ -412,6 +499,8 @@ Experiment loadExperiment(const fs::path& file, const std::vector<std::string>& 
   e.source = file;
   e.name = file.stem().string();
   e.circuit.net = fs::path(JAMLAB_DATA_DIR) / "net" / "circuit.net.xml";
+  e.plant.net = fs::path(JAMLAB_DATA_DIR) / "net" / "plant.net.xml";
+  e.plant.stations = fs::path(JAMLAB_DATA_DIR) / "additional" / "plant.add.xml";
 
   std::error_code ec;
   if (!fs::is_regular_file(file, ec)) {

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "control/control_law.hpp"
+#include "plant/tasks.hpp"
 
 namespace jamlab::config {
 
@@ -39,6 +40,16 @@ struct CircuitSettings {
   double queue_head = 0.0;              // m, front bumper of the first robot of a queue
   double queue_gap = 3.0;               // m, bumper gap between queued robots
   std::vector<double> positions;        // m, front bumpers for the list placement
+};
+
+// The manufacturing-transportation plant (IV-A, IV-C; design.md §3).
+struct PlantSettings {
+  int robots = 10;                     // queued at rest behind the initial station at the start
+  std::filesystem::path net;           // default: net/plant.net.xml of this checkout
+  std::filesystem::path stations;      // SUMO busStops; default: additional/plant.add.xml
+  plant::TaskParameters tasks;         // products, p, dwell ranges [s], stations tasks may list
+  plant::AssignmentRule assignment = plant::AssignmentRule::even;
+  bool passing_lanes = true;           // bypass sides without stations on the passing lane
 };
 
 struct RobotSettings {
@@ -69,6 +80,7 @@ struct Experiment {
   std::string name;              // its stem
   RunSettings run;
   CircuitSettings circuit;
+  PlantSettings plant;
   RobotSettings robot;
   control::ControlParameters control;
   PerturbationSettings perturbation;

@@ -24,7 +24,8 @@ auto guarded(std::string_view what, Call&& call) {
 
 }  // namespace
 
-Session::Session(const SessionOptions& options) : vehicles_(options.vehicles), edges_(options.edges) {
+Session::Session(const SessionOptions& options)
+    : vehicles_(options.vehicles), active_(options.vehicles.size(), true), edges_(options.edges) {
   guarded("load the scenario", [&] {
     // SUMO's warnings would go to the terminal whatever --log says; what they report that
     // matters (collisions, teleports) is counted through the API instead.
@@ -71,6 +72,7 @@ void Session::read(std::vector<RobotReading>& readings) const {
   readings.resize(vehicles_.size());
   guarded("read the robots", [&] {
     for (std::size_t i = 0; i < vehicles_.size(); ++i) {
+      if (!active_[i]) continue;
       const std::string& id = vehicles_[i];
       RobotReading& r = readings[i];
       const std::string road = libsumo::Vehicle::getRoadID(id);
@@ -90,7 +92,9 @@ void Session::read(std::vector<RobotReading>& readings) const {
 
 void Session::command(const double* speeds) {
   guarded("set the robots' speeds", [&] {
-    for (std::size_t i = 0; i < vehicles_.size(); ++i) libsumo::Vehicle::setSpeed(vehicles_[i], speeds[i]);
+    for (std::size_t i = 0; i < vehicles_.size(); ++i) {
+      if (active_[i]) libsumo::Vehicle::setSpeed(vehicles_[i], speeds[i]);
+    }
   });
 }
 
@@ -108,6 +112,60 @@ int Session::teleports() const {
 
 double Session::odometer(std::size_t robot) const {
   return guarded("read an odometer", [&] { return libsumo::Vehicle::getDistance(vehicles_.at(robot)); });
+}
+
+void Session::readRouteStates(std::vector<RouteState>& states) const {
+  states.resize(vehicles_.size());
+  guarded("read the robots' routes", [&] {
+    for (std::size_t i = 0; i < vehicles_.size(); ++i) {
+      if (!active_[i]) continue;
+      const std::string& id = vehicles_[i];
+      states[i].route_index = libsumo::Vehicle::getRouteIndex(id);
+      states[i].stopped = (libsumo::Vehicle::getStopState(id) & 1) != 0;
+      states[i].odometer = libsumo::Vehicle::getDistance(id);
+    }
+  });
+}
+
+StoppingPlace Session::stoppingPlace(const std::string& id) const {
+  return guarded(fmt::format("find the stopping place '{}'", id), [&] {
+    const std::string lane = libsumo::BusStop::getLaneID(id);
+    return StoppingPlace{lane.substr(0, lane.rfind('_')), libsumo::BusStop::getStartPos(id),
+                         libsumo::BusStop::getEndPos(id)};
+  });
+}
+
+double Session::laneLength(const std::string& edge) const {
+  return guarded(fmt::format("report the length of edge '{}'", edge), [&] { return libsumo::Lane::getLength(edge + "_0"); });
+}
+
+void Session::setRoute(std::size_t robot, const std::vector<std::string>& edges) {
+  guarded(fmt::format("route robot {}", robot), [&] { libsumo::Vehicle::setRoute(vehicles_.at(robot), edges); });
+}
+
+std::vector<std::string> Session::route(std::size_t robot) const {
+  return guarded(fmt::format("report robot {}'s route", robot), [&] { return libsumo::Vehicle::getRoute(vehicles_.at(robot)); });
+}
+
+int Session::routeIndex(std::size_t robot) const {
+  return guarded(fmt::format("report robot {}'s route index", robot),
+                 [&] { return libsumo::Vehicle::getRouteIndex(vehicles_.at(robot)); });
+}
+
+void Session::addStop(std::size_t robot, const std::string& stopping_place, double duration) {
+  guarded(fmt::format("add a stop at '{}' for robot {}", stopping_place, robot), [&] {
+    const double end = libsumo::BusStop::getEndPos(stopping_place);
+    libsumo::Vehicle::setStop(vehicles_.at(robot), stopping_place, end, 0, duration, libsumo::STOP_BUS_STOP);
+  });
+}
+
+void Session::resume(std::size_t robot) {
+  guarded(fmt::format("resume robot {}", robot), [&] { libsumo::Vehicle::resume(vehicles_.at(robot)); });
+}
+
+void Session::remove(std::size_t robot) {
+  guarded(fmt::format("remove robot {}", robot), [&] { libsumo::Vehicle::remove(vehicles_.at(robot)); });
+  active_[robot] = false;
 }
 
 void Session::close() {

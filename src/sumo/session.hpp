@@ -22,6 +22,20 @@ struct RobotReading {
   double y = 0.0;
 };
 
+// Where a robot is along its route and whether it stands at a stop.
+struct RouteState {
+  int route_index = 0;    // index of the current edge in the robot's route
+  bool stopped = false;   // SUMO holds it at a stop
+  double odometer = 0.0;  // m driven since insertion (SUMO's getDistance)
+};
+
+// A SUMO stopping place (busStop): its edge and extent [m from the edge start].
+struct StoppingPlace {
+  std::string edge;
+  double start = 0.0;
+  double end = 0.0;
+};
+
 struct SessionOptions {
   std::filesystem::path configuration;  // the .sumocfg
   std::filesystem::path log;            // SUMO's messages go here, not to the terminal
@@ -58,10 +72,25 @@ class Session {
   // SUMO's own odometer for a robot [m], to check ours against.
   double odometer(std::size_t robot) const;
 
+  // Routes and stops, for scenarios whose robots stop at stations. Robots taken out with
+  // remove() are skipped by read(), readRouteStates() and command() from then on.
+  void readRouteStates(std::vector<RouteState>& states) const;
+  StoppingPlace stoppingPlace(const std::string& id) const;
+  double laneLength(const std::string& edge) const;  // m, of the edge's first lane
+  void setRoute(std::size_t robot, const std::vector<std::string>& edges);
+  std::vector<std::string> route(std::size_t robot) const;  // as SUMO holds it, driven edges included
+  int routeIndex(std::size_t robot) const;
+  // Adds a stop at a stopping place, held `duration` s once reached.
+  void addStop(std::size_t robot, const std::string& stopping_place, double duration);
+  void resume(std::size_t robot);  // ends the stop the robot stands at
+  void remove(std::size_t robot);
+  bool active(std::size_t robot) const { return active_[robot]; }
+
   void close();
 
  private:
   std::vector<std::string> vehicles_;
+  std::vector<bool> active_;
   std::vector<std::string> edges_;
   bool open_ = false;
 };

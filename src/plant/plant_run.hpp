@@ -1,0 +1,133 @@
+#pragma once
+// A run of the manufacturing-transportation plant (IV-A, IV-C): robots queue at the
+// initial station, take tasks, visit their stations in order on the main lane (bypassing
+// sides without stations on the passing lane), discharge and come back, until every
+// product is discharged. SUMO holds each robot at its stops (busStops with the dwell as
+// duration); the control law drives everywhere else, braking to stop on each station.
+//
+// A step: decide (sense-derived observations → the law), record, actuate, sense, then the
+// stop events (arrivals, departures, assignments) that the new state brings.
+
+#include <nlohmann/json.hpp>
+
+#include <deque>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "config/experiment.hpp"
+#include "control/control_law.hpp"
+#include "output/trajectory.hpp"
+#include "plant/layout.hpp"
+#include "plant/tasks.hpp"
+#include "sumo/session.hpp"
+
+namespace jamlab::plant {
+
+struct StationStatistics {
+  int visits = 0;
+  double busy_time = 0.0;      // s a robot stood at the station
+  double queueing_time = 0.0;  // s robots stood still elsewhere while it was their next stop
+};
+
+struct PlantResults {
+  double operation_time = 0.0;    // s, when the last product was discharged
+  double mean_velocity = 0.0;     // m/s, distance driven / time spent in the plant, all robots
+  double products_per_hour = 0.0;
+  int products = 0;
+  long long stop_events = 0;             // a robot coming to a standstill, anywhere
+  long long congestion_stop_events = 0;  // ... not at one of its stops
+  long long collisions = 0;
+  long long teleports = 0;
+  long long steps = 0;
+  std::map<std::string, StationStatistics> stations;
+
+  nlohmann::ordered_json toJson() const;
+};
+
+class PlantRun {
+ public:
+  PlantRun(const config::Experiment& experiment, const std::filesystem::path& directory);
+
+  // One step; false once the last product is discharged. Throws SimulationError past
+  // run.max_time.
+  bool advance();
+  void run();
+  void finish();  // flushes outputs, closes SUMO
+
+  double time() const;
+  PlantResults results() const;
+
+ private:
+  struct Place {
+    int edge = -1;        // index into plantEdges()
+    double target = 0.0;  // m from the edge start: the front of a robot standing centred on it
+  };
+  struct PlannedStop {
+    std::string place;
+    double duration = 0.0;  // s; the initial station's dwell is ended by us instead
+  };
+  struct Robot {
+    std::vector<int> route;            // plant edge indices, as handed to SUMO
+    std::vector<double> route_offset;  // m from the route's start to each edge's start
+    std::deque<PlannedStop> plan;      // stops after the next one
+    std::string next_place;            // the stop SUMO holds next; empty if none
+    int next_route_index = -1;
+    std::string standing_at;           // the stop it stands at; empty while driving
+    double arrived_at = 0.0;
+    double resume_at = 0.0;            // end of the initial dwell
+    int task = -1;  // id of the task it carries; -1 none
+    int products = 0;
+    bool was_standing = false;  // stood still last step (for stop events)
+  };
+
+  void startRobots();
+  void setRoute(std::size_t robot, const std::vector<std::string>& edges);
+  void setNextStop(std::size_t robot);
+  void sense();
+  void handleStopEvents();
+  void decide();
+  void record();
+  void actuate();
+  void arrive(std::size_t robot);
+  void depart(std::size_t robot);
+
+  double positionOnRoute(std::size_t robot) const;
+  double distanceToNextStop(std::size_t robot) const;
+  // The nearest robot ahead within `range` along the robot's route, including robots on
+  // other lanes that will merge into it, projected by their distance to the merge.
+  void senseLeader(std::size_t robot, double range, int& leader, double& gap) const;
+
+  const config::Experiment& experiment_;
+  control::ControlLaw law_;
+  std::unique_ptr<sumo::Session> session_;
+  std::map<std::string, Place> places_;
+  std::vector<double> edge_length_;  // m, per plant edge
+  std::vector<Robot> robots_;
+  std::vector<sumo::RobotReading> readings_;
+  std::vector<sumo::RouteState> route_states_;
+  control::Observations observations_;
+  control::Decisions decisions_;
+  std::vector<int> leaders_;
+  std::optional<output::TrajectoryWriter> trajectory_;
+  std::filesystem::path directory_;
+  TaskPool pool_;
+  struct TaskRecord {
+    Task task;
+    std::size_t robot = 0;
+    double assigned_at = 0.0;    // s
+    double discharged_at = -1.0; // s; negative until discharged
+  };
+  std::vector<TaskRecord> task_records_;  // by task id
+
+  long long steps_ = 0;
+  int products_done_ = 0;
+  double operation_time_ = 0.0;
+  double robot_time_ = 0.0;  // s summed over robots present
+  PlantResults totals_;
+};
+
+}  // namespace jamlab::plant

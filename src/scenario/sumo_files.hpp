@@ -1,0 +1,28 @@
+#pragma once
+// SUMO input files shared by the scenarios: the robots' vehicle type and the .sumocfg that
+// ties a run directory's files together so the same scenario opens in sumo-gui.
+
+#include <filesystem>
+#include <string>
+
+#include "config/experiment.hpp"
+
+namespace jamlab::scenario {
+
+// The <vType id="robot"> element. SUMO's own model (Krauss) drives these robots only when
+// nobody overrides their speed, as in a plain `sumo -c`; minGap = d_min keeps the same
+// safety margin there.
+std::string robotVType(const config::Experiment& experiment);
+
+struct SumoConfiguration {
+  std::string net;         // file names inside the run directory
+  std::string routes;
+  std::string additional;  // empty: none
+  std::string stop_output; // empty: none
+};
+
+// Writes `path` (a .sumocfg) with the processing options every jamlab run uses.
+void writeSumoConfiguration(const std::filesystem::path& path, const config::Experiment& experiment,
+                            const SumoConfiguration& files);
+
+}  // namespace jamlab::scenario

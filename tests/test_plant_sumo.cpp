@@ -1,0 +1,220 @@
+// Real SUMO runs of the plant, checked from their output files alone: SUMO's own
+// stop-output (stops.xml) against the tasks jamlab handed out (tasks.csv), the trajectory
+// for the lanes driven, the summary for safety and completion.
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <map>
+#include <regex>
+#include <sstream>
+
+#include "plant/layout.hpp"
+#include "test_support.hpp"
+
+namespace jamlab::plant {
+namespace {
+
+using jamlab::testing::readFile;
+using jamlab::testing::ScratchDirectory;
+using jamlab::testing::writeFile;
+
+int runJamlab(const ScratchDirectory& dir, const std::string& arguments, std::string* error_text = nullptr) {
+  const std::string command =
+      std::string(JAMLAB_BINARY) + " " + arguments + " > " + (dir / "stdout").string() + " 2> " + (dir / "stderr").string();
+  const int raw = std::system(command.c_str());
+  if (error_text) *error_text = readFile(dir / "stderr");
+  return WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+}
+
+std::vector<std::string> splitOn(const std::string& text, char separator) {
+  std::vector<std::string> parts;
+  std::stringstream in(text);
+  for (std::string part; std::getline(in, part, separator);) parts.push_back(part);
+  if (!text.empty() && text.back() == separator) parts.emplace_back();
+  return parts;
+}
+
+struct StopRecord {
+  int robot;
+  std::string place;
+  double started, ended;
+};
+
+std::vector<StopRecord> readStopOutput(const std::filesystem::path& path) {
+  const std::regex stopinfo(R"re(<stopinfo id="r(\d+)".*?started="([0-9.]+)" ended="([0-9.]+)".*?busStop="([^"]+)")re");
+  std::vector<StopRecord> stops;
+  std::istringstream in(readFile(path));
+  for (std::string line; std::getline(in, line);) {
+    std::smatch m;
+    if (std::regex_search(line, m, stopinfo)) {
+      stops.push_back({std::stoi(m[1]), m[4], std::stod(m[2]), std::stod(m[3])});
+    }
+  }
+  return stops;
+}
+
+struct TaskRecord {
+  int task, robot;
+  std::vector<int> stations;
+  std::vector<double> dwell;
+  double discharge_dwell, initial_dwell, assigned_at, discharged_at;
+};
+
+std::vector<TaskRecord> readTasks(const std::filesystem::path& path) {
+  std::vector<TaskRecord> tasks;
+  std::istringstream in(readFile(path));
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line, "task,robot,stations,station_dwells,discharge_dwell,initial_dwell,assigned_at,discharged_at");
+  while (std::getline(in, line)) {
+    const auto cells = splitOn(line, ',');
+    EXPECT_EQ(cells.size(), 8u) << line;
+    TaskRecord t{std::stoi(cells[0]), std::stoi(cells[1]), {}, {}, std::stod(cells[4]), std::stod(cells[5]),
+                 std::stod(cells[6]), std::stod(cells[7])};
+    for (const auto& s : splitOn(cells[2], ' ')) {
+      if (!s.empty()) t.stations.push_back(std::stoi(s));
+    }
+    for (const auto& s : splitOn(cells[3], ' ')) {
+      if (!s.empty()) t.dwell.push_back(std::stod(s));
+    }
+    tasks.push_back(t);
+  }
+  return tasks;
+}
+
+class PlantPerControl : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(PlantPerControl, EveryProductDischargedEveryStationVisitedWithItsFullDwell) {
+  ScratchDirectory dir;
+  const auto file = dir / "plant.toml";
+  writeFile(file, "scenario = \"plant\"\ncontrol = \"" + GetParam() +
+                      "\"\nseed = 4\n[plant]\nrobots = 6\nproducts = 24\nprobability = 0.6\n");
+  const auto out = dir / "run";
+  std::string error;
+  ASSERT_EQ(runJamlab(dir, "run " + file.string() + " --out " + out.string(), &error), 0) << error;
+
+  const auto summary = nlohmann::json::parse(readFile(out / "summary.json"));
+  const auto& results = summary["results"];
+  EXPECT_EQ(results["products"], 24);
+  EXPECT_EQ(results["collisions"], 0);
+  EXPECT_EQ(results["teleports"], 0);
+  EXPECT_GT(results["operation_time"].get<double>(), 0.0);
+  EXPECT_EQ(results["stations"].size(), 14u);
+
+  const auto tasks = readTasks(out / "tasks.csv");
+  const auto stops = readStopOutput(out / "stops.xml");
+  ASSERT_EQ(tasks.size(), 24u);
+  const double step = 1.0;
+  double last_discharge = 0.0;
+  for (const TaskRecord& t : tasks) {
+    ASSERT_GE(t.discharged_at, t.assigned_at) << "task " << t.task;
+    last_discharge = std::max(last_discharge, t.discharged_at);
+    // The robot's stops from its arrival at the initial station to the end of discharging.
+    std::vector<StopRecord> mine;
+    for (const StopRecord& s : stops) {
+      if (s.robot == t.robot && s.started >= t.assigned_at - 1e-9 && s.ended <= t.discharged_at + step + 1e-9) {
+        mine.push_back(s);
+      }
+    }
+    ASSERT_EQ(mine.size(), t.stations.size() + 2) << "task " << t.task;
+    EXPECT_EQ(mine.front().place, "initial");
+    EXPECT_GE(mine.front().ended - mine.front().started, t.initial_dwell - 1e-6);
+    for (std::size_t k = 0; k < t.stations.size(); ++k) {
+      const StopRecord& s = mine[k + 1];
+      EXPECT_EQ(s.place, "station_" + std::to_string(t.stations[k])) << "task " << t.task;
+      EXPECT_GE(s.ended - s.started, t.dwell[k] - 1e-6) << "task " << t.task << " " << s.place;
+      EXPECT_LE(s.ended - s.started, t.dwell[k] + 2 * step) << "task " << t.task << " " << s.place;
+    }
+    EXPECT_EQ(mine.back().place, "discharge");
+    EXPECT_GE(mine.back().ended - mine.back().started, t.discharge_dwell - 1e-6);
+  }
+  EXPECT_NEAR(results["operation_time"].get<double>(), last_discharge, step);
+
+  // Route choice: a task with no station on a side bypasses it on the passing lane.
+  std::map<int, std::vector<std::pair<double, std::string>>> edges_by_robot;
+  std::istringstream in(readFile(out / "trajectories.csv"));
+  std::string line;
+  std::getline(in, line);
+  while (std::getline(in, line)) {
+    const auto cells = splitOn(line, ',');
+    edges_by_robot[std::stoi(cells[1])].emplace_back(std::stod(cells[0]), cells[7]);
+  }
+  int bypasses = 0;
+  for (const TaskRecord& t : tasks) {
+    const bool visits_right = std::any_of(t.stations.begin(), t.stations.end(), [](int s) { return s <= 4; });
+    bool on_right = false, on_pass_right = false;
+    for (const auto& [time, edge] : edges_by_robot[t.robot]) {
+      if (time < t.assigned_at || time > t.discharged_at) continue;
+      on_right |= edge == "right";
+      on_pass_right |= edge == "pass_right";
+    }
+    EXPECT_EQ(on_right, visits_right) << "task " << t.task;
+    EXPECT_EQ(on_pass_right, !visits_right) << "task " << t.task;
+    bypasses += visits_right ? 0 : 1;
+  }
+  RecordProperty("bypasses_of_the_right_side", bypasses);
+}
+
+INSTANTIATE_TEST_SUITE_P(Controls, PlantPerControl, ::testing::Values("previous", "acc1", "acc2"));
+
+TEST(PlantRouteChoice, LightTasksUseThePassingLanes) {
+  // p = 0.1: most tasks skip whole sides, so the passing lanes carry traffic.
+  ScratchDirectory dir;
+  const auto file = dir / "plant.toml";
+  writeFile(file, "scenario = \"plant\"\n[plant]\nrobots = 4\nproducts = 12\nprobability = 0.1\n");
+  ASSERT_EQ(runJamlab(dir, "run " + file.string() + " --out " + (dir / "run").string()), 0);
+  const std::string trajectory = readFile(dir / "run" / "trajectories.csv");
+  for (const char* edge : {",pass_right,", ",pass_bottom,", ",pass_left,", ",link_nw_in,"}) {
+    EXPECT_NE(trajectory.find(edge), std::string::npos) << edge;
+  }
+  const auto summary = nlohmann::json::parse(readFile(dir / "run" / "summary.json"));
+  EXPECT_EQ(summary["results"]["collisions"], 0);
+  EXPECT_EQ(summary["results"]["products"], 12);
+}
+
+struct BadPlantInput {
+  const char* name;
+  const char* plant_table;
+  const char* message;
+};
+
+void PrintTo(const BadPlantInput& bad, std::ostream* out) { *out << bad.name; }
+
+class PlantBadInput : public ::testing::TestWithParam<BadPlantInput> {};
+
+TEST_P(PlantBadInput, OneLineExitTwoNoRunDirectory) {
+  ScratchDirectory dir;
+  const auto file = dir / "plant.toml";
+  writeFile(file, std::string("scenario = \"plant\"\n[plant]\n") + GetParam().plant_table);
+  std::string error;
+  EXPECT_EQ(runJamlab(dir, "run " + file.string() + " --out " + (dir / "run").string(), &error), 2);
+  EXPECT_EQ(error, "jamlab: error: " + file.string() + GetParam().message + "\n");
+  EXPECT_FALSE(std::filesystem::exists(dir / "run"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "run.partial"));
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Cases, PlantBadInput,
+    ::testing::Values(
+        BadPlantInput{"probability_above_one", "probability = 1.5\n", ": plant.probability: must lie in [0, 1], got 1.5"},
+        BadPlantInput{"probability_negative", "probability = -0.1\n", ": plant.probability: must lie in [0, 1], got -0.1"},
+        BadPlantInput{"zero_products", "products = 0\n", ": plant.products: must be at least 1, got 0"},
+        BadPlantInput{"negative_dwell", "station_dwell = [-5, 80]\n",
+                      ": plant.station_dwell: needs 0 <= min <= max, got [-5, 80]"},
+        BadPlantInput{"inverted_dwell", "discharge_dwell = [40, 10]\n",
+                      ": plant.discharge_dwell: needs 0 <= min <= max, got [40, 10]"},
+        BadPlantInput{"dwell_not_a_range", "initial_dwell = [20]\n",
+                      ": plant.initial_dwell: expected [min, max] in s, got 1 numbers"},
+        BadPlantInput{"unknown_station", "stations = [1, 13]\n", ": plant.stations: unknown station 13 (stations are 1 to 12)"},
+        BadPlantInput{"station_twice", "stations = [2, 2]\n", ": plant.stations: lists station 2 twice"},
+        BadPlantInput{"unknown_assignment", "assignment = \"random\"\n",
+                      ": plant.assignment: unknown assignment 'random' (known: even, fifo)"},
+        BadPlantInput{"too_many_robots", "robots = 40\n",
+                      ": plant.robots: 40 robots of 0.5 m do not fit on the 120 m loop at d_min = 3 m (at most 34)"}),
+    [](const ::testing::TestParamInfo<BadPlantInput>& param) { return std::string(param.param.name); });
+
+}  // namespace
+}  // namespace jamlab::plant
