@@ -4,6 +4,9 @@
 
 #include <cmath>
 #include <map>
+#include <regex>
+
+#include "test_support.hpp"
 
 #include "plant/layout.hpp"
 #include "plant/tasks.hpp"
@@ -69,6 +72,44 @@ TEST(Layout, PassingLaneLengthsFollowTheMainLoop) {
   EXPECT_EQ(findEdge("link_ne_out")->kind, LaneKind::intermediate);
   EXPECT_EQ(findEdge("pass_left")->kind, LaneKind::passing);
   EXPECT_EQ(findEdge("top")->kind, LaneKind::main);
+}
+
+TEST(Layout, CommittedNetHasThePapersLengths) {
+  // net/plant.net.xml as netconvert made it: lane lengths, and every edge of the layout.
+  const std::string net = jamlab::testing::readFile(std::string(JAMLAB_SOURCE_DIR) + "/net/plant.net.xml");
+  const std::regex lane(R"re(<lane id="([a-z0-9_]+)_0" index="0" speed="[0-9.]+" length="([0-9.]+)")re");
+  std::map<std::string, double> length;
+  for (auto it = std::sregex_iterator(net.begin(), net.end(), lane); it != std::sregex_iterator(); ++it) {
+    length[(*it)[1]] = std::stod((*it)[2]);
+  }
+  ASSERT_EQ(length.size(), plantEdges().size());
+  for (const EdgeInfo& e : plantEdges()) ASSERT_TRUE(length.count(std::string(e.id))) << e.id;
+  for (const char* side : {"top", "right", "bottom", "left"}) EXPECT_EQ(length[side], 30.0) << side;
+  EXPECT_EQ(length["top"] + length["right"] + length["bottom"] + length["left"], 120.0);
+  EXPECT_EQ(length["pass_right"] + length["pass_right_corner"], 35.0);
+  EXPECT_EQ(length["pass_bottom_corner"] + length["pass_bottom"] + length["pass_left_corner_a"], 40.0);
+  EXPECT_EQ(length["pass_left_corner_b"] + length["pass_left"], 35.0);
+  for (const EdgeInfo& e : plantEdges()) {
+    if (e.kind == LaneKind::intermediate) {
+      EXPECT_EQ(length[std::string(e.id)], 5.0) << e.id;
+    }
+  }
+}
+
+TEST(Layout, StationsAreSevenAndAHalfMetresApart) {
+  const std::string stops = jamlab::testing::readFile(std::string(JAMLAB_SOURCE_DIR) + "/additional/plant.add.xml");
+  const std::regex bus_stop(R"re(<busStop id="([a-z_0-9]+)" lane="([a-z]+)_0" startPos="([0-9.]+)" endPos="([0-9.]+)")re");
+  const std::map<std::string, double> side_start{{"top", 0.0}, {"right", 30.0}, {"bottom", 60.0}, {"left", 90.0}};
+  std::map<std::string, double> s;
+  for (auto it = std::sregex_iterator(stops.begin(), stops.end(), bus_stop); it != std::sregex_iterator(); ++it) {
+    s[(*it)[1]] = side_start.at((*it)[2]) + (std::stod((*it)[3]) + std::stod((*it)[4])) / 2.0;
+  }
+  ASSERT_EQ(s.size(), 14u);
+  EXPECT_DOUBLE_EQ(s["discharge"], 7.5);
+  EXPECT_DOUBLE_EQ(s["initial"], 22.5);
+  for (int k = 1; k <= 12; ++k) {
+    EXPECT_DOUBLE_EQ(s["station_" + std::to_string(k)], 33.75 + 7.5 * (k - 1)) << k;
+  }
 }
 
 TEST(Tasks, ProbabilitiesAndDwellRangesOverManyDraws) {
