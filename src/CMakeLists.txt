@@ -27,12 +27,13 @@ add_library(jamlab_core
   circuit/circuit_run.cpp
   plant/plant_run.cpp
   scenario/sumo_files.cpp
+  sweep/sweep.cpp
   output/trajectory.cpp
   output/run_directory.cpp
   output/summary.cpp)
 target_include_directories(jamlab_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(jamlab_core PUBLIC jamlab_control jamlab_config jamlab_sumo fmt::fmt nlohmann_json::nlohmann_json
-                      PRIVATE jamlab_settings)
+                      PRIVATE tomlplusplus::tomlplusplus jamlab_settings)
 target_compile_definitions(jamlab_core PRIVATE JAMLAB_VERSION="${PROJECT_VERSION}")
 
 add_executable(jamlab app/main.cpp)

@@ -1,6 +1,7 @@
 // jamlab: experiments on congestion of circulating robots, driven through SUMO.
 //
 //   jamlab run experiments/<name>.toml [--set key=value]... [--out DIR]
+//   jamlab sweep experiments/<sweep>.toml [-j N] [--out DIR]
 //
 // Exit status: 0 done, 2 bad input (nothing written), 1 the simulation failed.
 
@@ -11,6 +12,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "circuit/circuit_run.hpp"
@@ -20,6 +22,7 @@
 #include "output/summary.hpp"
 #include "plant/plant_run.hpp"
 #include "sumo/session.hpp"
+#include "sweep/sweep.hpp"
 
 namespace {
 
@@ -77,6 +80,14 @@ int main(int argc, char** argv) {
   run->add_option("--set", request.overrides, "Override a parameter: key=value (repeatable)")->take_all();
   run->add_option("--out", request.out, "Run directory (default: runs/<experiment name>); replaced if it exists");
 
+  fs::path sweep_file;
+  fs::path sweep_out;
+  int workers = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  CLI::App* sweep = app.add_subcommand("sweep", "Run the cross product of a sweep file, resuming finished runs");
+  sweep->add_option("sweep", sweep_file, "Sweep file (TOML)")->required();
+  sweep->add_option("-j,--jobs", workers, "Runs at once (default: the number of cores)")->check(CLI::PositiveNumber);
+  sweep->add_option("--out", sweep_out, "Sweep directory (default: the sweep file's `out`, else runs/<sweep name>)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& e) {
@@ -87,6 +98,10 @@ int main(int argc, char** argv) {
   }
 
   try {
+    if (sweep->parsed()) {
+      const sweep::SweepPlan plan = sweep::loadSweep(sweep_file, sweep_out);
+      return sweep::runSweep(plan, workers, fs::read_symlink("/proc/self/exe"));
+    }
     return runExperiment(request);
   } catch (const InputError& e) {
     fmt::print(stderr, "jamlab: error: {}\n", e.what());

@@ -1,0 +1,323 @@
+#include "sweep/sweep.hpp"
+
+#include <fmt/format.h>
+#include <fmt/os.h>
+#include <nlohmann/json.hpp>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <csignal>
+#include <fcntl.h>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include <toml++/toml.h>
+
+#include "common/errors.hpp"
+#include "config/experiment.hpp"
+
+namespace jamlab::sweep {
+namespace {
+
+namespace fs = std::filesystem;
+
+[[noreturn]] void fail(const fs::path& file, std::string_view key, const std::string& problem) {
+  throw InputError(fmt::format("{}: {}: {}", file.string(), key, problem));
+}
+
+std::string tomlText(const toml::node& node) {
+  std::ostringstream text;
+  node.visit([&](const auto& value) { text << value; });
+  return text.str();
+}
+
+// "circuit.robots" = 12 → "robots=12"; quotes and odd characters dropped so it names a directory.
+std::string runNamePart(const std::string& key, const std::string& value) {
+  std::string name = key.substr(key.rfind('.') + 1) + "=";
+  for (char c : value) {
+    if (std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '-') {
+      name += c;
+    } else if (c != '"') {
+      name += '-';
+    }
+  }
+  return name;
+}
+
+void flatten(const toml::table& table, const std::string& prefix, std::vector<std::string>& overrides) {
+  for (const auto& [name, node] : table) {
+    const std::string key = prefix.empty() ? std::string(name.str()) : prefix + "." + std::string(name.str());
+    if (const auto* sub = node.as_table()) {
+      flatten(*sub, key, overrides);
+    } else {
+      overrides.push_back(key + "=" + tomlText(node));
+    }
+  }
+}
+
+// An axis's values as TOML text, for --set.
+std::vector<std::string> axisValues(const toml::table& axis, const fs::path& file, const std::string& where) {
+  std::vector<std::string> values;
+  if (const auto* list = axis["values"].as_array()) {
+    for (const auto& v : *list) values.push_back(tomlText(v));
+  } else if (axis["from"].is_integer() && axis["to"].is_integer()) {
+    const auto from = axis["from"].value<std::int64_t>().value();
+    const auto to = axis["to"].value<std::int64_t>().value();
+    const auto step = axis["step"].value_or<std::int64_t>(1);
+    if (step <= 0) fail(file, where + ".step", fmt::format("must be positive, got {}", step));
+    for (auto v = from; v <= to; v += step) values.push_back(std::to_string(v));
+  } else {
+    fail(file, where, "needs values = [...] or integer from and to");
+  }
+  if (values.empty()) fail(file, where, "has no values");
+  for (const auto& [name, node] : axis) {
+    const std::string_view k = name.str();
+    if (k != "key" && k != "values" && k != "from" && k != "to" && k != "step") {
+      fail(file, where, fmt::format("unknown key '{}'", k));
+    }
+  }
+  return values;
+}
+
+std::string csvCell(const std::string& text) {
+  if (text.find_first_of(",\"\n") == std::string::npos) return text;
+  std::string quoted = "\"";
+  for (char c : text) quoted += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return quoted + "\"";
+}
+
+struct Worker {
+  pid_t pid;
+  std::size_t run;
+  std::chrono::steady_clock::time_point started;
+};
+
+volatile std::sig_atomic_t interrupted = 0;
+extern "C" void onInterrupt(int) { interrupted = 1; }
+
+pid_t startRun(const SweepPlan& plan, const SweepRun& run, const fs::path& jamlab, const fs::path& log) {
+  std::vector<std::string> args{"jamlab", "run", plan.experiment.string()};
+  for (const auto& o : run.overrides) {
+    args.emplace_back("--set");
+    args.push_back(o);
+  }
+  args.emplace_back("--out");
+  args.push_back((plan.out / "runs" / run.name).string());
+  const pid_t pid = fork();
+  if (pid < 0) throw SimulationError("sweep: cannot start a worker process");
+  if (pid == 0) {
+    prctl(PR_SET_PDEATHSIG, SIGKILL);  // a sweep killed outright takes its runs with it
+    const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (fd >= 0) {
+      dup2(fd, STDOUT_FILENO);
+      dup2(fd, STDERR_FILENO);
+      close(fd);
+    }
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    execv(jamlab.c_str(), argv.data());
+    _exit(127);
+  }
+  return pid;
+}
+
+std::string lastLine(const fs::path& log) {
+  std::ifstream in(log);
+  std::string line, last;
+  while (std::getline(in, line)) {
+    if (!line.empty()) last = line;
+  }
+  return last;
+}
+
+// Collects the finished runs' summaries into results.csv, written whole and renamed into place.
+void writeResults(const SweepPlan& plan, const std::map<std::size_t, std::string>& errors) {
+  std::vector<std::string> columns;
+  std::vector<nlohmann::ordered_json> results(plan.runs.size());
+  for (std::size_t k = 0; k < plan.runs.size(); ++k) {
+    const fs::path summary = plan.out / "runs" / plan.runs[k].name / "summary.json";
+    if (!fs::exists(summary)) continue;
+    std::ifstream in(summary);
+    results[k] = nlohmann::ordered_json::parse(in)["results"];
+    for (const auto& [key, value] : results[k].items()) {
+      if (value.is_primitive() && key != "status" && key != "wall_time" &&
+          std::find(columns.begin(), columns.end(), key) == columns.end()) {
+        columns.push_back(key);
+      }
+    }
+  }
+  const fs::path final_path = plan.out / "results.csv";
+  fs::path partial = final_path;
+  partial += ".partial";
+  {
+    auto out = fmt::output_file(partial.string());
+    std::string header;
+    for (const auto& axis : plan.axes) header += csvCell(axis) + ",";
+    header += "status";
+    for (const auto& c : columns) {
+      header += ',';
+      header += c;
+    }
+    out.print("{},error\n", header);
+    for (std::size_t k = 0; k < plan.runs.size(); ++k) {
+      std::string row;
+      for (const auto& v : plan.runs[k].values) row += csvCell(v) + ",";
+      if (results[k].is_null()) {
+        const auto error = errors.find(k);
+        row += error != errors.end() ? "failed" : "missing";
+        for (std::size_t c = 0; c < columns.size(); ++c) row += ",";
+        row += ',';
+        row += csvCell(error != errors.end() ? error->second : "");
+      } else {
+        row += results[k].value("status", "completed");
+        for (const auto& c : columns) {
+          row += ',';
+          if (results[k].contains(c)) row += results[k][c].dump();
+        }
+        row += ",";
+      }
+      out.print("{}\n", row);
+    }
+  }
+  fs::rename(partial, final_path);
+}
+
+}  // namespace
+
+SweepPlan loadSweep(const fs::path& file, const fs::path& out_override) {
+  std::error_code ec;
+  if (!fs::is_regular_file(file, ec)) throw InputError(fmt::format("{}: no such sweep file", file.string()));
+  toml::table table;
+  try {
+    table = toml::parse_file(file.string());
+  } catch (const toml::parse_error& error) {
+    throw InputError(fmt::format("{}:{}:{}: {}", file.string(), error.source().begin.line, error.source().begin.column,
+                                 error.description()));
+  }
+  SweepPlan plan;
+  plan.source = file;
+  for (const auto& [name, node] : table) {
+    const std::string_view k = name.str();
+    if (k != "experiment" && k != "out" && k != "set" && k != "vary") fail(file, k, "unknown key");
+  }
+  const auto experiment = table["experiment"].value<std::string>();
+  if (!experiment) fail(file, "experiment", "needs the base experiment file");
+  plan.experiment = fs::absolute(file.parent_path() / *experiment).lexically_normal();
+  if (!out_override.empty()) {
+    plan.out = out_override;
+  } else if (const auto out = table["out"].value<std::string>()) {
+    plan.out = fs::absolute(file.parent_path() / *out).lexically_normal();
+  } else {
+    plan.out = fs::path("runs") / file.stem();
+  }
+
+  std::vector<std::string> fixed;
+  if (const auto* set = table["set"].as_table()) flatten(*set, "", fixed);
+
+  std::vector<std::vector<std::string>> values;
+  if (const auto* vary = table["vary"].as_array()) {
+    for (std::size_t a = 0; a < vary->size(); ++a) {
+      const std::string where = fmt::format("vary[{}]", a);
+      const auto* axis = (*vary)[a].as_table();
+      if (!axis) fail(file, where, "must be a table with key and values");
+      const auto key = (*axis)["key"].value<std::string>();
+      if (!key) fail(file, where + ".key", "needs the parameter to vary");
+      plan.axes.push_back(*key);
+      values.push_back(axisValues(*axis, file, where));
+    }
+  }
+
+  // The cross product, the first axis outermost.
+  std::vector<std::size_t> index(values.size(), 0);
+  while (true) {
+    SweepRun run;
+    run.overrides = fixed;
+    for (std::size_t a = 0; a < values.size(); ++a) {
+      const std::string& v = values[a][index[a]];
+      const bool quoted = v.size() >= 2 && (v.front() == '\'' || v.front() == '"');
+      run.values.push_back(quoted ? v.substr(1, v.size() - 2) : v);
+      run.overrides.push_back(plan.axes[a] + "=" + v);
+      run.name += (run.name.empty() ? "" : "_") + runNamePart(plan.axes[a], v);
+    }
+    if (run.name.empty()) run.name = "base";
+    plan.runs.push_back(std::move(run));
+    std::size_t a = values.size();
+    while (a > 0 && ++index[a - 1] == values[a - 1].size()) index[--a] = 0;
+    if (a == 0) break;
+  }
+  for (const SweepRun& run : plan.runs) {
+    try {
+      config::loadExperiment(plan.experiment, run.overrides);
+    } catch (const InputError& error) {
+      throw InputError(fmt::format("{} (run {}): {}", file.string(), run.name, error.what()));
+    }
+  }
+  return plan;
+}
+
+int runSweep(const SweepPlan& plan, int workers, const fs::path& jamlab) {
+  fs::create_directories(plan.out / "logs");
+  std::vector<std::size_t> todo;
+  std::size_t skipped = 0;
+  for (std::size_t k = 0; k < plan.runs.size(); ++k) {
+    if (fs::exists(plan.out / "runs" / plan.runs[k].name / "summary.json")) {
+      ++skipped;
+    } else {
+      todo.push_back(k);
+    }
+  }
+
+  std::signal(SIGINT, onInterrupt);
+  std::signal(SIGTERM, onInterrupt);
+  const std::string name = plan.source.stem().string();
+  std::vector<Worker> running;
+  std::map<std::size_t, std::string> errors;
+  std::size_t next = 0, done = 0;
+  double busy_seconds = 0.0;
+  auto progress = [&] {
+    const std::size_t left = todo.size() - done;
+    const double eta = done > 0 ? busy_seconds / static_cast<double>(done) * static_cast<double>(left) /
+                                      static_cast<double>(std::max(1, workers))
+                                : 0.0;
+    fmt::print(stderr, "sweep {}: {}/{} runs done, {} running, {} failed, {} skipped as finished, about {:.0f} s left\n",
+               name, done + skipped, plan.runs.size(), running.size(), errors.size(), skipped, eta);
+  };
+  progress();
+  while ((next < todo.size() || !running.empty()) && !interrupted) {
+    while (next < todo.size() && static_cast<int>(running.size()) < workers) {
+      const std::size_t k = todo[next++];
+      const fs::path log = plan.out / "logs" / (plan.runs[k].name + ".log");
+      running.push_back({startRun(plan, plan.runs[k], jamlab, log), k, std::chrono::steady_clock::now()});
+    }
+    int status = 0;
+    const pid_t pid = waitpid(-1, &status, 0);
+    if (pid < 0) continue;  // interrupted by a signal
+    const auto it = std::find_if(running.begin(), running.end(), [pid](const Worker& w) { return w.pid == pid; });
+    if (it == running.end()) continue;
+    busy_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - it->started).count();
+    const std::size_t k = it->run;
+    running.erase(it);
+    ++done;
+    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+      errors[k] = lastLine(plan.out / "logs" / (plan.runs[k].name + ".log"));
+      fmt::print(stderr, "sweep {}: run {} failed: {}\n", name, plan.runs[k].name, errors[k]);
+    }
+    progress();
+  }
+  if (interrupted) {
+    for (const Worker& w : running) kill(w.pid, SIGTERM);
+    for (const Worker& w : running) waitpid(w.pid, nullptr, 0);
+    fmt::print(stderr, "sweep {}: interrupted; run it again to finish the remaining runs\n", name);
+    return 130;
+  }
+  writeResults(plan, errors);
+  fmt::print(stderr, "sweep {}: {} runs, {} failed -> {}\n", name, plan.runs.size(), errors.size(),
+             (plan.out / "results.csv").string());
+  return errors.empty() ? 0 : 1;
+}
+
+}  // namespace jamlab::sweep

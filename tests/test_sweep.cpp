@@ -1,0 +1,107 @@
+// `jamlab sweep`: the cross product, a failed run beside good ones, and resuming after
+// kill -9 with the same results.csv as an uninterrupted sweep.
+
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <thread>
+
+#include "test_support.hpp"
+
+namespace jamlab {
+namespace {
+
+using jamlab::testing::readFile;
+using jamlab::testing::ScratchDirectory;
+using jamlab::testing::writeFile;
+
+// 2 controls × 4 robot counts, a few laps each; the second max_time fails every run it applies to.
+std::string sweepFile(const std::string& max_times) {
+  return "experiment = \"base.toml\"\n[set]\noutput.trajectory = false\ncircuit.laps = 40\n"
+         "[[vary]]\nkey = \"control\"\nvalues = [\"previous\", \"acc2\"]\n"
+         "[[vary]]\nkey = \"circuit.robots\"\nfrom = 5\nto = 20\nstep = 5\n"
+         "[[vary]]\nkey = \"max_time\"\nvalues = " + max_times + "\n";
+}
+
+int runSweep(const ScratchDirectory& dir, const std::string& out) {
+  const std::string command = std::string(JAMLAB_BINARY) + " sweep " + (dir / "sweep.toml").string() + " -j 2 --out " +
+                              (dir / out).string() + " 2> " + (dir / (out + ".err")).string();
+  const int raw = std::system(command.c_str());
+  return WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+}
+
+void writeInputs(const ScratchDirectory& dir, const std::string& max_times) {
+  writeFile(dir / "base.toml", "scenario = \"circuit\"\n");
+  writeFile(dir / "sweep.toml", sweepFile(max_times));
+}
+
+TEST(Sweep, CrossProductWithAFailedRunBesideGoodOnes) {
+  ScratchDirectory dir;
+  writeInputs(dir, "[100000.0, 20.0]");
+  EXPECT_EQ(runSweep(dir, "out"), 1);  // some runs failed
+  const std::string csv = readFile(dir / "out" / "results.csv");
+  EXPECT_EQ(csv.substr(0, csv.find('\n')),
+            "control,circuit.robots,max_time,status,circulating_time,mean_velocity,stopped_fraction,stop_events,"
+            "collisions,teleports,steps,error");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 2 * 4 * 2);
+  EXPECT_NE(csv.find("\nprevious,5,100000.0,completed,"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("\nacc2,20,100000.0,completed,"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("\nacc2,20,20.0,failed,"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("run.max_time = 20 s reached"), std::string::npos) << csv;
+  EXPECT_NE(readFile(dir / "out.err").find("runs done"), std::string::npos);
+}
+
+TEST(Sweep, ResumesAfterKillNineWithTheSameResults) {
+  ScratchDirectory dir;
+  writeInputs(dir, "[100000.0]");
+  ASSERT_EQ(runSweep(dir, "whole"), 0);
+  const std::string whole = readFile(dir / "whole" / "results.csv");
+
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    const std::string out = (dir / "cut").string();
+    execl(JAMLAB_BINARY, "jamlab", "sweep", (dir / "sweep.toml").c_str(), "-j", "2", "--out", out.c_str(),
+          static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  // Kill it outright once some but not all runs are done.
+  const auto runs = dir / "cut" / "runs";
+  int finished = 0;
+  for (int wait = 0; wait < 600 && finished < 2; ++wait) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    finished = 0;
+    if (std::filesystem::exists(runs)) {
+      for (const auto& entry : std::filesystem::directory_iterator(runs)) {
+        finished += std::filesystem::exists(entry.path() / "summary.json") ? 1 : 0;
+      }
+    }
+  }
+  kill(pid, SIGKILL);
+  waitpid(pid, nullptr, 0);
+  ASSERT_GE(finished, 2);
+  ASSERT_FALSE(std::filesystem::exists(dir / "cut" / "results.csv")) << "killed too late to test resuming";
+
+  ASSERT_EQ(runSweep(dir, "cut"), 0);
+  EXPECT_NE(readFile(dir / "cut.err").find("skipped as finished"), std::string::npos);
+  EXPECT_EQ(readFile(dir / "cut" / "results.csv"), whole);
+}
+
+TEST(Sweep, BadRunConfigurationIsCaughtBeforeAnythingRuns) {
+  ScratchDirectory dir;
+  writeFile(dir / "base.toml", "scenario = \"circuit\"\n");
+  writeFile(dir / "sweep.toml",
+            "experiment = \"base.toml\"\n[[vary]]\nkey = \"circuit.robots\"\nvalues = [10, 50]\n");
+  EXPECT_EQ(runSweep(dir, "out"), 2);
+  EXPECT_FALSE(std::filesystem::exists(dir / "out"));
+  EXPECT_NE(readFile(dir / "out.err").find("(run robots=50): " + (dir / "base.toml").string() +
+                                           ": circuit.robots: 50 robots"),
+            std::string::npos)
+      << readFile(dir / "out.err");
+}
+
+}  // namespace
+}  // namespace jamlab
