@@ -85,6 +85,14 @@ TEST(PreviousControl, ModeTwoStopsMinimumSafetyDistanceShort) {
   EXPECT_NEAR(d.command, 0.8, kTight);
 }
 
+TEST(PreviousControl, ModeTwoReadAsBrakingAtTheFullRate) {
+  ControlParameters p;
+  p.mode_two = ModeTwo::brake;
+  const One d = decideOne(makeLaw(Law::previous, 1.0, p), 1.0, 6.0, 1.0);
+  EXPECT_EQ(d.mode, 2);
+  EXPECT_NEAR(d.command, 0.8, kTight);  // b·Δt off, not 1/6
+}
+
 TEST(PreviousControl, ModeBoundaryAtObjectiveAreaEnd) {
   const ControlLaw law = makeLaw(Law::previous);
   // At v = 1 the objective area ends at a gap of 6.5 m.

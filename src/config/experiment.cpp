@@ -165,6 +165,7 @@ nlohmann::ordered_json toJson(const T& x) {
 }
 nlohmann::ordered_json toJson(const fs::path& p) { return p.string(); }
 nlohmann::ordered_json toJson(control::Law law) { return std::string(control::lawName(law)); }
+nlohmann::ordered_json toJson(control::ModeTwo mode) { return std::string(control::modeTwoName(mode)); }
 
 std::string_view placementName(Placement p) {
   switch (p) {
@@ -307,6 +308,13 @@ const std::vector<Binding>& bindings() {
       bind("robot.response_time", JAMLAB_FIELD(control.response_time), nonNegativeReal),
       bind("robot.braking_rate", JAMLAB_FIELD(control.braking_rate), positiveReal),
       bind("robot.speed_limit", JAMLAB_FIELD(control.speed_limit), positiveReal),
+      bind("robot.mode_two", JAMLAB_FIELD(control.mode_two),
+           [](const Value& v) {
+             const std::string s = v.text();
+             control::ModeTwo mode{};
+             if (!control::parseModeTwo(s, mode)) v.fail(fmt::format("unknown mode-2 reading '{}' (known: stop_short, brake)", s));
+             return mode;
+           }),
       bind("robot.acceleration_band_speeds", JAMLAB_FIELD(control.acceleration.band_speeds),
            [](const Value& v) {
              auto xs = v.reals(requirePositive);

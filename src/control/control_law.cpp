@@ -35,6 +35,19 @@ std::string_view lawName(Law law) {
   return "?";
 }
 
+bool parseModeTwo(std::string_view name, ModeTwo& mode) {
+  if (name == "stop_short") {
+    mode = ModeTwo::stop_short;
+  } else if (name == "brake") {
+    mode = ModeTwo::brake;
+  } else {
+    return false;
+  }
+  return true;
+}
+
+std::string_view modeTwoName(ModeTwo mode) { return mode == ModeTwo::brake ? "brake" : "stop_short"; }
+
 std::string_view damperName(Damper damper) {
   switch (damper) {
     case Damper::none: return "none";
@@ -112,7 +125,9 @@ ControlLaw::Decision ControlLaw::decideOne(double v, double gap, double leader_s
   // short of it, judged from its position alone (the previous control knows no leader speed).
   if (gap < objectiveAreaEnd(v)) {
     const double room = gap - p.min_safety_distance;  // m, > 0 here unless v = 0
-    const double deceleration = room > 0.0 ? std::min(p.braking_rate, v * v / (2.0 * room)) : p.braking_rate;
+    const double deceleration = room > 0.0 && p.mode_two == ModeTwo::stop_short
+                                    ? std::min(p.braking_rate, v * v / (2.0 * room))
+                                    : p.braking_rate;
     return {std::max(0.0, v - deceleration * dt), 2, Damper::none, 0.0};
   }
 

@@ -32,11 +32,21 @@ struct AccelerationProfile {
   double at(double speed) const;
 };
 
+// How mode 2 ("deceleration", section II) brakes; the paper says only that it aims to stop
+// d_min short of the leader.
+enum class ModeTwo {
+  stop_short,  // the deceleration that stops d_min short of the leader, v²/(2(gap − d_min)), at most b
+  brake,       // the braking rate b, as mode 1 (the harshest reading)
+};
+bool parseModeTwo(std::string_view name, ModeTwo& mode);
+std::string_view modeTwoName(ModeTwo mode);
+
 struct ControlParameters {
   double min_safety_distance = 3.0;  // d_min [m] (IV-A)
   double response_time = 1.0;        // t_r [s] in the stopping distance (section II); design.md §2
   double braking_rate = 0.2;         // b [m/s²], maximum deceleration (IV-A)
   double speed_limit = 2.1;          // limiting velocity [m/s] (IV-A)
+  ModeTwo mode_two = ModeTwo::stop_short;
   AccelerationProfile acceleration;
   double stopped_damper_gain = 1.0;  // [m/s]: D = gain / gap behind a stopped robot (IV-A)
   double moving_damper = 1.0;        // D [1/s] behind a moving robot, ACC (II) (IV-A)
