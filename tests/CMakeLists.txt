@@ -22,3 +22,7 @@ add_test(NAME networks_up_to_date
          COMMAND ${PROJECT_SOURCE_DIR}/scripts/make-networks --check
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(networks_up_to_date PROPERTIES LABELS "unit;sumo" ENVIRONMENT "SUMO_HOME=${SUMO_HOME}")
+
+# A reduced sweep through to the figures: what the main job does, on a few robots and laps.
+add_test(NAME pipeline_smoke COMMAND ${PROJECT_SOURCE_DIR}/tests/pipeline_smoke.sh $<TARGET_FILE:jamlab>)
+set_tests_properties(pipeline_smoke PROPERTIES LABELS sumo ENVIRONMENT "SUMO_HOME=${SUMO_HOME}")

@@ -40,7 +40,7 @@ std::string runNamePart(const std::string& key, const std::string& value) {
   for (char c : value) {
     if (std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '-') {
       name += c;
-    } else if (c != '"') {
+    } else if (c != '"' && c != '\'') {
       name += '-';
     }
   }
