@@ -148,6 +148,29 @@ TEST_P(CircuitStoppedDamper, FollowsEquationOne) {
 
 INSTANTIATE_TEST_SUITE_P(Controls, CircuitStoppedDamper, ::testing::Values("acc1", "acc2"));
 
+TEST(CircuitSensingDelay, TheLawSeesTheGapOfOneStepAgo) {
+  ScratchDirectory dir;
+  const config::Experiment e = experiment(dir, {"robot.sensing_delay=1.0", "circuit.laps=2", "perturbation.robot=0",
+                                                "perturbation.start=30", "perturbation.duration=10"});
+  CircuitRun run(e, dir.path());
+  run.run();
+  run.finish();
+  EXPECT_EQ(run.results().collisions, 0);
+  const auto rows = readTrajectory(dir / "trajectories.csv");
+  // Robot 0's leader is robot 1 (even placement). Its recorded gap at t is the true gap at t − 1.
+  std::map<double, std::map<int, double>> s_at;
+  for (const Row& r : rows) s_at[r.time][r.robot] = r.s;
+  int checked = 0;
+  for (const Row& r : rows) {
+    if (r.robot != 0 || r.time < 1.0) continue;
+    const auto& before = s_at[r.time - 1.0];
+    const double true_gap = std::fmod(before.at(1) - before.at(0) + 120.0, 120.0) - 0.5;
+    EXPECT_NEAR(r.gap, true_gap, 2e-4) << r.time;
+    ++checked;
+  }
+  EXPECT_GT(checked, 100);
+}
+
 TEST(CircuitAlone, OneRobotDoesTwoHundredLapsInTheHandComputedTime) {
   // 29 s to reach 2.1 m/s covering 26.15 m, then 2.1 m per step: 24000 m are passed after
   // 29 + ceil((24000 − 26.15) / 2.1) = 29 + 11417 = 11446 s.

@@ -109,6 +109,13 @@ TEST(ExperimentErrors, BadValues) {
             file + ": robot.accelerations[1]: must be positive, got -1");
 }
 
+TEST(ExperimentErrors, SensingDelayIsWholeSteps) {
+  ScratchDirectory dir;
+  EXPECT_EQ(loadError(dir, "step_length = 0.5\n[robot]\nsensing_delay = 1.5\n"), "");
+  EXPECT_EQ(loadError(dir, "[robot]\nsensing_delay = 0.5\n"),
+            (dir / "x.toml").string() + ": robot.sensing_delay: must be a whole number of steps of 1 s, got 0.5");
+}
+
 TEST(ExperimentErrors, TooManyRobotsToFitAtTheMinimumSafetyDistance) {
   ScratchDirectory dir;
   // Each robot needs 0.5 + 3.0 m: 34 fit on 120 m, 35 do not.

@@ -119,18 +119,25 @@ void CircuitRun::sense() {
   }
 
   const double stopped = experiment_.control.stopped_speed;
+  Eigen::ArrayXd leader_speed(ring_->size());
   for (Eigen::Index i = 0; i < ring_->size(); ++i) {
     const double previous_speed = observations_.speed[i];
     const double speed = readings_[static_cast<std::size_t>(i)].speed;
     observations_.speed[i] = speed;
-    observations_.gap[i] = ring_->gap()[i];
     const int leader = ring_->leader(i);
-    observations_.leader_speed[i] = leader >= 0 ? readings_[static_cast<std::size_t>(leader)].speed : 0.0;
+    leader_speed[i] = leader >= 0 ? readings_[static_cast<std::size_t>(leader)].speed : 0.0;
     if (steps_ > 0 && speed < stopped) {
       ++stopped_robot_steps_;
       if (previous_speed >= stopped) ++stop_events_;
     }
   }
+  // What the law sees of the robot ahead is robot.sensing_delay old (the start state until then).
+  sensed_.emplace_back(ring_->gap(), std::move(leader_speed));
+  const auto delay_steps =
+      static_cast<std::size_t>(std::lround(experiment_.robot.sensing_delay / experiment_.run.step_length));
+  while (sensed_.size() > delay_steps + 1) sensed_.pop_front();
+  observations_.gap = sensed_.front().first;
+  observations_.leader_speed = sensed_.front().second;
 }
 
 void CircuitRun::decide() {

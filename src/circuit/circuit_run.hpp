@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include <filesystem>
+#include <deque>
 #include <memory>
 #include <optional>
 #include <random>
@@ -67,6 +68,8 @@ class CircuitRun {
   Eigen::ArrayXd positions_;
   std::optional<Ring> ring_;
   control::Observations observations_;
+  // Gap and leader speed of the last robot.sensing_delay / Δt + 1 steps, oldest first.
+  std::deque<std::pair<Eigen::ArrayXd, Eigen::ArrayXd>> sensed_;
   control::Decisions decisions_;
   std::optional<output::TrajectoryWriter> trajectory_;
   std::mt19937_64 noise_source_;

@@ -304,6 +304,7 @@ const std::vector<Binding>& bindings() {
       bind("plant.passing_lanes", JAMLAB_FIELD(plant.passing_lanes), [](const Value& v) { return v.boolean(); }),
 
       bind("robot.length", JAMLAB_FIELD(robot.length), positiveReal),
+      bind("robot.sensing_delay", JAMLAB_FIELD(robot.sensing_delay), nonNegativeReal),
       bind("robot.min_safety_distance", JAMLAB_FIELD(control.min_safety_distance), positiveReal),
       bind("robot.response_time", JAMLAB_FIELD(control.response_time), nonNegativeReal),
       bind("robot.braking_rate", JAMLAB_FIELD(control.braking_rate), positiveReal),
@@ -477,6 +478,7 @@ void validateCircuit(const Experiment& e) {
 void validatePlant(const Experiment& e) {
   requireRobotsFit(e, "plant.robots", e.plant.robots, kPlantMainLoop);
   if (e.perturbation.duration > 0.0) fail(e, "perturbation.duration", "perturbations are for the circuit only");
+  if (e.robot.sensing_delay > 0.0) fail(e, "robot.sensing_delay", "a sensing delay is for the circuit only");
   requireReadable(e, "plant.net", e.plant.net);
   requireReadable(e, "plant.stations_file", e.plant.stations);
 }
@@ -492,6 +494,11 @@ void validate(const Experiment& e) {
   }
   if (e.output.trajectory_until < e.output.trajectory_from) {
     fail(e, "output.trajectory_until", "must not come before output.trajectory_from");
+  }
+  const double delay_steps = e.robot.sensing_delay / e.run.step_length;
+  if (std::abs(delay_steps - std::round(delay_steps)) > 1e-9) {
+    fail(e, "robot.sensing_delay", fmt::format("must be a whole number of steps of {} s, got {}", e.run.step_length,
+                                               e.robot.sensing_delay));
   }
   if (e.run.scenario == "plant") {
     validatePlant(e);

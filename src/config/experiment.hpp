@@ -53,7 +53,10 @@ struct PlantSettings {
 };
 
 struct RobotSettings {
-  double length = 0.5;  // m, front to back bumper (design.md §2)
+  double length = 0.5;          // m, front to back bumper (design.md §2)
+  // s; the law sees the gap and the leader's speed as they were this long ago (a whole
+  // number of steps). 0: the current state, as design.md §2 reads the paper.
+  double sensing_delay = 0.0;
 };
 
 // Brakes one robot at b for a while, overriding its control, to seed a jam.
