@@ -28,7 +28,13 @@ namespace fs = std::filesystem;
   throw InputError(fmt::format("{}: {}: {}", file.string(), key, problem));
 }
 
+// A value as TOML text; numbers in their shortest exact form (0.3, not 0.29999999999999999).
 std::string tomlText(const toml::node& node) {
+  if (const auto* real = node.as_floating_point()) {
+    std::string text = fmt::format("{}", real->get());
+    if (text.find_first_of(".eEn") == std::string::npos) text += ".0";
+    return text;
+  }
   std::ostringstream text;
   node.visit([&](const auto& value) { text << value; });
   return text.str();
