@@ -2,7 +2,7 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # Unit tests: the pure control library, the ring geometry and the experiment loader.
-add_executable(jamlab_unit_tests test_control_law.cpp test_ring.cpp test_experiment.cpp test_plant_logic.cpp)
+add_executable(jamlab_unit_tests test_control_law.cpp test_ring.cpp test_experiment.cpp test_plant_logic.cpp test_analysis.cpp)
 target_link_libraries(jamlab_unit_tests PRIVATE jamlab_core GTest::gtest_main jamlab_settings)
 target_compile_definitions(jamlab_unit_tests PRIVATE JAMLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(jamlab_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)

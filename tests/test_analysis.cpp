@@ -1,0 +1,108 @@
+// Jam metrics on synthetic trajectories whose jam, wave speed and flow are known by
+// construction.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "analysis/jam_metrics.hpp"
+#include "test_support.hpp"
+
+namespace jamlab::analysis {
+namespace {
+
+constexpr double kLoop = 120.0;
+
+double wrapped(double x) {
+  const double r = std::fmod(x, kLoop);
+  return r < 0.0 ? r + kLoop : r;
+}
+
+// A stationary stop-and-go wave: robots stand in a jam 3.5 m apart and leave its front one
+// every `headway` s, so the front moves upstream at −3.5 / headway m/s; between jams they
+// drive at the speed that closes the loop (design: 20 robots, 12 of them in the jam).
+Trajectory movingJam(double headway, double seconds) {
+  const int robots = 20;
+  const int in_jam = 12;
+  const double spacing = 3.5;                                                         // m in the jam
+  const double speed = (kLoop - robots * spacing) / ((robots - in_jam) * headway);   // m/s between jams
+  const double wait = in_jam * headway;                                               // s in the jam
+  Trajectory t;
+  for (double time = 0.0; time <= seconds; time += 1.0) {
+    t.times.push_back(time);
+    t.steps.emplace_back();
+    for (int j = 0; j < robots; ++j) {
+      // The pass i = j + n·robots whose exit, at i·headway, comes next.
+      const double n = std::max(0.0, std::ceil((time - j * headway) / (robots * headway)));
+      const double i = j + n * robots;
+      const double exit = i * headway;
+      const double stand = 60.0 - i * spacing + n * kLoop;  // unwrapped position in the jam
+      const bool standing = time >= exit - wait;
+      const double s = standing ? stand : stand - speed * (exit - wait - time);
+      t.steps.back().push_back({time, j, wrapped(s), standing ? 0.0 : speed, s});
+    }
+  }
+  return t;
+}
+
+TEST(JamMetrics, FindsAJamMovingUpstreamAndItsSpeed) {
+  const JamMetrics m = analyze(movingJam(7.0, 2000.0), {});
+  ASSERT_TRUE(m.jam_present);
+  ASSERT_EQ(m.jams.size(), 1u);
+  EXPECT_NEAR(m.jam_front_speed, -0.5, 0.02);
+  EXPECT_GE(m.jams.front().max_size, 11);
+  EXPECT_NEAR(m.jammed_fraction, 12.0 / 20.0, 0.05);
+  EXPECT_GT(m.stop_events, 100);
+}
+
+TEST(JamMetrics, AShorterHeadwayMakesAFasterWave) {
+  const JamMetrics m = analyze(movingJam(3.5, 2000.0), {});
+  ASSERT_TRUE(m.jam_present);
+  EXPECT_NEAR(m.jam_front_speed, -1.0, 0.04);
+}
+
+TEST(JamMetrics, FreeFlowHasNoJamAndTheFlowOfItsDensity) {
+  Trajectory t;
+  for (double time = 0.0; time <= 1200.0; time += 1.0) {
+    t.times.push_back(time);
+    t.steps.emplace_back();
+    for (int i = 0; i < 10; ++i) {
+      t.steps.back().push_back({time, i, wrapped(12.0 * i + 1.0 * time), 1.0, time});
+    }
+  }
+  const JamMetrics m = analyze(t, {});
+  EXPECT_FALSE(m.jam_present);
+  EXPECT_EQ(m.speed_stddev, 0.0);
+  EXPECT_EQ(m.stop_events, 0);
+  EXPECT_NEAR(m.density, 10 / 0.12, 1e-9);            // robots per km
+  EXPECT_NEAR(m.flow, 300.0, 1e-9);                   // 83.3 /km × 3.6 km/h
+  EXPECT_NEAR(m.throughput, 300.0, 300.0 * 0.02);     // 10 robots, one pass each per 120 s
+}
+
+TEST(JamMetrics, CountsStopAndBrakingEventsOnce) {
+  Trajectory t;
+  const std::vector<double> speeds{1.0, 1.0, 0.8, 0.6, 0.4, 0.2, 0.0, 0.0, 0.5, 1.0, 0.7, 0.7};
+  double s = 0.0;
+  for (std::size_t k = 0; k < speeds.size(); ++k) {
+    s += speeds[k];
+    t.times.push_back(static_cast<double>(k));
+    t.steps.push_back({{static_cast<double>(k), 0, s, speeds[k], s}});
+  }
+  const JamMetrics m = analyze(t, {});
+  EXPECT_EQ(m.stop_events, 1);
+  EXPECT_EQ(m.braking_events, 2);  // 1.0 → 0 as one event, 1.0 → 0.7 another
+  EXPECT_FALSE(m.jam_present);     // one robot is no jam
+}
+
+TEST(JamMetrics, ReadsATrajectoryFileAndRejectsAMalformedOne) {
+  jamlab::testing::ScratchDirectory dir;
+  jamlab::testing::writeFile(dir / "t.csv", "time,robot,lap,s,distance,speed\n0,0,0,1.0,0,0.5\n0,1,0,50,0,0.5\n1,0,0,1.5,0.5,0.5\n1,1,0,50.5,0.5,0.5\n");
+  const Trajectory t = readTrajectory(dir / "t.csv");
+  ASSERT_EQ(t.times.size(), 2u);
+  EXPECT_EQ(t.steps[1][1].s, 50.5);
+  jamlab::testing::writeFile(dir / "bad.csv", "time,robot,lap,s,distance,speed\n0,0,0,x,0,0.5\n");
+  EXPECT_THROW(readTrajectory(dir / "bad.csv"), std::exception);
+}
+
+}  // namespace
+}  // namespace jamlab::analysis
