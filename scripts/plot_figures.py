@@ -93,6 +93,7 @@ def plant(rows, out):
             curve(axis, rows, "plant.robots", lambda r, k=key: float(r[k]) * scale,
                   label_filter=lambda r, p=p: r["plant.probability"] == p)
             axis.set_xlabel("Number of Robots")
+            axis.set_xticks(sorted({int(r["plant.robots"]) for r in rows}))
             axis.set_ylabel(label)
             axis.set_title(f"{title}, {LOADS[p]}", fontsize=10)
         save(fig, out, name)
