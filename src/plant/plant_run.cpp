@@ -156,20 +156,24 @@ PlantRun::PlantRun(const config::Experiment& experiment, const fs::path& directo
   startRobots();
 }
 
+// Each robot's first route, from the route file, ends at the initial station.
 void PlantRun::startRobots() {
   for (std::size_t i = 0; i < robots_.size(); ++i) {
-    const double s = initialLoopPosition(experiment_, i, places_["initial"].target);
-    setRoute(i, routeToInitial(s, places_["initial"].target));
+    adoptRoute(i);
     robots_[i].plan.push_back({"initial", kHeldUntilResumed});
     setNextStop(i);
   }
 }
 
+void PlantRun::setRoute(std::size_t robot, const std::vector<std::string>& edges) {
+  session_->setRoute(robot, edges);
+  adoptRoute(robot);
+}
+
 // SUMO keeps the edges already driven in front of a replaced route, so the route and the
 // index into it are read back rather than assumed.
-void PlantRun::setRoute(std::size_t robot, const std::vector<std::string>& edges) {
+void PlantRun::adoptRoute(std::size_t robot) {
   Robot& r = robots_[robot];
-  session_->setRoute(robot, edges);
   r.route.clear();
   r.route_offset.clear();
   double offset = 0.0;

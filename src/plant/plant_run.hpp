@@ -86,6 +86,7 @@ class PlantRun {
 
   void startRobots();
   void setRoute(std::size_t robot, const std::vector<std::string>& edges);
+  void adoptRoute(std::size_t robot);  // our copy of the route SUMO holds
   void setNextStop(std::size_t robot);
   void sense();
   void handleStopEvents();
