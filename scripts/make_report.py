@@ -78,7 +78,7 @@ def copy_figures(results, docs):
     target.mkdir(parents=True, exist_ok=True)
     copied = []
     for name in ["fig5-circulating-time", "fig6-tracks", "fig7-operation-time", "fig8-mean-velocity",
-                 "fig9-mean-velocity"]:
+                 "fig9-mean-velocity", "calibration-sensing-delay-tracks"]:
         source = results / f"{name}.png"
         if source.exists():
             shutil.copy(source, target / source.name)
@@ -215,7 +215,7 @@ def main():
             speed = jam_speed(track)[0] if track.exists() else None
             collisions = sum(int(by_control[c]["collisions"]) for c in CONTROLS)
             w("| " + " | ".join(setting) + " | " + " | ".join(cells) + f" | {fmt(speed)} | {collisions} |")
-            if setting[-1] == "20":
+            if setting[-1] == "20" and collisions == 0:  # a run with collisions reproduces nothing
                 desc = f"{label} = {', '.join(setting[:-1])}"
                 sf = {c: float(by_control[c]["stopped_fraction"]) for c in CONTROLS}
                 vel = {c: float(by_control[c]["mean_velocity"]) for c in CONTROLS}
@@ -232,12 +232,18 @@ def main():
         w("")
 
     w("## Which settings reproduce which claim\n")
+    w("At 20 robots, counting only settings whose runs had no collision.\n")
     for claim in ["jam under the previous control at 20 robots", "ACC (I) dissolving the jam",
                   "ACC (II) never forming it", "mean velocities ACC (I) > ACC (II) > previous",
                   "jam moving upstream at about 0.2 m/s"]:
         found = verdicts.get(claim)
         w(f"- **{claim}**: " + ("; ".join(found) if found else "not reproduced under any setting we tried") + ".")
     w("")
+    if "calibration-sensing-delay-tracks" in figures:
+        w("The closest we came to the paper's Fig. 6: a 1 s sensing delay with robot 0 braked for 10 s at 100 s. "
+          "The previous control and ACC (I) then keep a stop-and-go jam that moves upstream; ACC (II) absorbs the "
+          "perturbation and never forms one.\n")
+        w("![calibration-sensing-delay-tracks](figures/calibration-sensing-delay-tracks.png)\n")
     w("## Where we differ, plainly\n")
     w("- With the default reading the circuit never jams: robots that start evenly spaced and identical stay "
       "synchronous under a deterministic, simultaneous update, settling where the objective control area just "
