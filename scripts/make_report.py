@@ -10,17 +10,18 @@ Every number in the report is read from results/; nothing is typed in but the pa
 
 import argparse
 import csv
-import math
+import json
 import pathlib
 import shutil
 import statistics
+import subprocess
 from collections import defaultdict
 
 CONTROLS = ["previous", "acc1", "acc2"]
 NAMES = {"previous": "previous", "acc1": "ACC (I)", "acc2": "ACC (II)"}
 PAPER_V20 = {"previous": 0.21, "acc1": 0.89, "acc2": 0.75}
-STOPPED = 0.05  # m/s: slower than this counts as stopped in a jam
-JAMMED = 0.05   # stopped fraction above which a run has a jam
+STOPPED = 0.001  # m/s: jamlab's damper.stopped_speed, below which the summary counts a robot stopped
+JAMMED = 0.05    # stopped fraction above which a run has a jam
 
 CALIBRATION = [
     ("robot-length", "robot.length", "robot length [m]"),
@@ -39,34 +40,16 @@ def read_csv(path):
         return list(csv.DictReader(f))
 
 
-def jam_speed(trajectory, perimeter=120.0, until=1000.0):
-    """Speed of the jam along the loop [m/s] (negative: upstream) and the share of time a jam
-    exists, from the circular mean position of the stopped robots, unwrapped over time."""
-    stopped = defaultdict(list)
-    times = set()
-    with open(trajectory, newline="") as f:
-        for row in csv.DictReader(f):
-            t = float(row["time"])
-            if t > until:
-                break
-            times.add(t)
-            if float(row["speed"]) < STOPPED and t > 0:
-                stopped[t].append(float(row["s"]))
-    points, previous = [], None
-    for t in sorted(stopped):
-        angles = [2 * math.pi * s / perimeter for s in stopped[t]]
-        s = (math.atan2(sum(map(math.sin, angles)), sum(map(math.cos, angles))) * perimeter / (2 * math.pi)) % perimeter
-        if previous is not None:
-            s += round((previous - s) / perimeter) * perimeter  # continue from the last position
-        points.append((t, s))
-        previous = s
-    share = len(points) / max(1, len(times))
-    if len(points) < 50:
-        return None, share
-    mt = statistics.fmean(t for t, _ in points)
-    ms = statistics.fmean(s for _, s in points)
-    slope = sum((t - mt) * (s - ms) for t, s in points) / sum((t - mt) ** 2 for t, _ in points)
-    return slope, share
+JAMLAB = pathlib.Path("build/src/jamlab")
+
+
+def jam_speed(trajectory):
+    """The jam front's speed [m/s] (negative: upstream; None without a jam) and the share of
+    robot-steps spent in a jam, by `jamlab analyze` (src/analysis/jam_metrics.cpp)."""
+    result = subprocess.run([str(JAMLAB), "analyze", str(trajectory), "--json"], check=True, capture_output=True,
+                            text=True)
+    metrics = json.loads(result.stdout)
+    return (metrics["jam_front_speed"] if metrics["jam_present"] else None), metrics["jammed_fraction"]
 
 
 def fmt(x, digits=2):
@@ -95,7 +78,10 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--results", type=pathlib.Path, default=pathlib.Path("results"))
     parser.add_argument("--docs", type=pathlib.Path, default=pathlib.Path("docs"))
+    parser.add_argument("--jamlab", type=pathlib.Path, default=pathlib.Path("build/src/jamlab"))
     args = parser.parse_args()
+    global JAMLAB
+    JAMLAB = args.jamlab
     results, docs = args.results, args.docs
     figures = copy_figures(results, docs)
     out = []
@@ -166,7 +152,7 @@ def main():
     tracks = {c: results / "runs" / f"circuit-{c}-20" / "trajectories.csv" for c in CONTROLS}
     speed, share = jam_speed(tracks["previous"]) if tracks["previous"].exists() else (None, 0.0)
     w(f"| the previous control's jam moves backwards | ≈ −0.2 m/s | "
-      f"{'no jam' if speed is None else f'{speed:.2f} m/s'} (a jam {share:.0%} of the first 1000 s) | "
+      f"{'no jam' if speed is None else f'{speed:.2f} m/s'} ({share:.0%} of robot-steps in a jam, first 1000 s) | "
       f"{'yes' if speed is not None and -0.3 < speed < -0.1 else 'no'} |")
     plant_path = results / "fig7-fig9-plant" / "results.csv"
     if plant_path.exists():
@@ -187,7 +173,8 @@ def main():
     w("Each sweep below changes one open point of design.md §2 from the default (the other points at their "
       "defaults), under the three controls at 12 and 20 robots, 50 laps, and keeps the first 1000 s of tracks. "
       f"A run *jams* when robots spend more than {JAMMED:.0%} of their time stopped (below {STOPPED} m/s); the "
-      "jam's speed is the slope of the stopped robots' mean loop position over the first 1000 s.\n")
+      "jam's speed is that of its downstream front over the first 1000 s, by `jamlab analyze` (clusters of robots "
+      "slower than 0.1 m/s that last at least 20 s).\n")
     verdicts = defaultdict(list)
     for name, key, label in CALIBRATION + [("combined", None, "combined harsh readings")]:
         path = results / "calibration" / name / "results.csv"

@@ -8,7 +8,7 @@ target_compile_definitions(jamlab_unit_tests PRIVATE JAMLAB_SOURCE_DIR="${PROJEC
 gtest_discover_tests(jamlab_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
 # Tests that run the real SUMO.
-add_executable(jamlab_sumo_tests test_circuit_sumo.cpp test_cli.cpp test_plant_sumo.cpp test_sweep.cpp)
+add_executable(jamlab_sumo_tests test_circuit_sumo.cpp test_cli.cpp test_plant_sumo.cpp test_sweep.cpp test_analyze_cli.cpp)
 target_link_libraries(jamlab_sumo_tests PRIVATE jamlab_core GTest::gtest_main jamlab_settings)
 target_compile_definitions(jamlab_sumo_tests PRIVATE
   JAMLAB_BINARY="$<TARGET_FILE:jamlab>"

@@ -211,4 +211,26 @@ JamMetrics analyze(const Trajectory& trajectory, const JamParameters& p) {
   return m;
 }
 
+nlohmann::ordered_json toJson(const JamMetrics& m) {
+  auto jams = nlohmann::ordered_json::array();
+  for (const Jam& j : m.jams) {
+    jams.push_back({{"start", j.start}, {"end", j.end}, {"max_size", j.max_size}, {"front_speed", j.front_speed}});
+  }
+  return {{"jam_present", m.jam_present},
+          {"jam_front_speed", m.jam_front_speed},
+          {"jam_front_speed_kmh", m.jam_front_speed * 3.6},
+          {"jammed_fraction", m.jammed_fraction},
+          {"speed_stddev", m.speed_stddev},
+          {"mean_speed", m.mean_speed},
+          {"stop_events", m.stop_events},
+          {"braking_events", m.braking_events},
+          {"throughput", m.throughput},
+          {"density", m.density},
+          {"flow", m.flow},
+          {"jams", jams},
+          {"units",
+           {{"jam_front_speed", "m/s, negative = upstream"}, {"throughput", "robots/h past s = 0"},
+            {"density", "robots/km"}, {"flow", "robots/h"}}}};
+}
+
 }  // namespace jamlab::analysis

@@ -4,6 +4,8 @@
 // persist over time, the speed of their downstream front, speed spread, stop and braking
 // events, throughput past a point, and the flow-density pair of a fundamental diagram.
 
+#include <nlohmann/json.hpp>
+
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -60,5 +62,8 @@ struct JamMetrics {
 };
 
 JamMetrics analyze(const Trajectory& trajectory, const JamParameters& parameters);
+
+// The metrics as a summary.json section, with the front speed in m/s and km/h.
+nlohmann::ordered_json toJson(const JamMetrics& metrics);
 
 }  // namespace jamlab::analysis

@@ -2,6 +2,7 @@
 //
 //   jamlab run experiments/<name>.toml [--set key=value]... [--out DIR]
 //   jamlab sweep experiments/<sweep>.toml [-j N] [--out DIR]
+//   jamlab analyze trajectories.csv [--perimeter M] [--json]
 //
 // Exit status: 0 done, 2 bad input (nothing written), 1 the simulation failed.
 
@@ -9,12 +10,14 @@
 #include <fmt/format.h>
 
 #include <chrono>
+#include <fstream>
 #include <cstdio>
 #include <filesystem>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include "analysis/jam_metrics.hpp"
 #include "circuit/circuit_run.hpp"
 #include "common/errors.hpp"
 #include "config/experiment.hpp"
@@ -53,6 +56,11 @@ int runExperiment(const RunRequest& request) {
   const bool plant = experiment.run.scenario == "plant";
   nlohmann::ordered_json results = plant ? execute<plant::PlantRun>(experiment, directory.path())
                                          : execute<circuit::CircuitRun>(experiment, directory.path());
+  if (!plant && experiment.output.trajectory) {
+    analysis::JamParameters jam;
+    jam.perimeter = experiment.circuit.perimeter;
+    results["jam_metrics"] = analysis::toJson(analysis::analyze(analysis::readTrajectory(directory.path() / "trajectories.csv"), jam));
+  }
   const double wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   results["wall_time"] = wall_time;
   output::writeJson(directory.path() / "summary.json", output::runSummary(experiment, sumo::Session::version(), results));
@@ -65,6 +73,38 @@ int runExperiment(const RunRequest& request) {
              control::lawName(experiment.run.control), time_key, results[time_key].get<double>(),
              results["mean_velocity"].get<double>(), results["collisions"].get<long long>(),
              results["teleports"].get<long long>(), wall_time, destination.string());
+  return 0;
+}
+
+// The loop's perimeter from the summary.json beside a trajectory, if there is one.
+double perimeterBeside(const fs::path& trajectory, double fallback) {
+  std::ifstream in(trajectory.parent_path() / "summary.json");
+  if (!in) return fallback;
+  const auto summary = nlohmann::json::parse(in, nullptr, false);
+  if (summary.is_discarded()) return fallback;
+  const auto& circuit = summary["configuration"]["circuit"];
+  return circuit.is_object() && circuit["perimeter"].is_number() ? circuit["perimeter"].get<double>() : fallback;
+}
+
+int analyzeTrajectory(const fs::path& trajectory, double perimeter, bool as_json) {
+  analysis::JamParameters parameters;
+  parameters.perimeter = perimeter > 0.0 ? perimeter : perimeterBeside(trajectory, parameters.perimeter);
+  const analysis::JamMetrics m = analysis::analyze(analysis::readTrajectory(trajectory), parameters);
+  if (as_json) {
+    fmt::print("{}\n", analysis::toJson(m).dump(2));
+    return 0;
+  }
+  fmt::print("{}: loop {} m, {:.1f} robots/km\n", trajectory.string(), parameters.perimeter, m.density);
+  fmt::print("  jams: {}", m.jams.size());
+  if (m.jam_present) fmt::print(", front speed {:.3f} m/s ({:.2f} km/h)", m.jam_front_speed, m.jam_front_speed * 3.6);
+  fmt::print(", {:.1f}% of robot-steps jammed\n", 100.0 * m.jammed_fraction);
+  for (const analysis::Jam& j : m.jams) {
+    fmt::print("    {:.0f}-{:.0f} s, up to {} robots, front {:.3f} m/s\n", j.start, j.end, j.max_size, j.front_speed);
+  }
+  fmt::print("  speed: mean {:.3f} m/s, standard deviation {:.3f} m/s\n", m.mean_speed, m.speed_stddev);
+  fmt::print("  events: {} stops, {} brakings\n", m.stop_events, m.braking_events);
+  fmt::print("  throughput {:.1f} robots/h past s = 0; flow {:.1f} robots/h at {:.1f} robots/km\n", m.throughput, m.flow,
+             m.density);
   return 0;
 }
 
@@ -88,6 +128,15 @@ int main(int argc, char** argv) {
   sweep->add_option("-j,--jobs", workers, "Runs at once (default: the number of cores)")->check(CLI::PositiveNumber);
   sweep->add_option("--out", sweep_out, "Sweep directory (default: the sweep file's `out`, else runs/<sweep name>)");
 
+  fs::path trajectory_file;
+  double perimeter = 0.0;
+  bool as_json = false;
+  CLI::App* analyze = app.add_subcommand("analyze", "Jam metrics of any trajectories.csv");
+  analyze->add_option("trajectory", trajectory_file, "trajectories.csv of a run")->required()->check(CLI::ExistingFile);
+  analyze->add_option("--perimeter", perimeter, "Loop length [m] (default: from summary.json beside it, else 120)")
+      ->check(CLI::PositiveNumber);
+  analyze->add_flag("--json", as_json, "Print the metrics as JSON");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& e) {
@@ -98,6 +147,7 @@ int main(int argc, char** argv) {
   }
 
   try {
+    if (analyze->parsed()) return analyzeTrajectory(trajectory_file, perimeter, as_json);
     if (sweep->parsed()) {
       const sweep::SweepPlan plan = sweep::loadSweep(sweep_file, sweep_out);
       return sweep::runSweep(plan, workers, fs::read_symlink("/proc/self/exe"));

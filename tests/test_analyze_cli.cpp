@@ -1,0 +1,54 @@
+// `jamlab analyze` on a real run's trajectory, and the jam metrics in a circuit summary.
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <sys/wait.h>
+
+#include <cstdlib>
+
+#include "test_support.hpp"
+
+namespace jamlab {
+namespace {
+
+using jamlab::testing::readFile;
+using jamlab::testing::ScratchDirectory;
+using jamlab::testing::writeFile;
+
+int jamlab(const ScratchDirectory& dir, const std::string& arguments) {
+  const std::string command = std::string(JAMLAB_BINARY) + " " + arguments + " > " + (dir / "stdout").string() +
+                              " 2> " + (dir / "stderr").string();
+  const int raw = std::system(command.c_str());
+  return WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+}
+
+TEST(AnalyzeCli, AJamSeededByADelayIsFoundMovingUpstream) {
+  ScratchDirectory dir;
+  writeFile(dir / "exp.toml",
+            "control = \"previous\"\n[circuit]\nlaps = 20\n[robot]\nsensing_delay = 1.0\n"
+            "[perturbation]\nrobot = 0\nstart = 100.0\nduration = 10.0\n[output]\ntrajectory_until = 1000.0\n");
+  ASSERT_EQ(jamlab(dir, "run " + (dir / "exp.toml").string() + " --out " + (dir / "run").string()), 0)
+      << readFile(dir / "stderr");
+  const auto summary = nlohmann::json::parse(readFile(dir / "run" / "summary.json"));
+  const auto& jam = summary["results"]["jam_metrics"];
+  EXPECT_TRUE(jam["jam_present"].get<bool>());
+  EXPECT_LT(jam["jam_front_speed"].get<double>(), -0.1);
+  EXPECT_NEAR(jam["jam_front_speed_kmh"].get<double>(), 3.6 * jam["jam_front_speed"].get<double>(), 1e-9);
+
+  ASSERT_EQ(jamlab(dir, "analyze " + (dir / "run" / "trajectories.csv").string() + " --json"), 0);
+  const auto standalone = nlohmann::json::parse(readFile(dir / "stdout"));
+  EXPECT_EQ(standalone, jam);
+  ASSERT_EQ(jamlab(dir, "analyze " + (dir / "run" / "trajectories.csv").string()), 0);
+  EXPECT_NE(readFile(dir / "stdout").find("front speed -"), std::string::npos) << readFile(dir / "stdout");
+}
+
+TEST(AnalyzeCli, MissingOrMalformedTrajectoryIsAnInputError) {
+  ScratchDirectory dir;
+  EXPECT_EQ(jamlab(dir, "analyze " + (dir / "none.csv").string()), 2);
+  writeFile(dir / "bad.csv", "time,robot,s,speed,distance\n0,0,zero,1,0\n");
+  EXPECT_EQ(jamlab(dir, "analyze " + (dir / "bad.csv").string()), 2);
+  EXPECT_EQ(readFile(dir / "stderr"), "jamlab: error: " + (dir / "bad.csv").string() + ":2: not a trajectory row\n");
+}
+
+}  // namespace
+}  // namespace jamlab
