@@ -28,5 +28,10 @@ target_link_libraries(jamlab_core PUBLIC jamlab_control jamlab_config jamlab_sum
                       PRIVATE jamlab_settings)
 target_compile_definitions(jamlab_core PRIVATE JAMLAB_VERSION="${PROJECT_VERSION}")
 
+# A run into its run directory, and how it ends (completed, failed, interrupted).
+add_library(jamlab_runner app/run_experiment.cpp)
+target_include_directories(jamlab_runner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(jamlab_runner PUBLIC jamlab_core PRIVATE fmt::fmt jamlab_settings)
+
 add_executable(jamlab app/main.cpp)
-target_link_libraries(jamlab PRIVATE jamlab_core CLI11::CLI11 fmt::fmt jamlab_settings)
+target_link_libraries(jamlab PRIVATE jamlab_runner CLI11::CLI11 fmt::fmt jamlab_settings)

@@ -23,8 +23,7 @@ std::vector<std::string> vehicleIds(int robots) {
 }  // namespace
 
 nlohmann::ordered_json CircuitResults::toJson() const {
-  return {{"status", "completed"},
-          {"circulating_time", circulating_time},
+  return {{"circulating_time", circulating_time},
           {"mean_velocity", mean_velocity},
           {"stopped_fraction", stopped_fraction},
           {"stop_events", stop_events},
@@ -83,7 +82,7 @@ bool CircuitRun::advance() {
   record();
   if (finished()) return false;
   if (time() >= experiment_.run.max_time) {
-    throw SimulationError(fmt::format("run.max_time = {} s reached with a robot still short of its {} laps",
+    throw SimulationError(fmt::format("max_time = {} s reached with a robot still short of its {} laps",
                                       experiment_.run.max_time, experiment_.circuit.laps));
   }
   actuate();

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <fstream>
 #include <functional>
+#include <iterator>
 #include <optional>
 #include <string_view>
 #include <system_error>
@@ -212,8 +213,16 @@ const std::vector<Binding>& bindings() {
              if (x < 0) v.fail(fmt::format("must not be negative, got {}", x));
              return static_cast<std::uint64_t>(x);
            }),
-      bind("step_length", JAMLAB_FIELD(run.step_length), positiveReal),
+      bind("step_length", JAMLAB_FIELD(run.step_length),
+           [](const Value& v) {
+             const double x = positiveReal(v);
+             // SUMO's clock counts milliseconds and trajectories.csv writes time to 0.01 s.
+             if (std::abs(x * 100.0 - std::round(x * 100.0)) > 1e-6) v.fail(fmt::format("must be a multiple of 0.01 s, got {}", x));
+             return x;
+           }),
       bind("max_time", JAMLAB_FIELD(run.max_time), positiveReal),
+      bind("allow_collisions", JAMLAB_FIELD(run.allow_collisions), [](const Value& v) { return v.boolean(); }),
+      bind("allow_teleports", JAMLAB_FIELD(run.allow_teleports), [](const Value& v) { return v.boolean(); }),
 
       bind("circuit.robots", JAMLAB_FIELD(circuit.robots), [](const Value& v) { return requireInt(v, v.integer(), 1); }),
       bind("circuit.laps", JAMLAB_FIELD(circuit.laps), [](const Value& v) { return requireInt(v, v.integer(), 1); }),
@@ -348,6 +357,28 @@ toml::table parseOverride(const std::string& assignment, const Origin& origin) {
 
 // --- checks across keys ------------------------------------------------------------------
 
+// Catches the network mistakes that would otherwise only surface as SUMO failing to load
+// the run: no such file, not a SUMO network, or an edge of circuit.edges missing from it.
+// A plain text scan, because netconvert writes every edge as `<edge id="NAME" ...`; the
+// lengths are checked once SUMO has loaded the net (CircuitRun::checkLoopMatchesNet).
+template <class Fail>
+void checkNetwork(const Experiment& e, Fail fail) {
+  const fs::path& net = e.circuit.net;
+  std::error_code ec;
+  if (!fs::is_regular_file(net, ec)) fail("circuit.net", fmt::format("no network file {}", net.string()));
+  std::ifstream in(net, std::ios::binary);
+  std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  if (!in && !in.eof()) fail("circuit.net", fmt::format("cannot read the network file {}", net.string()));
+  if (text.find("<net ") == std::string::npos && text.find("<net>") == std::string::npos) {
+    fail("circuit.net", fmt::format("{} is not a SUMO network (no <net> element)", net.string()));
+  }
+  for (const std::string& edge : e.circuit.edges) {
+    if (text.find(fmt::format("<edge id=\"{}\"", edge)) == std::string::npos) {
+      fail("circuit.edges", fmt::format("no edge '{}' in {}", edge, net.string()));
+    }
+  }
+}
+
 void validate(const Experiment& e) {
   const std::string where = e.source.string();
   auto fail = [&](std::string_view key, const std::string& problem) {
@@ -372,10 +403,18 @@ void validate(const Experiment& e) {
   }
   switch (c.placement) {
     case Placement::even: break;
-    case Placement::queue:
+    case Placement::queue: {
       if (c.queue_gap < d_min) fail("circuit.queue_gap", fmt::format("must be at least d_min = {} m, got {}", d_min, c.queue_gap));
       if (c.queue_head >= c.perimeter) fail("circuit.queue_head", fmt::format("must lie on the loop [0, {})", c.perimeter));
+      // The queue's tail must not reach round the loop to within d_min of its head.
+      const double tail_to_head = c.perimeter - static_cast<double>(c.robots) * (e.robot.length + c.queue_gap) + c.queue_gap;
+      if (c.robots > 1 && tail_to_head < d_min - 1e-9) {
+        fail("circuit.queue_gap", fmt::format("a queue of {} robots at {} m gaps leaves {} m from its tail round to its "
+                                              "head, less than d_min = {} m",
+                                              c.robots, c.queue_gap, tail_to_head, d_min));
+      }
       break;
+    }
     case Placement::list: {
       if (static_cast<int>(c.positions.size()) != c.robots) {
         fail("circuit.positions", fmt::format("lists {} positions for {} robots", c.positions.size(), c.robots));
@@ -398,28 +437,46 @@ void validate(const Experiment& e) {
   if (e.perturbation.duration > 0.0 && e.perturbation.robot >= c.robots) {
     fail("perturbation.robot", fmt::format("there is no robot {} among {} (robots count from 0)", e.perturbation.robot, c.robots));
   }
+  if (e.perturbation.duration > 0.0 && e.perturbation.start >= e.run.max_time) {
+    fail("perturbation.start", fmt::format("{} s is not before max_time = {} s", e.perturbation.start, e.run.max_time));
+  }
   if (e.output.trajectory_until < e.output.trajectory_from) {
     fail("output.trajectory_until", "must not come before output.trajectory_from");
   }
-  std::ifstream net(c.net);
-  if (!net) fail("circuit.net", fmt::format("cannot read the network file {}", c.net.string()));
+  if (e.output.trajectory && e.output.trajectory_from > e.run.max_time) {
+    fail("output.trajectory_from",
+         fmt::format("{} s lies after max_time = {} s, so no row would be written", e.output.trajectory_from, e.run.max_time));
+  }
+  for (std::size_t k = 0; k < c.edges.size(); ++k) {
+    for (std::size_t j = 0; j < k; ++j) {
+      if (c.edges[j] == c.edges[k]) fail("circuit.edges", fmt::format("lists edge '{}' twice", c.edges[k]));
+    }
+  }
+  checkNetwork(e, fail);
 }
 
 }  // namespace
 
 Experiment loadExperiment(const fs::path& file, const std::vector<std::string>& overrides) {
+  std::error_code ec;
+  if (!fs::is_regular_file(file, ec)) {
+    throw InputError(fmt::format("{}: no such experiment file", file.string()));
+  }
+  std::ifstream in(file, std::ios::binary);
+  const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  if (!in && !in.eof()) throw InputError(fmt::format("{}: cannot read the experiment file", file.string()));
+  return loadExperimentText(text, file, overrides);
+}
+
+Experiment loadExperimentText(std::string_view text, const fs::path& file, const std::vector<std::string>& overrides) {
   Experiment e;
   e.source = file;
   e.name = file.stem().string();
   e.circuit.net = fs::path(JAMLAB_DATA_DIR) / "net" / "circuit.net.xml";
 
-  std::error_code ec;
-  if (!fs::is_regular_file(file, ec)) {
-    throw InputError(fmt::format("{}: no such experiment file", file.string()));
-  }
   toml::table table;
   try {
-    table = toml::parse_file(file.string());
+    table = toml::parse(text, file.string());
   } catch (const toml::parse_error& error) {
     throw InputError(fmt::format("{}:{}:{}: {}", file.string(), error.source().begin.line, error.source().begin.column,
                                  error.description()));

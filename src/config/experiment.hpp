@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <limits>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "control/control_law.hpp"
@@ -27,6 +28,8 @@ struct RunSettings {
   std::uint64_t seed = 1;   // seeds SUMO and the speed noise
   double step_length = 1.0; // s; also the control's sampling time Δt (III-C)
   double max_time = 1e6;    // s; a run still going then fails rather than run forever
+  bool allow_collisions = false;  // a run with a collision otherwise counts as failed
+  bool allow_teleports = false;   // likewise for a teleport
 };
 
 struct CircuitSettings {
@@ -79,6 +82,12 @@ struct Experiment {
 // Reads `file` and applies `overrides` ("key=value", value in TOML syntax, bare words taken
 // as strings), then validates the whole; throws InputError naming the file, key and problem.
 Experiment loadExperiment(const std::filesystem::path& file, const std::vector<std::string>& overrides = {});
+
+// The same for an experiment already in memory: `source` names it in errors and its
+// directory resolves relative paths, as the file's would. InputError is the only exception
+// it throws for any text (the fuzz target holds it to that).
+Experiment loadExperimentText(std::string_view text, const std::filesystem::path& source,
+                              const std::vector<std::string>& overrides = {});
 
 // Every parameter as resolved, keyed as in the experiment file.
 nlohmann::ordered_json resolvedConfiguration(const Experiment& experiment);

@@ -1,0 +1,37 @@
+#pragma once
+// One experiment run into its run directory, with every way it can end decided here:
+//   completed    summary.json says "completed"; the directory is committed.
+//   failed       SUMO failed mid-run, max_time passed, or a collision or teleport
+//                happened that the experiment does not allow: the directory is still
+//                committed, summary.json says "failed" with the error and the results so
+//                far, and trajectories.csv ends on the last complete step.
+//   interrupted  `stop_requested` said so between two steps: SUMO is closed and the
+//                partial directory removed, so an earlier run at the same path survives.
+// Bad input (InputError) propagates and leaves no directory either.
+
+#include <filesystem>
+#include <functional>
+#include <string>
+
+#include "circuit/circuit_run.hpp"
+#include "config/experiment.hpp"
+
+namespace jamlab::app {
+
+enum class RunStatus { completed, failed, interrupted };
+
+struct RunOutcome {
+  RunStatus status = RunStatus::completed;
+  std::string error;                // why it failed; empty otherwise
+  std::filesystem::path directory;  // the committed run directory; empty when interrupted
+  circuit::CircuitResults results;  // so far, for a failed or interrupted run
+  double wall_time = 0.0;           // s
+};
+
+// Asked after every step; true stops the run as interrupted.
+using StopRequest = std::function<bool()>;
+
+RunOutcome runExperiment(const config::Experiment& experiment, const std::filesystem::path& destination,
+                         const StopRequest& stop_requested = {});
+
+}  // namespace jamlab::app
