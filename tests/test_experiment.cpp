@@ -151,7 +151,7 @@ TEST(ExperimentErrors, MissingFiles) {
     EXPECT_EQ(std::string(e.what()), missing.string() + ": no such experiment file");
   }
   EXPECT_EQ(loadError(dir, "[circuit]\nnet = \"nowhere.net.xml\"\n"),
-            (dir / "x.toml").string() + ": circuit.net: cannot read the network file " +
+            (dir / "x.toml").string() + ": circuit.net: no network file " +
                 (dir / "nowhere.net.xml").string());
 }
 
