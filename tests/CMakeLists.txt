@@ -7,8 +7,9 @@ target_link_libraries(jamlab_unit_tests PRIVATE jamlab_core GTest::gtest_main ja
 gtest_discover_tests(jamlab_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
 # Tests that run the real SUMO.
-add_executable(jamlab_sumo_tests test_circuit_sumo.cpp test_cli.cpp)
-target_link_libraries(jamlab_sumo_tests PRIVATE jamlab_core GTest::gtest_main jamlab_settings)
+# test_faults removes a robot through libsumo mid-run, hence SUMO::libsumo.
+add_executable(jamlab_sumo_tests test_circuit_sumo.cpp test_cli.cpp test_bad_input.cpp test_faults.cpp)
+target_link_libraries(jamlab_sumo_tests PRIVATE jamlab_runner SUMO::libsumo GTest::gtest_main jamlab_settings)
 target_compile_definitions(jamlab_sumo_tests PRIVATE
   JAMLAB_BINARY="$<TARGET_FILE:jamlab>"
   JAMLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <functional>
 #include <iterator>
+#include <map>
 #include <optional>
 #include <string_view>
 #include <system_error>
@@ -324,15 +325,21 @@ const Binding& findBinding(std::string_view key, const Origin& origin) {
                          : fmt::format("{}: unknown key '{}'", origin.where, key));
 }
 
+// Where each key set so far was last set, so that a check across keys names the override
+// that set a key rather than the file.
+using Origins = std::map<std::string, std::string, std::less<>>;
+
 // Applies every leaf of a TOML table, tables flattened to dotted keys.
-void applyTable(const toml::table& table, const std::string& prefix, const Origin& origin, Experiment& e) {
+void applyTable(const toml::table& table, const std::string& prefix, const Origin& origin, Experiment& e,
+                Origins& origins) {
   for (const auto& [name, node] : table) {
     const std::string key = prefix.empty() ? std::string(name.str()) : prefix + "." + std::string(name.str());
     if (const auto* sub = node.as_table()) {
-      applyTable(*sub, key, origin, e);
+      applyTable(*sub, key, origin, e, origins);
       continue;
     }
     findBinding(key, origin).read(Value(node, origin, key), e);
+    origins[key] = origin.where;
   }
 }
 
@@ -358,13 +365,16 @@ toml::table parseOverride(const std::string& assignment, const Origin& origin) {
 // --- checks across keys ------------------------------------------------------------------
 
 // Catches the network mistakes that would otherwise only surface as SUMO failing to load
-// the run: no such file, not a SUMO network, or an edge of circuit.edges missing from it.
-// A plain text scan, because netconvert writes every edge as `<edge id="NAME" ...`; the
-// lengths are checked once SUMO has loaded the net (CircuitRun::checkLoopMatchesNet).
+// or route the run: no such file, not a SUMO network, an edge of circuit.edges missing
+// from it, or consecutive edges not connected into a loop. A plain text scan, because
+// netconvert writes every edge as `<edge id="NAME" ...` and every link as
+// `<connection from="A" to="B" ...`; the lengths are checked once SUMO has loaded the net
+// (CircuitRun::checkLoopMatchesNet).
 template <class Fail>
 void checkNetwork(const Experiment& e, Fail fail) {
   const fs::path& net = e.circuit.net;
   std::error_code ec;
+  if (fs::is_directory(net, ec)) fail("circuit.net", fmt::format("{} is a directory, not a network file", net.string()));
   if (!fs::is_regular_file(net, ec)) fail("circuit.net", fmt::format("no network file {}", net.string()));
   std::ifstream in(net, std::ios::binary);
   std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
@@ -377,12 +387,20 @@ void checkNetwork(const Experiment& e, Fail fail) {
       fail("circuit.edges", fmt::format("no edge '{}' in {}", edge, net.string()));
     }
   }
+  const auto& edges = e.circuit.edges;
+  for (std::size_t k = 0; k < edges.size(); ++k) {
+    const std::string& next = edges[(k + 1) % edges.size()];
+    if (text.find(fmt::format("<connection from=\"{}\" to=\"{}\"", edges[k], next)) == std::string::npos) {
+      fail("circuit.edges", fmt::format("edge '{}' does not lead on to '{}' in {}, so the edges do not close a loop",
+                                        edges[k], next, net.string()));
+    }
+  }
 }
 
-void validate(const Experiment& e) {
-  const std::string where = e.source.string();
+void validate(const Experiment& e, const Origins& origins) {
   auto fail = [&](std::string_view key, const std::string& problem) {
-    throw InputError(fmt::format("{}: {}: {}", where, key, problem));
+    const auto set_at = origins.find(key);
+    throw InputError(fmt::format("{}: {}: {}", set_at != origins.end() ? set_at->second : e.source.string(), key, problem));
   };
   const auto& c = e.circuit;
   const double d_min = e.control.min_safety_distance;
@@ -482,7 +500,8 @@ Experiment loadExperimentText(std::string_view text, const fs::path& file, const
                                  error.description()));
   }
   const Origin from_file{file.string(), file.parent_path()};
-  applyTable(table, "", from_file, e);
+  Origins origins;
+  applyTable(table, "", from_file, e, origins);
 
   for (const std::string& assignment : overrides) {
     const Origin from_override{fmt::format("{} (--set {})", file.string(), assignment), fs::current_path()};
@@ -493,9 +512,10 @@ Experiment loadExperimentText(std::string_view text, const fs::path& file, const
         throw InputError(fmt::format("{}: {}: a table cannot be set", from_override.where, name));
       }
       findBinding(name, from_override).read(Value(node, from_override, name), e);
+      origins[name] = from_override.where;
     }
   }
-  validate(e);
+  validate(e, origins);
   return e;
 }
 
