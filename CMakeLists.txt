@@ -9,6 +9,12 @@ endif()
 
 option(JAMLAB_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(JAMLAB_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(JAMLAB_SANITIZE "Build every jamlab target with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(JAMLAB_FUZZ "Build the libFuzzer target on the experiment loader (clang, with JAMLAB_SANITIZE)" OFF)
+
+if(JAMLAB_FUZZ AND NOT (CMAKE_CXX_COMPILER_ID STREQUAL "Clang" AND JAMLAB_SANITIZE))
+  message(FATAL_ERROR "JAMLAB_FUZZ needs clang (CMAKE_CXX_COMPILER=clang++) and JAMLAB_SANITIZE=ON")
+endif()
 
 find_package(SUMO REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -21,6 +27,13 @@ find_package(nlohmann_json 3 REQUIRED)
 add_library(jamlab_settings INTERFACE)
 target_compile_features(jamlab_settings INTERFACE cxx_std_20)
 target_compile_options(jamlab_settings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+if(JAMLAB_SANITIZE)
+  # Any report fails the program (no recovering from UB); frame pointers for readable
+  # stacks. libsumo and the other Debian libraries are not instrumented.
+  target_compile_options(jamlab_settings INTERFACE -fsanitize=address,undefined -fno-sanitize-recover=all
+                         -fno-omit-frame-pointer)
+  target_link_options(jamlab_settings INTERFACE -fsanitize=address,undefined)
+endif()
 
 add_subdirectory(src)
 
@@ -31,4 +44,8 @@ endif()
 
 if(JAMLAB_BUILD_BENCHMARKS)
   add_subdirectory(bench)
+endif()
+
+if(JAMLAB_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()

@@ -9,6 +9,12 @@ target_include_directories(jamlab_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(jamlab_config PUBLIC jamlab_control nlohmann_json::nlohmann_json
                       PRIVATE fmt::fmt tomlplusplus::tomlplusplus jamlab_settings)
 target_compile_definitions(jamlab_config PRIVATE JAMLAB_DATA_DIR="${PROJECT_SOURCE_DIR}")
+if(JAMLAB_FUZZ)
+  # Coverage for libFuzzer in the code the fuzz target drives; elsewhere in this tree the
+  # sanitizer runtime answers the coverage hooks.
+  target_compile_options(jamlab_config PRIVATE -fsanitize=fuzzer-no-link)
+  target_compile_options(jamlab_control PRIVATE -fsanitize=fuzzer-no-link)
+endif()
 
 # The thin adapter over SUMO (in-process libsumo).
 add_library(jamlab_sumo sumo/session.cpp)
