@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <sstream>
@@ -200,6 +201,47 @@ TEST(CircuitDeterminism, SameSeedSameBytesOtherSeedOtherBytes) {
   EXPECT_GT(first.size(), 1000u);
   EXPECT_EQ(first, trajectory(7));
   EXPECT_NE(first, trajectory(8));
+}
+
+}  // namespace
+}  // namespace jamlab::circuit
+
+namespace jamlab::circuit {
+namespace {
+
+// What is written must not change what is simulated: the trajectory window only selects
+// rows, and switching the trajectory off leaves the results as they were.
+TEST(CircuitDeterminism, OutputSettingsDoNotChangeTheRun) {
+  const std::vector<std::string> perturbed = {"circuit.laps=2", "noise.sigma=0.05", "perturbation.robot=3",
+                                              "perturbation.start=20", "perturbation.duration=10"};
+  auto simulate = [&](const std::vector<std::string>& output) {
+    ScratchDirectory dir;
+    auto overrides = perturbed;
+    overrides.insert(overrides.end(), output.begin(), output.end());
+    const config::Experiment e = experiment(dir, overrides);
+    CircuitRun run(e, dir.path());
+    run.run();
+    run.finish();
+    const std::string trajectory = e.output.trajectory ? readFile(dir / "trajectories.csv") : "";
+    return std::make_pair(trajectory, run.results().toJson().dump());
+  };
+  const auto [full, full_results] = simulate({});
+  const auto [window, window_results] = simulate({"output.trajectory_from=30", "output.trajectory_until=60"});
+  const auto [none, no_trajectory_results] = simulate({"output.trajectory=false"});
+
+  std::istringstream rows(full);
+  std::string line;
+  std::getline(rows, line);
+  std::string expected_window = line + "\n";
+  while (std::getline(rows, line)) {
+    const double t = std::stod(line.substr(0, line.find(',')));
+    if (t >= 30.0 && t <= 60.0) expected_window += line + "\n";
+  }
+  EXPECT_EQ(window, expected_window);
+  EXPECT_EQ(std::count(window.begin(), window.end(), '\n'), 1 + 31 * 20);
+  EXPECT_EQ(window_results, full_results);
+  EXPECT_EQ(no_trajectory_results, full_results);
+  EXPECT_EQ(none, "");
 }
 
 }  // namespace
