@@ -151,10 +151,13 @@ TEST_P(Interrupted, ClosesSumoAndLeavesNoPartialFiles) {
   }
   const pid_t pid = spawnJamlab(dir, {"run", (dir / "exp.toml").string(), "--out", out.string()});
   ASSERT_GT(pid, 0);
-  while (!fs::exists(dir / "run.partial" / "trajectories.csv")) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  int raw = 0;
+  while (!fs::exists(dir / "run.partial" / "trajectories.csv")) {
+    ASSERT_EQ(waitpid(pid, &raw, WNOHANG), 0) << "jamlab ended before its run got under way: " << readFile(dir / "stderr");
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   ASSERT_EQ(kill(pid, interruption.signal), 0);
-  int raw = 0;
   ASSERT_EQ(waitpid(pid, &raw, 0), pid);
 
   ASSERT_TRUE(WIFEXITED(raw)) << "ended by signal " << WTERMSIG(raw);
