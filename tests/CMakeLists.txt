@@ -1,9 +1,10 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# Unit tests: the pure control library, the ring geometry and the experiment loader.
-add_executable(jamlab_unit_tests test_control_law.cpp test_ring.cpp test_experiment.cpp)
-target_link_libraries(jamlab_unit_tests PRIVATE jamlab_core GTest::gtest_main jamlab_settings)
+# Unit tests: the pure control library, the ring geometry, the experiment loader and when a
+# finished run counts as failed.
+add_executable(jamlab_unit_tests test_control_law.cpp test_ring.cpp test_experiment.cpp test_run_outcome.cpp)
+target_link_libraries(jamlab_unit_tests PRIVATE jamlab_runner GTest::gtest_main jamlab_settings)
 gtest_discover_tests(jamlab_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
 # Tests that run the real SUMO.

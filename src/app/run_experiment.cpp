@@ -15,17 +15,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// What makes a finished run count as failed all the same; empty if nothing does.
-std::string disallowedEvents(const config::RunSettings& settings, const circuit::CircuitResults& results) {
-  if (results.collisions > 0 && !settings.allow_collisions) {
-    return fmt::format("{} collisions, and allow_collisions is false", results.collisions);
-  }
-  if (results.teleports > 0 && !settings.allow_teleports) {
-    return fmt::format("{} teleports, and allow_teleports is false", results.teleports);
-  }
-  return {};
-}
-
 // Flushes the trajectory and closes SUMO after a failure; a second error while doing so
 // is dropped, since the first one is what the summary reports.
 void finishAfterFailure(circuit::CircuitRun& run) {
@@ -45,6 +34,16 @@ nlohmann::ordered_json resultsJson(const RunOutcome& outcome, bool have_results)
 }
 
 }  // namespace
+
+std::string disallowedEvents(const config::RunSettings& settings, const circuit::CircuitResults& results) {
+  if (results.collisions > 0 && !settings.allow_collisions) {
+    return fmt::format("{} collision{}, and allow_collisions is false", results.collisions, results.collisions == 1 ? "" : "s");
+  }
+  if (results.teleports > 0 && !settings.allow_teleports) {
+    return fmt::format("{} teleport{}, and allow_teleports is false", results.teleports, results.teleports == 1 ? "" : "s");
+  }
+  return {};
+}
 
 RunOutcome runExperiment(const config::Experiment& experiment, const fs::path& destination,
                          const StopRequest& stop_requested) {

@@ -31,6 +31,10 @@ struct RunOutcome {
 // Asked after every step; true stops the run as interrupted.
 using StopRequest = std::function<bool()>;
 
+// Why a run that reached its laps still counts as failed: collisions or teleports the
+// experiment does not allow. Empty if none.
+std::string disallowedEvents(const config::RunSettings& settings, const circuit::CircuitResults& results);
+
 RunOutcome runExperiment(const config::Experiment& experiment, const std::filesystem::path& destination,
                          const StopRequest& stop_requested = {});
 
