@@ -32,25 +32,30 @@ Session::Session(const SessionOptions& options) : vehicles_(options.vehicles), e
                                "true", "--duration-log.disable", "true", "--no-warnings", "true"});
   });
   open_ = true;
-  step();
-  const int present = guarded("count robots", [] { return libsumo::Vehicle::getIDCount(); });
-  if (present != static_cast<int>(vehicles_.size())) {
-    close();
-    throw SimulationError(fmt::format("SUMO inserted {} of {} robots at the start (see {})", present,
-                                      vehicles_.size(), options.log.string()));
+  // No destructor runs for a constructor that throws, so SUMO is closed here on the way out.
+  try {
+    step();
+    const int present = guarded("count robots", [] { return libsumo::Vehicle::getIDCount(); });
+    if (present != static_cast<int>(vehicles_.size())) {
+      throw SimulationError(fmt::format("SUMO inserted {} of {} robots at the start (see {})", present,
+                                        vehicles_.size(), options.log.string()));
+    }
+    guarded("take over the robots' speed", [this] {
+      for (const std::string& id : vehicles_) libsumo::Vehicle::setSpeedMode(id, 0);
+    });
+  } catch (const SimulationError&) {
+    closeQuietly();
+    throw;
   }
-  guarded("take over the robots' speed", [this] {
-    for (const std::string& id : vehicles_) libsumo::Vehicle::setSpeedMode(id, 0);
-  });
 }
 
-Session::~Session() {
-  if (open_) {
-    try {
-      close();
-    } catch (const std::exception&) {
-      // Closing during unwinding: the original error is the one to report.
-    }
+Session::~Session() { closeQuietly(); }
+
+void Session::closeQuietly() noexcept {
+  try {
+    close();
+  } catch (const std::exception&) {
+    // Closing while unwinding from an error: that error is the one to report.
   }
 }
 

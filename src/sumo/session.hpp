@@ -61,6 +61,8 @@ class Session {
   void close();
 
  private:
+  void closeQuietly() noexcept;
+
   std::vector<std::string> vehicles_;
   std::vector<std::string> edges_;
   bool open_ = false;
