@@ -17,6 +17,7 @@ namespace jamlab {
 namespace {
 
 using jamlab::testing::Outcome;
+using jamlab::testing::readFile;
 using jamlab::testing::runJamlab;
 using jamlab::testing::ScratchDirectory;
 using jamlab::testing::writeFile;
@@ -128,6 +129,31 @@ const BadInput kCases[] = {
 
 INSTANTIATE_TEST_SUITE_P(Cases, BadInputTable, ::testing::ValuesIn(kCases),
                          [](const ::testing::TestParamInfo<BadInput>& param) { return std::string(param.param.name); });
+
+// A network that passes the text checks but that SUMO cannot load: lane lengths that are
+// no number. SUMO 1.15 half-loads it and crashes (the lanes' connections then name edges it
+// dropped) unless the net is checked against its schema first; SUMO then prints its own
+// errors, so only the last line on stderr is jamlab's.
+TEST(BadNetwork, MalformedNetIsBadInputNotACrash) {
+  ScratchDirectory dir;
+  std::string net = readFile(std::string(JAMLAB_SOURCE_DIR) + "/net/circuit.net.xml");
+  const std::string length = "length=\"30.00\" width";
+  ASSERT_NE(net.find(length), std::string::npos);
+  for (auto at = net.find(length); at != std::string::npos; at = net.find(length, at)) {
+    net.replace(at, length.size(), "length=\"x\" width");
+  }
+  writeFile(dir / "bad.net.xml", net);
+  writeFile(dir / "exp.toml", "[circuit]\nnet = \"bad.net.xml\"\n");
+  const auto out = dir / "run";
+  const Outcome o = runJamlab(dir, "run " + (dir / "exp.toml").string() + " --out " + out.string());
+  EXPECT_EQ(o.status, 2);
+  const std::string last_line = "jamlab: error: " + (dir / "exp.toml").string() + ": circuit.net: SUMO cannot load " +
+                                (dir / "bad.net.xml").string() + " (Process Error; SUMO's messages above say why)\n";
+  ASSERT_GE(o.stderr_text.size(), last_line.size());
+  EXPECT_EQ(o.stderr_text.substr(o.stderr_text.size() - last_line.size()), last_line) << o.stderr_text;
+  EXPECT_FALSE(std::filesystem::exists(out));
+  EXPECT_FALSE(std::filesystem::exists(dir / "run.partial"));
+}
 
 }  // namespace
 }  // namespace jamlab

@@ -42,8 +42,14 @@ CircuitRun::CircuitRun(const config::Experiment& experiment, const std::filesyst
       noise_(0.0, experiment.noise.sigma > 0.0 ? experiment.noise.sigma : 1.0) {
   const auto intended = initialPositions(experiment);
   const auto configuration = writeScenarioFiles(experiment, intended, directory);
-  session_ = std::make_unique<sumo::Session>(sumo::SessionOptions{
-      configuration, directory / "sumo.log", vehicleIds(experiment.circuit.robots), experiment.circuit.edges});
+  try {
+    session_ = std::make_unique<sumo::Session>(sumo::SessionOptions{
+        configuration, directory / "sumo.log", vehicleIds(experiment.circuit.robots), experiment.circuit.edges});
+  } catch (const sumo::LoadError& error) {
+    // The rest of the scenario is written by jamlab from checked input: the net is to blame.
+    throw InputError(fmt::format("{}: circuit.net: SUMO cannot load {} ({}; SUMO's messages above say why)",
+                                 experiment.source.string(), experiment.circuit.net.string(), error.what()));
+  }
   checkLoopMatchesNet(intended);
   if (experiment.output.trajectory) trajectory_.emplace(directory / "trajectories.csv");
   observations_.resize(experiment.circuit.robots);

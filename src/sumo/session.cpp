@@ -25,12 +25,17 @@ auto guarded(std::string_view what, Call&& call) {
 }  // namespace
 
 Session::Session(const SessionOptions& options) : vehicles_(options.vehicles), edges_(options.edges) {
-  guarded("load the scenario", [&] {
+  try {
     // SUMO's warnings would go to the terminal whatever --log says; what they report that
-    // matters (collisions, teleports) is counted through the API instead.
+    // matters (collisions, teleports) is counted through the API instead. The network is
+    // checked against its schema (netconvert declares it; SUMO has it locally) because
+    // SUMO 1.15 crashes on some malformed networks it would otherwise half-load.
     libsumo::Simulation::load({"-c", options.configuration.string(), "--log", options.log.string(), "--no-step-log",
-                               "true", "--duration-log.disable", "true", "--no-warnings", "true"});
-  });
+                               "true", "--duration-log.disable", "true", "--no-warnings", "true",
+                               "--xml-validation.net", "auto"});
+  } catch (const std::exception& error) {
+    throw LoadError(error.what());
+  }
   open_ = true;
   // No destructor runs for a constructor that throws, so SUMO is closed here on the way out.
   try {

@@ -10,7 +10,17 @@
 #include <string>
 #include <vector>
 
+#include "common/errors.hpp"
+
 namespace jamlab::sumo {
+
+// SUMO refused the scenario while loading it, most likely a malformed network. SUMO
+// prints its reasons on stderr itself (whatever --log says); its exception only says
+// "Process Error".
+class LoadError : public SimulationError {
+ public:
+  using SimulationError::SimulationError;
+};
 
 // What SUMO says of one robot at the current time.
 struct RobotReading {
@@ -31,7 +41,8 @@ struct SessionOptions {
 
 class Session {
  public:
-  // Loads the scenario, runs the first step so every robot is inserted at rest, and hands
+  // Loads the scenario (LoadError if SUMO refuses it), runs the first step so every robot
+  // is inserted at rest, and hands
   // their speed to the client: speed mode 0 turns off all of SUMO's own checks (safe
   // speed, acceleration and deceleration bounds), so the commanded speed is the speed
   // driven and safety is the control law's alone (modes 1 and 2).
