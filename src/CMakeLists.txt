@@ -14,6 +14,12 @@ target_include_directories(jamlab_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(jamlab_config PUBLIC jamlab_control jamlab_plant nlohmann_json::nlohmann_json
                       PRIVATE fmt::fmt tomlplusplus::tomlplusplus jamlab_settings)
 target_compile_definitions(jamlab_config PRIVATE JAMLAB_DATA_DIR="${PROJECT_SOURCE_DIR}")
+if(JAMLAB_FUZZ)
+  # Coverage for libFuzzer in the code the fuzz target drives; elsewhere in this tree the
+  # sanitizer runtime answers the coverage hooks.
+  target_compile_options(jamlab_config PRIVATE -fsanitize=fuzzer-no-link)
+  target_compile_options(jamlab_control PRIVATE -fsanitize=fuzzer-no-link)
+endif()
 
 # The thin adapter over SUMO (in-process libsumo).
 add_library(jamlab_sumo sumo/session.cpp)
@@ -37,5 +43,10 @@ target_link_libraries(jamlab_core PUBLIC jamlab_control jamlab_config jamlab_sum
                       PRIVATE tomlplusplus::tomlplusplus jamlab_settings)
 target_compile_definitions(jamlab_core PRIVATE JAMLAB_VERSION="${PROJECT_VERSION}")
 
+# A run into its run directory, and how it ends (completed, failed, interrupted).
+add_library(jamlab_runner app/run_experiment.cpp)
+target_include_directories(jamlab_runner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(jamlab_runner PUBLIC jamlab_core PRIVATE fmt::fmt jamlab_settings)
+
 add_executable(jamlab app/main.cpp)
-target_link_libraries(jamlab PRIVATE jamlab_core CLI11::CLI11 fmt::fmt jamlab_settings)
+target_link_libraries(jamlab PRIVATE jamlab_runner CLI11::CLI11 fmt::fmt jamlab_settings)

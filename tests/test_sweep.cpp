@@ -50,7 +50,7 @@ TEST(Sweep, CrossProductWithAFailedRunBesideGoodOnes) {
   EXPECT_NE(csv.find("\nprevious,5,100000.0,completed,"), std::string::npos) << csv;
   EXPECT_NE(csv.find("\nacc2,20,100000.0,completed,"), std::string::npos) << csv;
   EXPECT_NE(csv.find("\nacc2,20,20.0,failed,"), std::string::npos) << csv;
-  EXPECT_NE(csv.find("run.max_time = 20 s reached"), std::string::npos) << csv;
+  EXPECT_NE(csv.find(",20,max_time = 20 s reached with a robot still short of its 40 laps\n"), std::string::npos) << csv;
   EXPECT_NE(readFile(dir / "out.err").find("runs done"), std::string::npos);
 }
 
@@ -98,7 +98,7 @@ TEST(Sweep, BadRunConfigurationIsCaughtBeforeAnythingRuns) {
   EXPECT_EQ(runSweep(dir, "out"), 2);
   EXPECT_FALSE(std::filesystem::exists(dir / "out"));
   EXPECT_NE(readFile(dir / "out.err").find("(run robots=50): " + (dir / "base.toml").string() +
-                                           ": circuit.robots: 50 robots"),
+                                           " (--set circuit.robots=50): circuit.robots: 50 robots"),
             std::string::npos)
       << readFile(dir / "out.err");
 }

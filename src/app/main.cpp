@@ -4,27 +4,24 @@
 //   jamlab sweep experiments/<sweep>.toml [-j N] [--out DIR]
 //   jamlab analyze trajectories.csv [--perimeter M] [--json]
 //
-// Exit status: 0 done, 2 bad input (nothing written), 1 the simulation failed.
+// Exit status: 0 done; 2 bad input (nothing written); 1 the run failed (its directory
+// says why); 128 + the signal's number when SIGINT or SIGTERM stopped it (nothing written).
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
-#include <chrono>
-#include <fstream>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include "analysis/jam_metrics.hpp"
-#include "circuit/circuit_run.hpp"
+#include "app/run_experiment.hpp"
 #include "common/errors.hpp"
 #include "config/experiment.hpp"
-#include "output/run_directory.hpp"
-#include "output/summary.hpp"
-#include "plant/plant_run.hpp"
-#include "sumo/session.hpp"
 #include "sweep/sweep.hpp"
 
 namespace {
@@ -32,47 +29,59 @@ namespace {
 namespace fs = std::filesystem;
 using namespace jamlab;
 
+// The signal that asked us to stop, 0 while none has. Set by the handler, read between
+// steps: a flag is all an async-signal-safe handler may touch.
+volatile std::sig_atomic_t interrupt_signal = 0;
+
+extern "C" void onInterrupt(int signal) { interrupt_signal = signal; }
+
+// SA_RESETHAND: a second Ctrl-C kills at once, for a run that no longer gets to its next step.
+void installInterruptHandlers() {
+  struct sigaction action {};
+  action.sa_handler = onInterrupt;
+  sigemptyset(&action.sa_mask);
+  action.sa_flags = SA_RESETHAND;
+  sigaction(SIGINT, &action, nullptr);
+  sigaction(SIGTERM, &action, nullptr);
+}
+
+std::string_view signalName(int signal) { return signal == SIGINT ? "SIGINT" : "SIGTERM"; }
+
 struct RunRequest {
   fs::path experiment;
   std::vector<std::string> overrides;
   fs::path out;
 };
 
-// Runs one scenario to its end in `directory` and returns its results for the summary.
-template <class Run>
-nlohmann::ordered_json execute(const config::Experiment& experiment, const fs::path& directory) {
-  Run run(experiment, directory);
-  run.run();
-  run.finish();
-  return run.results().toJson();
+int interrupted(const fs::path& destination) {
+  fmt::print(stderr, "jamlab: interrupted by {}; nothing written to {}\n", signalName(interrupt_signal),
+             destination.string());
+  return 128 + interrupt_signal;
 }
 
-int runExperiment(const RunRequest& request) {
+int runCommand(const RunRequest& request) {
   const config::Experiment experiment = config::loadExperiment(request.experiment, request.overrides);
   const fs::path destination = request.out.empty() ? fs::path("runs") / experiment.name : request.out;
+  if (interrupt_signal != 0) return interrupted(destination);
 
-  const auto started = std::chrono::steady_clock::now();
-  output::RunDirectory directory(destination);
-  const bool plant = experiment.run.scenario == "plant";
-  nlohmann::ordered_json results = plant ? execute<plant::PlantRun>(experiment, directory.path())
-                                         : execute<circuit::CircuitRun>(experiment, directory.path());
-  if (!plant && experiment.output.trajectory) {
-    analysis::JamParameters jam;
-    jam.perimeter = experiment.circuit.perimeter;
-    results["jam_metrics"] = analysis::toJson(analysis::analyze(analysis::readTrajectory(directory.path() / "trajectories.csv"), jam));
+  const app::RunOutcome outcome =
+      app::runExperiment(experiment, destination, [] { return interrupt_signal != 0; });
+  switch (outcome.status) {
+    case app::RunStatus::interrupted: return interrupted(destination);
+    case app::RunStatus::failed:
+      fmt::print(stderr, "jamlab: run failed: {} (see {})\n", outcome.error, (outcome.directory / "summary.json").string());
+      return kExitSimulationError;
+    case app::RunStatus::completed: break;
   }
-  const double wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-  results["wall_time"] = wall_time;
-  output::writeJson(directory.path() / "summary.json", output::runSummary(experiment, sumo::Session::version(), results));
-  directory.commit();
-
+  const bool plant = experiment.run.scenario == "plant";
   const char* time_key = plant ? "operation_time" : "circulating_time";
+  const auto& r = outcome.results;
   fmt::print("{}: {} {} robots, control {}: {} {:.0f} s, mean velocity {:.3f} m/s, {} collisions, {} teleports "
              "({:.1f} s wall) -> {}\n",
              experiment.name, experiment.run.scenario, plant ? experiment.plant.robots : experiment.circuit.robots,
-             control::lawName(experiment.run.control), time_key, results[time_key].get<double>(),
-             results["mean_velocity"].get<double>(), results["collisions"].get<long long>(),
-             results["teleports"].get<long long>(), wall_time, destination.string());
+             control::lawName(experiment.run.control), time_key, r[time_key].get<double>(),
+             r["mean_velocity"].get<double>(), r["collisions"].get<long long>(), r["teleports"].get<long long>(),
+             outcome.wall_time, destination.string());
   return 0;
 }
 
@@ -152,12 +161,15 @@ int main(int argc, char** argv) {
       const sweep::SweepPlan plan = sweep::loadSweep(sweep_file, sweep_out);
       return sweep::runSweep(plan, workers, fs::read_symlink("/proc/self/exe"));
     }
-    return runExperiment(request);
+    installInterruptHandlers();
+    return runCommand(request);
   } catch (const InputError& e) {
     fmt::print(stderr, "jamlab: error: {}\n", e.what());
     return kExitInputError;
-  } catch (const SimulationError& e) {
-    fmt::print(stderr, "jamlab: simulation failed: {}\n", e.what());
+  } catch (const std::exception& e) {
+    // SimulationError outside the run itself (writing the summary, committing the
+    // directory) and anything unforeseen: a failure, never a crash.
+    fmt::print(stderr, "jamlab: failed: {}\n", e.what());
     return kExitSimulationError;
   }
 }

@@ -23,8 +23,7 @@ std::vector<std::string> vehicleIds(int robots) {
 }  // namespace
 
 nlohmann::ordered_json CircuitResults::toJson() const {
-  return {{"status", "completed"},
-          {"circulating_time", circulating_time},
+  return {{"circulating_time", circulating_time},
           {"mean_velocity", mean_velocity},
           {"stopped_fraction", stopped_fraction},
           {"stop_events", stop_events},
@@ -43,8 +42,14 @@ CircuitRun::CircuitRun(const config::Experiment& experiment, const std::filesyst
       noise_(0.0, experiment.noise.sigma > 0.0 ? experiment.noise.sigma : 1.0) {
   const auto intended = initialPositions(experiment);
   const auto configuration = writeScenarioFiles(experiment, intended, directory);
-  session_ = std::make_unique<sumo::Session>(sumo::SessionOptions{
-      configuration, directory / "sumo.log", vehicleIds(experiment.circuit.robots), experiment.circuit.edges});
+  try {
+    session_ = std::make_unique<sumo::Session>(sumo::SessionOptions{
+        configuration, directory / "sumo.log", vehicleIds(experiment.circuit.robots), experiment.circuit.edges});
+  } catch (const sumo::LoadError& error) {
+    // The rest of the scenario is written by jamlab from checked input: the net is to blame.
+    throw InputError(fmt::format("{}: circuit.net: SUMO cannot load {} ({}; SUMO's messages above say why)",
+                                 experiment.source.string(), experiment.circuit.net.string(), error.what()));
+  }
   checkLoopMatchesNet(intended);
   if (experiment.output.trajectory) trajectory_.emplace(directory / "trajectories.csv");
   observations_.resize(experiment.circuit.robots);
@@ -84,7 +89,7 @@ bool CircuitRun::advance() {
   record();
   if (finished()) return false;
   if (time() >= experiment_.run.max_time) {
-    throw SimulationError(fmt::format("run.max_time = {} s reached with a robot still short of its {} laps",
+    throw SimulationError(fmt::format("max_time = {} s reached with a robot still short of its {} laps",
                                       experiment_.run.max_time, experiment_.circuit.laps));
   }
   actuate();

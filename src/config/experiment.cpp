@@ -6,6 +6,8 @@
 #include <cmath>
 #include <fstream>
 #include <functional>
+#include <iterator>
+#include <map>
 #include <optional>
 #include <string_view>
 #include <system_error>
@@ -239,8 +241,16 @@ const std::vector<Binding>& bindings() {
              if (x < 0) v.fail(fmt::format("must not be negative, got {}", x));
              return static_cast<std::uint64_t>(x);
            }),
-      bind("step_length", JAMLAB_FIELD(run.step_length), positiveReal),
+      bind("step_length", JAMLAB_FIELD(run.step_length),
+           [](const Value& v) {
+             const double x = positiveReal(v);
+             // SUMO's clock counts milliseconds and trajectories.csv writes time to 0.01 s.
+             if (std::abs(x * 100.0 - std::round(x * 100.0)) > 1e-6) v.fail(fmt::format("must be a multiple of 0.01 s, got {}", x));
+             return x;
+           }),
       bind("max_time", JAMLAB_FIELD(run.max_time), positiveReal),
+      bind("allow_collisions", JAMLAB_FIELD(run.allow_collisions), [](const Value& v) { return v.boolean(); }),
+      bind("allow_teleports", JAMLAB_FIELD(run.allow_teleports), [](const Value& v) { return v.boolean(); }),
 
       bind("circuit.robots", JAMLAB_FIELD(circuit.robots), [](const Value& v) { return requireInt(v, v.integer(), 1); }),
       bind("circuit.laps", JAMLAB_FIELD(circuit.laps), [](const Value& v) { return requireInt(v, v.integer(), 1); }),
@@ -386,15 +396,21 @@ const Binding& findBinding(std::string_view key, const Origin& origin) {
                          : fmt::format("{}: unknown key '{}'", origin.where, key));
 }
 
+// Where each key set so far was last set, so that a check across keys names the override
+// that set a key rather than the file.
+using Origins = std::map<std::string, std::string, std::less<>>;
+
 // Applies every leaf of a TOML table, tables flattened to dotted keys.
-void applyTable(const toml::table& table, const std::string& prefix, const Origin& origin, Experiment& e) {
+void applyTable(const toml::table& table, const std::string& prefix, const Origin& origin, Experiment& e,
+                Origins& origins) {
   for (const auto& [name, node] : table) {
     const std::string key = prefix.empty() ? std::string(name.str()) : prefix + "." + std::string(name.str());
     if (const auto* sub = node.as_table()) {
-      applyTable(*sub, key, origin, e);
+      applyTable(*sub, key, origin, e, origins);
       continue;
     }
     findBinding(key, origin).read(Value(node, origin, key), e);
+    origins[key] = origin.where;
   }
 }
 
@@ -418,38 +434,79 @@ toml::table parseOverride(const std::string& assignment, const Origin& origin) {
 }
 
 // --- checks across keys ------------------------------------------------------------------
-
-[[noreturn]] void fail(const Experiment& e, std::string_view key, const std::string& problem) {
-  throw InputError(fmt::format("{}: {}: {}", e.source.string(), key, problem));
-}
-
-void requireReadable(const Experiment& e, std::string_view key, const fs::path& file) {
-  std::ifstream in(file);
-  if (!in) fail(e, key, fmt::format("cannot read the file {}", file.string()));
-}
+// Each takes `fail(key, problem)`, which names where the key was set (file or override).
 
 // Robots queued at rest, d_min apart, must fit on a loop of `loop` m.
-void requireRobotsFit(const Experiment& e, std::string_view key, int robots, double loop) {
+template <class Fail>
+void requireRobotsFit(const Experiment& e, Fail fail, std::string_view key, int robots, double loop) {
   const double slot = e.robot.length + e.control.min_safety_distance;  // m each robot needs at rest
   if (static_cast<double>(robots) * slot > loop + 1e-9) {
-    fail(e, key,
-         fmt::format("{} robots of {} m do not fit on the {} m loop at d_min = {} m (at most {})", robots,
-                     e.robot.length, loop, e.control.min_safety_distance,
-                     static_cast<int>(std::floor(loop / slot + 1e-9))));
+    fail(key, fmt::format("{} robots of {} m do not fit on the {} m loop at d_min = {} m (at most {})", robots,
+                          e.robot.length, loop, e.control.min_safety_distance,
+                          static_cast<int>(std::floor(loop / slot + 1e-9))));
   }
 }
 
-void validateCircuit(const Experiment& e) {
-  auto fail = [&](std::string_view key, const std::string& problem) { config::fail(e, key, problem); };
+template <class Fail>
+void requireReadable(Fail fail, std::string_view key, const fs::path& file) {
+  std::error_code ec;
+  if (!fs::is_regular_file(file, ec)) fail(key, fmt::format("no such file {}", file.string()));
+  std::ifstream in(file);
+  if (!in) fail(key, fmt::format("cannot read the file {}", file.string()));
+}
+
+// Catches the network mistakes that would otherwise only surface as SUMO failing to load
+// or route the run: no such file, not a SUMO network, an edge of circuit.edges missing
+// from it, or consecutive edges not connected into a loop. A plain text scan, because
+// netconvert writes every edge as `<edge id="NAME" ...` and every link as
+// `<connection from="A" to="B" ...`; the lengths are checked once SUMO has loaded the net
+// (CircuitRun::checkLoopMatchesNet).
+template <class Fail>
+void checkNetwork(const Experiment& e, Fail fail) {
+  const fs::path& net = e.circuit.net;
+  std::error_code ec;
+  if (fs::is_directory(net, ec)) fail("circuit.net", fmt::format("{} is a directory, not a network file", net.string()));
+  if (!fs::is_regular_file(net, ec)) fail("circuit.net", fmt::format("no network file {}", net.string()));
+  std::ifstream in(net, std::ios::binary);
+  std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  if (!in && !in.eof()) fail("circuit.net", fmt::format("cannot read the network file {}", net.string()));
+  if (text.find("<net ") == std::string::npos && text.find("<net>") == std::string::npos) {
+    fail("circuit.net", fmt::format("{} is not a SUMO network (no <net> element)", net.string()));
+  }
+  for (const std::string& edge : e.circuit.edges) {
+    if (text.find(fmt::format("<edge id=\"{}\"", edge)) == std::string::npos) {
+      fail("circuit.edges", fmt::format("no edge '{}' in {}", edge, net.string()));
+    }
+  }
+  const auto& edges = e.circuit.edges;
+  for (std::size_t k = 0; k < edges.size(); ++k) {
+    const std::string& next = edges[(k + 1) % edges.size()];
+    if (text.find(fmt::format("<connection from=\"{}\" to=\"{}\"", edges[k], next)) == std::string::npos) {
+      fail("circuit.edges", fmt::format("edge '{}' does not lead on to '{}' in {}, so the edges do not close a loop",
+                                        edges[k], next, net.string()));
+    }
+  }
+}
+
+template <class Fail>
+void validateCircuit(const Experiment& e, Fail fail) {
   const auto& c = e.circuit;
   const double d_min = e.control.min_safety_distance;
-  requireRobotsFit(e, "circuit.robots", c.robots, c.perimeter);
+  requireRobotsFit(e, fail, "circuit.robots", c.robots, c.perimeter);
   switch (c.placement) {
     case Placement::even: break;
-    case Placement::queue:
+    case Placement::queue: {
       if (c.queue_gap < d_min) fail("circuit.queue_gap", fmt::format("must be at least d_min = {} m, got {}", d_min, c.queue_gap));
       if (c.queue_head >= c.perimeter) fail("circuit.queue_head", fmt::format("must lie on the loop [0, {})", c.perimeter));
+      // The queue's tail must not reach round the loop to within d_min of its head.
+      const double tail_to_head = c.perimeter - static_cast<double>(c.robots) * (e.robot.length + c.queue_gap) + c.queue_gap;
+      if (c.robots > 1 && tail_to_head < d_min - 1e-9) {
+        fail("circuit.queue_gap", fmt::format("a queue of {} robots at {} m gaps leaves {} m from its tail round to its "
+                                              "head, less than d_min = {} m",
+                                              c.robots, c.queue_gap, tail_to_head, d_min));
+      }
       break;
+    }
     case Placement::list: {
       if (static_cast<int>(c.positions.size()) != c.robots) {
         fail("circuit.positions", fmt::format("lists {} positions for {} robots", c.positions.size(), c.robots));
@@ -472,44 +529,72 @@ void validateCircuit(const Experiment& e) {
   if (e.perturbation.duration > 0.0 && e.perturbation.robot >= c.robots) {
     fail("perturbation.robot", fmt::format("there is no robot {} among {} (robots count from 0)", e.perturbation.robot, c.robots));
   }
-  requireReadable(e, "circuit.net", c.net);
+  if (e.perturbation.duration > 0.0 && e.perturbation.start >= e.run.max_time) {
+    fail("perturbation.start", fmt::format("{} s is not before max_time = {} s", e.perturbation.start, e.run.max_time));
+  }
+  for (std::size_t k = 0; k < c.edges.size(); ++k) {
+    for (std::size_t j = 0; j < k; ++j) {
+      if (c.edges[j] == c.edges[k]) fail("circuit.edges", fmt::format("lists edge '{}' twice", c.edges[k]));
+    }
+  }
+  checkNetwork(e, fail);
 }
 
-void validatePlant(const Experiment& e) {
-  requireRobotsFit(e, "plant.robots", e.plant.robots, kPlantMainLoop);
-  if (e.perturbation.duration > 0.0) fail(e, "perturbation.duration", "perturbations are for the circuit only");
-  if (e.robot.sensing_delay > 0.0) fail(e, "robot.sensing_delay", "a sensing delay is for the circuit only");
-  requireReadable(e, "plant.net", e.plant.net);
-  requireReadable(e, "plant.stations_file", e.plant.stations);
+template <class Fail>
+void validatePlant(const Experiment& e, Fail fail) {
+  requireRobotsFit(e, fail, "plant.robots", e.plant.robots, kPlantMainLoop);
+  if (e.perturbation.duration > 0.0) fail("perturbation.duration", "perturbations are for the circuit only");
+  if (e.robot.sensing_delay > 0.0) fail("robot.sensing_delay", "a sensing delay is for the circuit only");
+  requireReadable(fail, "plant.net", e.plant.net);
+  requireReadable(fail, "plant.stations_file", e.plant.stations);
 }
 
-void validate(const Experiment& e) {
+void validate(const Experiment& e, const Origins& origins) {
+  auto fail = [&](std::string_view key, const std::string& problem) {
+    const auto set_at = origins.find(key);
+    throw InputError(fmt::format("{}: {}: {}", set_at != origins.end() ? set_at->second : e.source.string(), key, problem));
+  };
   if (e.control.acceleration.accelerations.size() != e.control.acceleration.band_speeds.size() + 1) {
-    fail(e, "robot.accelerations", fmt::format("needs one more entry than robot.acceleration_band_speeds ({}), got {}",
-                                               e.control.acceleration.band_speeds.size(),
-                                               e.control.acceleration.accelerations.size()));
+    fail("robot.accelerations", fmt::format("needs one more entry than robot.acceleration_band_speeds ({}), got {}",
+                                            e.control.acceleration.band_speeds.size(),
+                                            e.control.acceleration.accelerations.size()));
   }
   if (!e.control.acceleration.band_speeds.empty() && e.control.acceleration.band_speeds.back() >= e.control.speed_limit) {
-    fail(e, "robot.acceleration_band_speeds", "must all lie below robot.speed_limit");
+    fail("robot.acceleration_band_speeds", "must all lie below robot.speed_limit");
   }
   if (e.output.trajectory_until < e.output.trajectory_from) {
-    fail(e, "output.trajectory_until", "must not come before output.trajectory_from");
+    fail("output.trajectory_until", "must not come before output.trajectory_from");
+  }
+  if (e.output.trajectory && e.output.trajectory_from > e.run.max_time) {
+    fail("output.trajectory_from",
+         fmt::format("{} s lies after max_time = {} s, so no row would be written", e.output.trajectory_from, e.run.max_time));
   }
   const double delay_steps = e.robot.sensing_delay / e.run.step_length;
   if (std::abs(delay_steps - std::round(delay_steps)) > 1e-9) {
-    fail(e, "robot.sensing_delay", fmt::format("must be a whole number of steps of {} s, got {}", e.run.step_length,
-                                               e.robot.sensing_delay));
+    fail("robot.sensing_delay", fmt::format("must be a whole number of steps of {} s, got {}", e.run.step_length,
+                                            e.robot.sensing_delay));
   }
   if (e.run.scenario == "plant") {
-    validatePlant(e);
+    validatePlant(e, fail);
   } else {
-    validateCircuit(e);
+    validateCircuit(e, fail);
   }
 }
 
 }  // namespace
 
 Experiment loadExperiment(const fs::path& file, const std::vector<std::string>& overrides) {
+  std::error_code ec;
+  if (!fs::is_regular_file(file, ec)) {
+    throw InputError(fmt::format("{}: no such experiment file", file.string()));
+  }
+  std::ifstream in(file, std::ios::binary);
+  const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  if (!in && !in.eof()) throw InputError(fmt::format("{}: cannot read the experiment file", file.string()));
+  return loadExperimentText(text, file, overrides);
+}
+
+Experiment loadExperimentText(std::string_view text, const fs::path& file, const std::vector<std::string>& overrides) {
   Experiment e;
   e.source = file;
   e.name = file.stem().string();
@@ -517,19 +602,16 @@ Experiment loadExperiment(const fs::path& file, const std::vector<std::string>& 
   e.plant.net = fs::path(JAMLAB_DATA_DIR) / "net" / "plant.net.xml";
   e.plant.stations = fs::path(JAMLAB_DATA_DIR) / "additional" / "plant.add.xml";
 
-  std::error_code ec;
-  if (!fs::is_regular_file(file, ec)) {
-    throw InputError(fmt::format("{}: no such experiment file", file.string()));
-  }
   toml::table table;
   try {
-    table = toml::parse_file(file.string());
+    table = toml::parse(text, file.string());
   } catch (const toml::parse_error& error) {
     throw InputError(fmt::format("{}:{}:{}: {}", file.string(), error.source().begin.line, error.source().begin.column,
                                  error.description()));
   }
   const Origin from_file{file.string(), file.parent_path()};
-  applyTable(table, "", from_file, e);
+  Origins origins;
+  applyTable(table, "", from_file, e, origins);
 
   for (const std::string& assignment : overrides) {
     const Origin from_override{fmt::format("{} (--set {})", file.string(), assignment), fs::current_path()};
@@ -540,9 +622,10 @@ Experiment loadExperiment(const fs::path& file, const std::vector<std::string>& 
         throw InputError(fmt::format("{}: {}: a table cannot be set", from_override.where, name));
       }
       findBinding(name, from_override).read(Value(node, from_override, name), e);
+      origins[name] = from_override.where;
     }
   }
-  validate(e);
+  validate(e, origins);
   return e;
 }
 

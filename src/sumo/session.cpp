@@ -26,32 +26,42 @@ auto guarded(std::string_view what, Call&& call) {
 
 Session::Session(const SessionOptions& options)
     : vehicles_(options.vehicles), active_(options.vehicles.size(), true), edges_(options.edges) {
-  guarded("load the scenario", [&] {
+  try {
     // SUMO's warnings would go to the terminal whatever --log says; what they report that
-    // matters (collisions, teleports) is counted through the API instead.
+    // matters (collisions, teleports) is counted through the API instead. The network is
+    // checked against its schema (netconvert declares it; SUMO has it locally) because
+    // SUMO 1.15 crashes on some malformed networks it would otherwise half-load.
     libsumo::Simulation::load({"-c", options.configuration.string(), "--log", options.log.string(), "--no-step-log",
-                               "true", "--duration-log.disable", "true", "--no-warnings", "true"});
-  });
-  open_ = true;
-  step();
-  const int present = guarded("count robots", [] { return libsumo::Vehicle::getIDCount(); });
-  if (present != static_cast<int>(vehicles_.size())) {
-    close();
-    throw SimulationError(fmt::format("SUMO inserted {} of {} robots at the start (see {})", present,
-                                      vehicles_.size(), options.log.string()));
+                               "true", "--duration-log.disable", "true", "--no-warnings", "true",
+                               "--xml-validation.net", "auto"});
+  } catch (const std::exception& error) {
+    throw LoadError(error.what());
   }
-  guarded("take over the robots' speed", [this] {
-    for (const std::string& id : vehicles_) libsumo::Vehicle::setSpeedMode(id, 0);
-  });
+  open_ = true;
+  // No destructor runs for a constructor that throws, so SUMO is closed here on the way out.
+  try {
+    step();
+    const int present = guarded("count robots", [] { return libsumo::Vehicle::getIDCount(); });
+    if (present != static_cast<int>(vehicles_.size())) {
+      throw SimulationError(fmt::format("SUMO inserted {} of {} robots at the start (see {})", present,
+                                        vehicles_.size(), options.log.string()));
+    }
+    guarded("take over the robots' speed", [this] {
+      for (const std::string& id : vehicles_) libsumo::Vehicle::setSpeedMode(id, 0);
+    });
+  } catch (const SimulationError&) {
+    closeQuietly();
+    throw;
+  }
 }
 
-Session::~Session() {
-  if (open_) {
-    try {
-      close();
-    } catch (const std::exception&) {
-      // Closing during unwinding: the original error is the one to report.
-    }
+Session::~Session() { closeQuietly(); }
+
+void Session::closeQuietly() noexcept {
+  try {
+    close();
+  } catch (const std::exception&) {
+    // Closing while unwinding from an error: that error is the one to report.
   }
 }
 

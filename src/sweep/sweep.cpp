@@ -102,7 +102,7 @@ struct Worker {
 };
 
 volatile std::sig_atomic_t interrupted = 0;
-extern "C" void onInterrupt(int) { interrupted = 1; }
+extern "C" void stopSweep(int) { interrupted = 1; }
 
 pid_t startRun(const SweepPlan& plan, const SweepRun& run, const fs::path& jamlab, const fs::path& log) {
   std::vector<std::string> args{"jamlab", "run", plan.experiment.string()};
@@ -150,7 +150,7 @@ void writeResults(const SweepPlan& plan, const std::map<std::size_t, std::string
     std::ifstream in(summary);
     results[k] = nlohmann::ordered_json::parse(in)["results"];
     for (const auto& [key, value] : results[k].items()) {
-      if (value.is_primitive() && key != "status" && key != "wall_time" &&
+      if (value.is_primitive() && key != "status" && key != "error" && key != "wall_time" &&
           std::find(columns.begin(), columns.end(), key) == columns.end()) {
         columns.push_back(key);
       }
@@ -184,7 +184,8 @@ void writeResults(const SweepPlan& plan, const std::map<std::size_t, std::string
           row += ',';
           if (results[k].contains(c)) row += results[k][c].dump();
         }
-        row += ",";
+        row += ',';
+        row += csvCell(results[k].value("error", ""));  // a failed run's summary says why
       }
       out.print("{}\n", row);
     }
@@ -277,8 +278,8 @@ int runSweep(const SweepPlan& plan, int workers, const fs::path& jamlab) {
     }
   }
 
-  std::signal(SIGINT, onInterrupt);
-  std::signal(SIGTERM, onInterrupt);
+  std::signal(SIGINT, stopSweep);
+  std::signal(SIGTERM, stopSweep);
   const std::string name = plan.source.stem().string();
   std::vector<Worker> running;
   std::map<std::size_t, std::string> errors;

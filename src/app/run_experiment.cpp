@@ -1,0 +1,114 @@
+#include "app/run_experiment.hpp"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <optional>
+#include <type_traits>
+
+#include "analysis/jam_metrics.hpp"
+#include "circuit/circuit_run.hpp"
+#include "common/errors.hpp"
+#include "output/run_directory.hpp"
+#include "output/summary.hpp"
+#include "plant/plant_run.hpp"
+#include "sumo/session.hpp"
+
+namespace jamlab::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Flushes the trajectory and closes SUMO after a failure; a second error while doing so
+// is dropped, since the first one is what the summary reports.
+template <class Run>
+void finishAfterFailure(Run& run) {
+  try {
+    run.finish();
+  } catch (const SimulationError&) {
+  }
+}
+
+nlohmann::ordered_json resultsJson(const RunOutcome& outcome) {
+  nlohmann::ordered_json json;
+  json["status"] = outcome.status == RunStatus::completed ? "completed" : "failed";
+  if (!outcome.error.empty()) json["error"] = outcome.error;
+  if (outcome.results.is_object()) {
+    for (const auto& [key, value] : outcome.results.items()) {
+      if (key != "status") json[key] = value;
+    }
+  }
+  json["wall_time"] = outcome.wall_time;
+  return json;
+}
+
+// The scenario's results, with the circuit's jam metrics from its (complete) trajectory.
+template <class Run>
+nlohmann::ordered_json scenarioResults(const Run& run, const config::Experiment& experiment, const fs::path& directory,
+                                       bool finished) {
+  nlohmann::ordered_json results = run.results().toJson();
+  if constexpr (std::is_same_v<Run, circuit::CircuitRun>) {
+    if (finished && experiment.output.trajectory) {
+      analysis::JamParameters jam;
+      jam.perimeter = experiment.circuit.perimeter;
+      results["jam_metrics"] = analysis::toJson(analysis::analyze(analysis::readTrajectory(directory / "trajectories.csv"), jam));
+    }
+  }
+  return results;
+}
+
+template <class Run>
+RunOutcome runScenario(const config::Experiment& experiment, const fs::path& destination,
+                       const StopRequest& stop_requested) {
+  const auto started = std::chrono::steady_clock::now();
+  RunOutcome outcome;
+  output::RunDirectory directory(destination);
+  std::optional<Run> run;
+  try {
+    run.emplace(experiment, directory.path());
+    while (run->advance()) {
+      if (stop_requested && stop_requested()) {
+        outcome.status = RunStatus::interrupted;
+        outcome.results = run->results().toJson();
+        return outcome;  // run's destructor closes SUMO, then directory's removes the partial files
+      }
+    }
+    run->finish();
+    outcome.results = scenarioResults(*run, experiment, directory.path(), true);
+    outcome.error = disallowedEvents(experiment.run, {outcome.results["collisions"].get<long long>(),
+                                                      outcome.results["teleports"].get<long long>()});
+  } catch (const SimulationError& error) {
+    outcome.error = error.what();
+    if (run) {
+      finishAfterFailure(*run);
+      outcome.results = scenarioResults(*run, experiment, directory.path(), false);
+    }
+  }
+  outcome.status = outcome.error.empty() ? RunStatus::completed : RunStatus::failed;
+  outcome.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  output::writeJson(directory.path() / "summary.json",
+                    output::runSummary(experiment, sumo::Session::version(), resultsJson(outcome)));
+  directory.commit();
+  outcome.directory = directory.finalPath();
+  return outcome;
+}
+
+}  // namespace
+
+std::string disallowedEvents(const config::RunSettings& settings, const SafetyEvents& events) {
+  if (events.collisions > 0 && !settings.allow_collisions) {
+    return fmt::format("{} collision{}, and allow_collisions is false", events.collisions, events.collisions == 1 ? "" : "s");
+  }
+  if (events.teleports > 0 && !settings.allow_teleports) {
+    return fmt::format("{} teleport{}, and allow_teleports is false", events.teleports, events.teleports == 1 ? "" : "s");
+  }
+  return {};
+}
+
+RunOutcome runExperiment(const config::Experiment& experiment, const fs::path& destination,
+                         const StopRequest& stop_requested) {
+  if (experiment.run.scenario == "plant") return runScenario<plant::PlantRun>(experiment, destination, stop_requested);
+  return runScenario<circuit::CircuitRun>(experiment, destination, stop_requested);
+}
+
+}  // namespace jamlab::app
