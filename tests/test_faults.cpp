@@ -105,7 +105,7 @@ TEST(Faults, SumoErrorMidRunBecomesAFailedRun) {
   const auto results = summaryResults(dir / "run");
   EXPECT_EQ(results["status"], "failed");
   EXPECT_EQ(results["error"], outcome.error);
-  EXPECT_EQ(results["steps"], outcome.results["steps"]);
+  EXPECT_EQ(results["steps"].get<long long>(), outcome.results["steps"].get<long long>());
   EXPECT_GE(outcome.results["steps"].get<long long>(), 10);
   EXPECT_LT(outcome.results["steps"].get<long long>(), 20);
 }
