@@ -64,10 +64,18 @@ TEST_P(CircuitPerControl, TwentyRobotsSafeAndConsistentWithSumo) {
                        "perturbation.duration=20"});
   CircuitRun run(e, dir.path());
   double worst_odometer_error = 0.0;
+  double worst_position_error = 0.0;
   while (run.advance()) {
     for (Eigen::Index i = 0; i < run.ring().size(); ++i) {
+      const auto robot = static_cast<std::size_t>(i);
       worst_odometer_error =
-          std::max(worst_odometer_error, std::abs(run.ring().distance()[i] - run.session().odometer(static_cast<std::size_t>(i))));
+          std::max(worst_odometer_error, std::abs(run.ring().distance()[i] - run.session().odometer(robot)));
+      // The loop position comes from SUMO's odometer; check it against SUMO's edge and lane
+      // position (the default loop: four 30 m edges in driving order).
+      const sumo::RobotPlace place = run.session().place(robot);
+      ASSERT_GE(place.edge, 0);
+      const double off = std::abs(30.0 * place.edge + place.lane_position - run.ring().position()[i]);
+      worst_position_error = std::max(worst_position_error, std::min(off, 120.0 - off));
     }
   }
   run.finish();
@@ -76,6 +84,7 @@ TEST_P(CircuitPerControl, TwentyRobotsSafeAndConsistentWithSumo) {
   EXPECT_EQ(results.collisions, 0);
   EXPECT_EQ(results.teleports, 0);
   EXPECT_LT(worst_odometer_error, 1e-6);
+  EXPECT_LT(worst_position_error, 1e-6);
   EXPECT_EQ(results.min_laps, 3);
   EXPECT_LE(results.max_laps, 4);
   for (Eigen::Index i = 0; i < run.ring().size(); ++i) {

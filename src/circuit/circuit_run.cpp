@@ -66,13 +66,14 @@ void CircuitRun::checkLoopMatchesNet(const std::vector<double>& intended) {
     }
     around += length;
   }
-  session_->read(readings_);
-  for (std::size_t i = 0; i < readings_.size(); ++i) {
-    const auto& r = readings_[i];
+  session_->readMotion(motions_);
+  for (std::size_t i = 0; i < motions_.size(); ++i) {
+    const sumo::RobotPlace r = session_->place(i);
     const double s = r.edge < 0 ? -1.0 : edge_offsets_[static_cast<std::size_t>(r.edge)] + r.lane_position;
     if (std::abs(s - intended[i]) > kPlacementTolerance) {
       throw SimulationError(fmt::format("SUMO placed robot {} at {} m instead of {} m", i, s, intended[i]));
     }
+    start_positions_.push_back(s - motions_[i].distance);
   }
 }
 
@@ -102,14 +103,13 @@ void CircuitRun::finish() {
 }
 
 void CircuitRun::sense() {
-  session_->read(readings_);
+  session_->readMotion(motions_);
   const double perimeter = experiment_.circuit.perimeter;
-  positions_.resize(static_cast<Eigen::Index>(readings_.size()));
-  for (std::size_t i = 0; i < readings_.size(); ++i) {
-    const auto& r = readings_[i];
-    if (r.edge < 0) throw SimulationError(fmt::format("robot {} left the loop's edges", i));
-    const double s = edge_offsets_[static_cast<std::size_t>(r.edge)] + r.lane_position;
-    positions_[static_cast<Eigen::Index>(i)] = s >= perimeter ? s - perimeter : s;
+  positions_.resize(static_cast<Eigen::Index>(motions_.size()));
+  for (std::size_t i = 0; i < motions_.size(); ++i) {
+    const double distance = motions_[i].distance;
+    if (distance < 0.0) throw SimulationError(fmt::format("robot {} left the loop's edges", i));
+    positions_[static_cast<Eigen::Index>(i)] = std::fmod(start_positions_[i] + distance, perimeter);
   }
   if (ring_) {
     ring_->update(positions_);
@@ -120,11 +120,11 @@ void CircuitRun::sense() {
   const double stopped = experiment_.control.stopped_speed;
   for (Eigen::Index i = 0; i < ring_->size(); ++i) {
     const double previous_speed = observations_.speed[i];
-    const double speed = readings_[static_cast<std::size_t>(i)].speed;
+    const double speed = motions_[static_cast<std::size_t>(i)].speed;
     observations_.speed[i] = speed;
     observations_.gap[i] = ring_->gap()[i];
     const int leader = ring_->leader(i);
-    observations_.leader_speed[i] = leader >= 0 ? readings_[static_cast<std::size_t>(leader)].speed : 0.0;
+    observations_.leader_speed[i] = leader >= 0 ? motions_[static_cast<std::size_t>(leader)].speed : 0.0;
     if (steps_ > 0 && speed < stopped) {
       ++stopped_robot_steps_;
       if (previous_speed >= stopped) ++stop_events_;
@@ -162,7 +162,8 @@ void CircuitRun::record() {
   if (t < window.trajectory_from - 1e-9 || t > window.trajectory_until + 1e-9) return;
   const auto& edges = experiment_.circuit.edges;
   for (Eigen::Index i = 0; i < ring_->size(); ++i) {
-    const auto& r = readings_[static_cast<std::size_t>(i)];
+    const sumo::RobotPlace r = session_->place(static_cast<std::size_t>(i));
+    if (r.edge < 0) throw SimulationError(fmt::format("robot {} left the loop's edges", i));
     output::TrajectoryRow row;
     row.time = t;
     row.robot = static_cast<int>(i);
@@ -172,7 +173,7 @@ void CircuitRun::record() {
     row.x = r.x;
     row.y = r.y;
     row.edge = edges[static_cast<std::size_t>(r.edge)];
-    row.speed = r.speed;
+    row.speed = motions_[static_cast<std::size_t>(i)].speed;
     row.accel = r.acceleration;
     row.mode = decisions_.mode[i];
     row.damper = control::damperName(static_cast<control::Damper>(decisions_.damper[i]));

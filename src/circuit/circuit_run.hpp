@@ -63,7 +63,10 @@ class CircuitRun {
   control::ControlLaw law_;
   std::unique_ptr<sumo::Session> session_;
   std::vector<double> edge_offsets_;  // m, loop position of each edge's start
-  std::vector<sumo::RobotReading> readings_;
+  // m, each robot's loop position at its departure: loop position = start + SUMO's odometer,
+  // one look-up instead of road id and lane position
+  std::vector<double> start_positions_;
+  std::vector<sumo::RobotMotion> motions_;
   Eigen::ArrayXd positions_;
   std::optional<Ring> ring_;
   control::Observations observations_;

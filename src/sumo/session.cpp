@@ -5,6 +5,7 @@
 #include <libsumo/libsumo.h>
 
 #include <exception>
+#include <limits>
 #include <utility>
 
 #include "common/errors.hpp"
@@ -24,7 +25,11 @@ auto guarded(std::string_view what, Call&& call) {
 
 }  // namespace
 
-Session::Session(const SessionOptions& options) : vehicles_(options.vehicles), edges_(options.edges) {
+Session::Session(const SessionOptions& options)
+    : vehicles_(options.vehicles),
+      edges_(options.edges),
+      commanded_(options.vehicles.size(), std::numeric_limits<double>::quiet_NaN()) {
+  for (std::size_t k = 0; k < edges_.size(); ++k) edge_index_.emplace(edges_[k], static_cast<int>(k));
   guarded("load the scenario", [&] {
     // SUMO's warnings would go to the terminal whatever --log says; what they report that
     // matters (collisions, teleports) is counted through the API instead.
@@ -67,30 +72,38 @@ double Session::edgeLength(int edge) const {
                  [&] { return libsumo::Lane::getLength(edges_.at(static_cast<std::size_t>(edge)) + "_0"); });
 }
 
-void Session::read(std::vector<RobotReading>& readings) const {
-  readings.resize(vehicles_.size());
+void Session::readMotion(std::vector<RobotMotion>& motions) const {
+  motions.resize(vehicles_.size());
   guarded("read the robots", [&] {
     for (std::size_t i = 0; i < vehicles_.size(); ++i) {
-      const std::string& id = vehicles_[i];
-      RobotReading& r = readings[i];
-      const std::string road = libsumo::Vehicle::getRoadID(id);
-      r.edge = -1;
-      for (std::size_t k = 0; k < edges_.size(); ++k) {
-        if (edges_[k] == road) r.edge = static_cast<int>(k);
-      }
-      r.lane_position = libsumo::Vehicle::getLanePosition(id);
-      r.speed = libsumo::Vehicle::getSpeed(id);
-      r.acceleration = libsumo::Vehicle::getAcceleration(id);
-      const libsumo::TraCIPosition p = libsumo::Vehicle::getPosition(id);
-      r.x = p.x;
-      r.y = p.y;
+      motions[i].distance = libsumo::Vehicle::getDistance(vehicles_[i]);
+      motions[i].speed = libsumo::Vehicle::getSpeed(vehicles_[i]);
     }
+  });
+}
+
+RobotPlace Session::place(std::size_t robot) const {
+  return guarded("locate a robot", [&] {
+    const std::string& id = vehicles_.at(robot);
+    RobotPlace r;
+    const auto edge = edge_index_.find(libsumo::Vehicle::getRoadID(id));
+    r.edge = edge == edge_index_.end() ? -1 : edge->second;
+    r.lane_position = libsumo::Vehicle::getLanePosition(id);
+    r.acceleration = libsumo::Vehicle::getAcceleration(id);
+    const libsumo::TraCIPosition p = libsumo::Vehicle::getPosition(id);
+    r.x = p.x;
+    r.y = p.y;
+    return r;
   });
 }
 
 void Session::command(const double* speeds) {
   guarded("set the robots' speeds", [&] {
-    for (std::size_t i = 0; i < vehicles_.size(); ++i) libsumo::Vehicle::setSpeed(vehicles_[i], speeds[i]);
+    for (std::size_t i = 0; i < vehicles_.size(); ++i) {
+      if (speeds[i] == commanded_[i]) continue;
+      libsumo::Vehicle::setSpeed(vehicles_[i], speeds[i]);
+      commanded_[i] = speeds[i];
+    }
   });
 }
 

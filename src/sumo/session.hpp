@@ -4,19 +4,27 @@
 // teleports, close. Any error SUMO raises comes out as a jamlab::SimulationError.
 //
 // Robots are addressed by index into the vehicle ids given at start; their ids are kept
-// as strings once, so no id is built per step.
+// as strings once, so no id is built per step. Every libsumo call looks its vehicle up by
+// id, so the per-step calls are kept to the fewest the control needs: two reads (motion)
+// and one speed command, skipped when the speed is unchanged.
 
 #include <filesystem>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 namespace jamlab::sumo {
 
-// What SUMO says of one robot at the current time.
-struct RobotReading {
+// What the control needs of one robot each step.
+struct RobotMotion {
+  double distance = 0.0;  // m, SUMO's odometer since departure; negative when off the road
+  double speed = 0.0;     // m/s
+};
+
+// Where a robot is on the net, for trajectory rows and checks (four more look-ups).
+struct RobotPlace {
   int edge = -1;               // index into the edges given at start; -1 off them
   double lane_position = 0.0;  // m from the start of the edge to the front bumper
-  double speed = 0.0;          // m/s
   double acceleration = 0.0;   // m/s², over the last step
   double x = 0.0;              // m, network coordinates of the front bumper
   double y = 0.0;
@@ -46,8 +54,10 @@ class Session {
   std::size_t robots() const { return vehicles_.size(); }
   double edgeLength(int edge) const;  // m, length of the edge's first lane
 
-  void read(std::vector<RobotReading>& readings) const;
-  // Speeds to hold during the next step, one per robot [m/s].
+  void readMotion(std::vector<RobotMotion>& motions) const;
+  RobotPlace place(std::size_t robot) const;
+  // Speeds to hold during the next step, one per robot [m/s]. SUMO holds a commanded speed
+  // until told otherwise, so only changed speeds are sent.
   void command(const double* speeds);
   void step();
 
@@ -63,6 +73,8 @@ class Session {
  private:
   std::vector<std::string> vehicles_;
   std::vector<std::string> edges_;
+  std::unordered_map<std::string, int> edge_index_;
+  std::vector<double> commanded_;  // m/s, last speed sent per robot; NaN before the first
   bool open_ = false;
 };
 
