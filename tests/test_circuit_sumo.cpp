@@ -70,8 +70,8 @@ TEST_P(CircuitPerControl, TwentyRobotsSafeAndConsistentWithSumo) {
       const auto robot = static_cast<std::size_t>(i);
       worst_odometer_error =
           std::max(worst_odometer_error, std::abs(run.ring().distance()[i] - run.session().odometer(robot)));
-      // The loop position comes from SUMO's odometer; check it against SUMO's edge and lane
-      // position (the default loop: four 30 m edges in driving order).
+      // The run follows each robot's edge itself; check it against the edge SUMO reports
+      // (the default loop: four 30 m edges in driving order).
       const sumo::RobotPlace place = run.session().place(robot);
       ASSERT_GE(place.edge, 0);
       const double off = std::abs(30.0 * place.edge + place.lane_position - run.ring().position()[i]);

@@ -66,14 +66,20 @@ void CircuitRun::checkLoopMatchesNet(const std::vector<double>& intended) {
     }
     around += length;
   }
-  session_->readMotion(motions_);
-  for (std::size_t i = 0; i < motions_.size(); ++i) {
+  const double step_reach = experiment_.control.speed_limit * experiment_.run.step_length;
+  if (edge_length <= step_reach) {
+    throw InputError(fmt::format("{}: circuit.edges: edges of {} m are not longer than a robot drives in one step "
+                                 "({} m); use fewer, longer edges",
+                                 experiment_.source.string(), edge_length, step_reach));
+  }
+  for (std::size_t i = 0; i < intended.size(); ++i) {
     const sumo::RobotPlace r = session_->place(i);
     const double s = r.edge < 0 ? -1.0 : edge_offsets_[static_cast<std::size_t>(r.edge)] + r.lane_position;
     if (std::abs(s - intended[i]) > kPlacementTolerance) {
       throw SimulationError(fmt::format("SUMO placed robot {} at {} m instead of {} m", i, s, intended[i]));
     }
-    start_positions_.push_back(s - motions_[i].distance);
+    robot_edges_.push_back(static_cast<std::size_t>(r.edge));
+    lane_positions_.push_back(r.lane_position);
   }
 }
 
@@ -106,10 +112,14 @@ void CircuitRun::sense() {
   session_->readMotion(motions_);
   const double perimeter = experiment_.circuit.perimeter;
   positions_.resize(static_cast<Eigen::Index>(motions_.size()));
+  const std::size_t edges = edge_offsets_.size();
   for (std::size_t i = 0; i < motions_.size(); ++i) {
-    const double distance = motions_[i].distance;
-    if (distance < 0.0) throw SimulationError(fmt::format("robot {} left the loop's edges", i));
-    positions_[static_cast<Eigen::Index>(i)] = std::fmod(start_positions_[i] + distance, perimeter);
+    const double lane_position = motions_[i].lane_position;
+    if (lane_position < 0.0) throw SimulationError(fmt::format("robot {} left the loop's edges", i));
+    if (lane_position < lane_positions_[i]) robot_edges_[i] = (robot_edges_[i] + 1) % edges;
+    lane_positions_[i] = lane_position;
+    const double s = edge_offsets_[robot_edges_[i]] + lane_position;
+    positions_[static_cast<Eigen::Index>(i)] = s >= perimeter ? s - perimeter : s;
   }
   if (ring_) {
     ring_->update(positions_);

@@ -63,9 +63,10 @@ class CircuitRun {
   control::ControlLaw law_;
   std::unique_ptr<sumo::Session> session_;
   std::vector<double> edge_offsets_;  // m, loop position of each edge's start
-  // m, each robot's loop position at its departure: loop position = start + SUMO's odometer,
-  // one look-up instead of road id and lane position
-  std::vector<double> start_positions_;
+  // Each robot's edge, followed rather than asked of SUMO (a string per robot-step): a robot
+  // moves less than an edge per step, so its lane position falling means it took the next edge.
+  std::vector<std::size_t> robot_edges_;
+  std::vector<double> lane_positions_;  // m, at the last sensing
   std::vector<sumo::RobotMotion> motions_;
   Eigen::ArrayXd positions_;
   std::optional<Ring> ring_;

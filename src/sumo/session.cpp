@@ -76,7 +76,7 @@ void Session::readMotion(std::vector<RobotMotion>& motions) const {
   motions.resize(vehicles_.size());
   guarded("read the robots", [&] {
     for (std::size_t i = 0; i < vehicles_.size(); ++i) {
-      motions[i].distance = libsumo::Vehicle::getDistance(vehicles_[i]);
+      motions[i].lane_position = libsumo::Vehicle::getLanePosition(vehicles_[i]);
       motions[i].speed = libsumo::Vehicle::getSpeed(vehicles_[i]);
     }
   });

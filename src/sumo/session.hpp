@@ -17,8 +17,8 @@ namespace jamlab::sumo {
 
 // What the control needs of one robot each step.
 struct RobotMotion {
-  double distance = 0.0;  // m, SUMO's odometer since departure; negative when off the road
-  double speed = 0.0;     // m/s
+  double lane_position = 0.0;  // m from the start of its edge to the front bumper; negative off the road
+  double speed = 0.0;          // m/s
 };
 
 // Where a robot is on the net, for trajectory rows and checks (four more look-ups).
