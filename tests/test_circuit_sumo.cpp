@@ -192,6 +192,18 @@ TEST(CircuitPlacement, QueueStartsAtRestAndDissolves) {
   EXPECT_EQ(run.results().min_laps, 2);
 }
 
+TEST(CircuitDuration, StopsAtTheDurationShortOfTheLaps) {
+  ScratchDirectory dir;
+  const config::Experiment e = experiment(dir, {"duration=50"});
+  CircuitRun run(e, dir.path());
+  run.run();
+  run.finish();
+  EXPECT_EQ(run.results().steps, 50);
+  EXPECT_EQ(run.results().circulating_time, 50.0);
+  EXPECT_LT(run.results().max_laps, 200);
+  EXPECT_EQ(readTrajectory(dir / "trajectories.csv").size(), 20u * 51u);
+}
+
 TEST(CircuitDeterminism, SameSeedSameBytesOtherSeedOtherBytes) {
   const std::vector<std::string> noisy = {"circuit.laps=2", "noise.sigma=0.05", "control=acc2"};
   auto trajectory = [&](std::uint64_t seed) {

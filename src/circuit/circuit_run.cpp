@@ -88,7 +88,7 @@ double CircuitRun::time() const { return static_cast<double>(steps_) * experimen
 bool CircuitRun::advance() {
   decide();
   record();
-  if (finished()) return false;
+  if (finished() || time() >= experiment_.run.duration) return false;
   if (time() >= experiment_.run.max_time) {
     throw SimulationError(fmt::format("run.max_time = {} s reached with a robot still short of its {} laps",
                                       experiment_.run.max_time, experiment_.circuit.laps));

@@ -39,7 +39,7 @@ class CircuitRun {
   CircuitRun(const config::Experiment& experiment, const std::filesystem::path& directory);
 
   // One step. Returns false, after recording the final state, once every robot has done
-  // its laps; throws SimulationError past run.max_time.
+  // its laps or run.duration is reached; throws SimulationError past run.max_time.
   bool advance();
   void run();
   // Flushes the trajectory and closes SUMO.

@@ -214,6 +214,7 @@ const std::vector<Binding>& bindings() {
            }),
       bind("step_length", JAMLAB_FIELD(run.step_length), positiveReal),
       bind("max_time", JAMLAB_FIELD(run.max_time), positiveReal),
+      bind("duration", JAMLAB_FIELD(run.duration), positiveReal),
 
       bind("circuit.robots", JAMLAB_FIELD(circuit.robots), [](const Value& v) { return requireInt(v, v.integer(), 1); }),
       bind("circuit.laps", JAMLAB_FIELD(circuit.laps), [](const Value& v) { return requireInt(v, v.integer(), 1); }),

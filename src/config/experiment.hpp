@@ -27,6 +27,9 @@ struct RunSettings {
   std::uint64_t seed = 1;   // seeds SUMO and the speed noise
   double step_length = 1.0; // s; also the control's sampling time Δt (III-C)
   double max_time = 1e6;    // s; a run still going then fails rather than run forever
+  // s; the run ends here, completed, even with robots short of their laps (fixed-length runs
+  // such as benchmarks); infinite: only the laps end it
+  double duration = std::numeric_limits<double>::infinity();
 };
 
 struct CircuitSettings {
