@@ -36,14 +36,13 @@ std::string vehicleId(std::size_t robot) { return fmt::format("r{}", robot); }
 
 namespace {
 
-// The route of a robot starting on edge `first`: the loop from there, repeated so that no
-// robot reaches its route's end before the last one has done its laps (without passing,
-// robots' odometers differ by less than one lap, and the start adds less than one more).
-std::string loopFrom(const std::vector<std::string>& edges, std::size_t first) {
+// The loop in driving order, as one route every robot shares (SUMO keeps one copy of a
+// route's edge list however many vehicles use it).
+std::string loop(const std::vector<std::string>& edges) {
   std::string route;
   for (std::size_t k = 0; k < edges.size(); ++k) {
     if (k > 0) route += ' ';
-    route += edges[(first + k) % edges.size()];
+    route += edges[k];
   }
   return route;
 }
@@ -71,17 +70,17 @@ fs::path writeScenarioFiles(const config::Experiment& e, const std::vector<doubl
         e.robot.length, p.min_safety_distance, p.speed_limit,
         *std::max_element(p.acceleration.accelerations.begin(), p.acceleration.accelerations.end()), p.braking_rate,
         p.braking_rate, std::max(p.response_time, e.run.step_length));
-    for (std::size_t k = 0; k < c.edges.size(); ++k) {
-      out.print("    <route id=\"loop_from_{}\" edges=\"{}\" repeat=\"{}\"/>\n", c.edges[k], loopFrom(c.edges, k),
-                c.laps + 2);
-    }
+    // Each robot enters the loop at its edge (departEdge, an index into the route). The route
+    // repeats so that no robot reaches its end before the last one has done its laps: without
+    // passing, odometers differ by less than one lap, and the start costs less than one more.
+    out.print("    <route id=\"loop\" edges=\"{}\" repeat=\"{}\"/>\n", loop(c.edges), c.laps + 2);
     for (std::size_t i = 0; i < positions.size(); ++i) {
       const auto edge = std::min(static_cast<std::size_t>(positions[i] / edge_length), c.edges.size() - 1);
       const double depart_pos = positions[i] - static_cast<double>(edge) * edge_length;
       out.print(
-          "    <vehicle id=\"{}\" type=\"robot\" route=\"loop_from_{}\" depart=\"0\" departLane=\"0\" "
+          "    <vehicle id=\"{}\" type=\"robot\" route=\"loop\" depart=\"0\" departEdge=\"{}\" departLane=\"0\" "
           "departPos=\"{:.6f}\" departSpeed=\"0\"/>\n",
-          vehicleId(i), c.edges[edge], depart_pos);
+          vehicleId(i), edge, depart_pos);
     }
     out.print("</routes>\n");
   }
