@@ -16,7 +16,7 @@ constexpr double kPlacementTolerance = 1e-6;
 
 std::vector<std::string> vehicleIds(int robots) {
   std::vector<std::string> ids;
-  for (int i = 0; i < robots; ++i) ids.push_back(vehicleId(static_cast<std::size_t>(i)));
+  for (int i = 0; i < robots; ++i) ids.push_back(vehicleId(static_cast<std::size_t>(i), static_cast<std::size_t>(robots)));
   return ids;
 }
 

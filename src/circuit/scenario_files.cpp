@@ -32,7 +32,10 @@ std::vector<double> initialPositions(const config::Experiment& e) {
   return positions;
 }
 
-std::string vehicleId(std::size_t robot) { return fmt::format("r{}", robot); }
+std::string vehicleId(std::size_t robot, std::size_t robots) {
+  const auto width = fmt::formatted_size("{}", robots > 0 ? robots - 1 : 0);
+  return fmt::format("r{:0{}}", robot, width);
+}
 
 namespace {
 
@@ -80,7 +83,7 @@ fs::path writeScenarioFiles(const config::Experiment& e, const std::vector<doubl
       out.print(
           "    <vehicle id=\"{}\" type=\"robot\" route=\"loop\" depart=\"0\" departEdge=\"{}\" departLane=\"0\" "
           "departPos=\"{:.6f}\" departSpeed=\"0\"/>\n",
-          vehicleId(i), edge, depart_pos);
+          vehicleId(i, positions.size()), edge, depart_pos);
     }
     out.print("</routes>\n");
   }

@@ -14,7 +14,10 @@ namespace jamlab::circuit {
 // Robot k+1 is ahead of robot k for the even placement; robot 0 heads a queue.
 std::vector<double> initialPositions(const config::Experiment& experiment);
 
-std::string vehicleId(std::size_t robot);
+// SUMO's id of a robot among `robots`: "r" and the index, zero-padded to one width so that
+// index order is the ids' string order, the order of SUMO's vehicle dictionary; reading
+// robots in index order then walks that tree along neighbouring paths (cache-friendly).
+std::string vehicleId(std::size_t robot, std::size_t robots);
 
 // Writes circuit.net.xml, circuit.rou.xml and circuit.sumocfg into `directory` and returns
 // the path of the .sumocfg. The loop's edges are taken as equally long (perimeter / edges);
