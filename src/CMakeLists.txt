@@ -18,6 +18,7 @@ target_link_libraries(jamlab_sumo PRIVATE SUMO::libsumo fmt::fmt jamlab_settings
 # Outputs and the circuit scenario on top of the adapter.
 add_library(jamlab_core
   circuit/ring.cpp
+  circuit/loop_tracker.cpp
   circuit/scenario_files.cpp
   circuit/circuit_run.cpp
   output/trajectory.cpp

@@ -1,8 +1,8 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# Unit tests: the pure control library, the ring geometry and the experiment loader.
-add_executable(jamlab_unit_tests test_control_law.cpp test_ring.cpp test_experiment.cpp)
+# Unit tests: the pure control library, the ring geometry, the loop tracker and the experiment loader.
+add_executable(jamlab_unit_tests test_control_law.cpp test_ring.cpp test_loop_tracker.cpp test_experiment.cpp)
 target_link_libraries(jamlab_unit_tests PRIVATE jamlab_core GTest::gtest_main jamlab_settings)
 gtest_discover_tests(jamlab_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 

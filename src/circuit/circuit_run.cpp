@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "circuit/scenario_files.hpp"
 #include "common/errors.hpp"
@@ -72,15 +73,18 @@ void CircuitRun::checkLoopMatchesNet(const std::vector<double>& intended) {
                                  "({} m); use fewer, longer edges",
                                  experiment_.source.string(), edge_length, step_reach));
   }
+  std::vector<std::size_t> start_edges;
+  std::vector<double> start_lane_positions;
   for (std::size_t i = 0; i < intended.size(); ++i) {
     const sumo::RobotPlace r = session_->place(i);
     const double s = r.edge < 0 ? -1.0 : edge_offsets_[static_cast<std::size_t>(r.edge)] + r.lane_position;
     if (std::abs(s - intended[i]) > kPlacementTolerance) {
       throw SimulationError(fmt::format("SUMO placed robot {} at {} m instead of {} m", i, s, intended[i]));
     }
-    robot_edges_.push_back(static_cast<std::size_t>(r.edge));
-    lane_positions_.push_back(r.lane_position);
+    start_edges.push_back(static_cast<std::size_t>(r.edge));
+    start_lane_positions.push_back(r.lane_position);
   }
+  loop_.emplace(edge_offsets_, c.perimeter, std::move(start_edges), std::move(start_lane_positions));
 }
 
 double CircuitRun::time() const { return static_cast<double>(steps_) * experiment_.run.step_length; }
@@ -109,18 +113,9 @@ void CircuitRun::finish() {
 }
 
 void CircuitRun::sense() {
-  session_->readMotion(motions_);
+  session_->readMotion(lane_positions_, speeds_);
+  loop_->update(lane_positions_, positions_);
   const double perimeter = experiment_.circuit.perimeter;
-  positions_.resize(static_cast<Eigen::Index>(motions_.size()));
-  const std::size_t edges = edge_offsets_.size();
-  for (std::size_t i = 0; i < motions_.size(); ++i) {
-    const double lane_position = motions_[i].lane_position;
-    if (lane_position < 0.0) throw SimulationError(fmt::format("robot {} left the loop's edges", i));
-    if (lane_position < lane_positions_[i]) robot_edges_[i] = (robot_edges_[i] + 1) % edges;
-    lane_positions_[i] = lane_position;
-    const double s = edge_offsets_[robot_edges_[i]] + lane_position;
-    positions_[static_cast<Eigen::Index>(i)] = s >= perimeter ? s - perimeter : s;
-  }
   if (ring_) {
     ring_->update(positions_);
   } else {
@@ -130,11 +125,11 @@ void CircuitRun::sense() {
   const double stopped = experiment_.control.stopped_speed;
   for (Eigen::Index i = 0; i < ring_->size(); ++i) {
     const double previous_speed = observations_.speed[i];
-    const double speed = motions_[static_cast<std::size_t>(i)].speed;
+    const double speed = speeds_[static_cast<std::size_t>(i)];
     observations_.speed[i] = speed;
     observations_.gap[i] = ring_->gap()[i];
     const int leader = ring_->leader(i);
-    observations_.leader_speed[i] = leader >= 0 ? motions_[static_cast<std::size_t>(leader)].speed : 0.0;
+    observations_.leader_speed[i] = leader >= 0 ? speeds_[static_cast<std::size_t>(leader)] : 0.0;
     if (steps_ > 0 && speed < stopped) {
       ++stopped_robot_steps_;
       if (previous_speed >= stopped) ++stop_events_;
@@ -183,7 +178,7 @@ void CircuitRun::record() {
     row.x = r.x;
     row.y = r.y;
     row.edge = edges[static_cast<std::size_t>(r.edge)];
-    row.speed = motions_[static_cast<std::size_t>(i)].speed;
+    row.speed = speeds_[static_cast<std::size_t>(i)];
     row.accel = r.acceleration;
     row.mode = decisions_.mode[i];
     row.damper = control::damperName(static_cast<control::Damper>(decisions_.damper[i]));

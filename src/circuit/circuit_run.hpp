@@ -11,6 +11,7 @@
 #include <random>
 #include <vector>
 
+#include "circuit/loop_tracker.hpp"
 #include "circuit/ring.hpp"
 #include "config/experiment.hpp"
 #include "control/control_law.hpp"
@@ -63,11 +64,9 @@ class CircuitRun {
   control::ControlLaw law_;
   std::unique_ptr<sumo::Session> session_;
   std::vector<double> edge_offsets_;  // m, loop position of each edge's start
-  // Each robot's edge, followed rather than asked of SUMO (a string per robot-step): a robot
-  // moves less than an edge per step, so its lane position falling means it took the next edge.
-  std::vector<std::size_t> robot_edges_;
-  std::vector<double> lane_positions_;  // m, at the last sensing
-  std::vector<sumo::RobotMotion> motions_;
+  std::optional<LoopTracker> loop_;
+  std::vector<double> lane_positions_;  // m, as last read
+  std::vector<double> speeds_;          // m/s, as last read
   Eigen::ArrayXd positions_;
   std::optional<Ring> ring_;
   control::Observations observations_;

@@ -72,12 +72,13 @@ double Session::edgeLength(int edge) const {
                  [&] { return libsumo::Lane::getLength(edges_.at(static_cast<std::size_t>(edge)) + "_0"); });
 }
 
-void Session::readMotion(std::vector<RobotMotion>& motions) const {
-  motions.resize(vehicles_.size());
+void Session::readMotion(std::vector<double>& lane_positions, std::vector<double>& speeds) const {
+  lane_positions.resize(vehicles_.size());
+  speeds.resize(vehicles_.size());
   guarded("read the robots", [&] {
     for (std::size_t i = 0; i < vehicles_.size(); ++i) {
-      motions[i].lane_position = libsumo::Vehicle::getLanePosition(vehicles_[i]);
-      motions[i].speed = libsumo::Vehicle::getSpeed(vehicles_[i]);
+      lane_positions[i] = libsumo::Vehicle::getLanePosition(vehicles_[i]);
+      speeds[i] = libsumo::Vehicle::getSpeed(vehicles_[i]);
     }
   });
 }

@@ -15,12 +15,6 @@
 
 namespace jamlab::sumo {
 
-// What the control needs of one robot each step.
-struct RobotMotion {
-  double lane_position = 0.0;  // m from the start of its edge to the front bumper; negative off the road
-  double speed = 0.0;          // m/s
-};
-
 // Where a robot is on the net, for trajectory rows and checks (four more look-ups).
 struct RobotPlace {
   int edge = -1;               // index into the edges given at start; -1 off them
@@ -54,7 +48,9 @@ class Session {
   std::size_t robots() const { return vehicles_.size(); }
   double edgeLength(int edge) const;  // m, length of the edge's first lane
 
-  void readMotion(std::vector<RobotMotion>& motions) const;
+  // All the control needs each step, two look-ups a robot: lane positions [m from the start
+  // of the edge to the front bumper; negative off the road] and speeds [m/s].
+  void readMotion(std::vector<double>& lane_positions, std::vector<double>& speeds) const;
   RobotPlace place(std::size_t robot) const;
   // Speeds to hold during the next step, one per robot [m/s]. SUMO holds a commanded speed
   // until told otherwise, so only changed speeds are sent.
