@@ -167,8 +167,8 @@ void CircuitRun::record() {
   if (t < window.trajectory_from - 1e-9 || t > window.trajectory_until + 1e-9) return;
   const auto& edges = experiment_.circuit.edges;
   for (Eigen::Index i = 0; i < ring_->size(); ++i) {
-    const sumo::RobotPlace r = session_->place(static_cast<std::size_t>(i));
-    if (r.edge < 0) throw SimulationError(fmt::format("robot {} left the loop's edges", i));
+    const auto robot = static_cast<std::size_t>(i);
+    const sumo::RobotDetail r = session_->detail(robot);
     output::TrajectoryRow row;
     row.time = t;
     row.robot = static_cast<int>(i);
@@ -177,8 +177,8 @@ void CircuitRun::record() {
     row.distance = ring_->distance()[i];
     row.x = r.x;
     row.y = r.y;
-    row.edge = edges[static_cast<std::size_t>(r.edge)];
-    row.speed = speeds_[static_cast<std::size_t>(i)];
+    row.edge = edges[loop_->edge(robot)];  // SUMO's edge: the tracker follows every edge change it makes
+    row.speed = speeds_[robot];
     row.accel = r.acceleration;
     row.mode = decisions_.mode[i];
     row.damper = control::damperName(static_cast<control::Damper>(decisions_.damper[i]));

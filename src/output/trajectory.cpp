@@ -1,7 +1,8 @@
 #include "output/trajectory.hpp"
 
+#include <fmt/compile.h>
+
 #include <cmath>
-#include <iterator>
 
 #include "common/errors.hpp"
 
@@ -22,21 +23,23 @@ TrajectoryWriter::~TrajectoryWriter() {
   if (file_) std::fclose(file_);
 }
 
+// Compiled format strings (FMT_COMPILE) and an appender straight into the buffer: the
+// format is parsed once at compile time rather than once a row.
 void TrajectoryWriter::write(const TrajectoryRow& r) {
-  auto out = std::back_inserter(buffer_);
-  fmt::format_to(out, "{:.2f},{},{},{:.4f},{:.4f},{:.4f},{:.4f},{},{:.6f},{:.6f},", r.time, r.robot, r.lap, r.s,
-                 r.distance, r.x, r.y, r.edge, r.speed, r.accel);
-  if (r.mode > 0) fmt::format_to(out, "{}", r.mode);
-  fmt::format_to(out, ",{},", r.damper);
-  if (r.damper == "stopped" || r.damper == "moving") fmt::format_to(out, "{:.6f}", r.stickiness);
+  const auto out = fmt::appender(buffer_);
+  fmt::format_to(out, FMT_COMPILE("{:.2f},{},{},{:.4f},{:.4f},{:.4f},{:.4f},{},{:.6f},{:.6f},"), r.time, r.robot,
+                 r.lap, r.s, r.distance, r.x, r.y, r.edge, r.speed, r.accel);
+  if (r.mode > 0) fmt::format_to(out, FMT_COMPILE("{}"), r.mode);
+  fmt::format_to(out, FMT_COMPILE(",{},"), r.damper);
+  if (r.damper == "stopped" || r.damper == "moving") fmt::format_to(out, FMT_COMPILE("{:.6f}"), r.stickiness);
   buffer_.push_back(',');
-  if (std::isfinite(r.gap)) fmt::format_to(out, "{:.4f}", r.gap);
+  if (std::isfinite(r.gap)) fmt::format_to(out, FMT_COMPILE("{:.4f}"), r.gap);
   if (r.leader >= 0) {
-    fmt::format_to(out, ",{},{:.6f},", r.leader, r.leader_speed);
+    fmt::format_to(out, FMT_COMPILE(",{},{:.6f},"), r.leader, r.leader_speed);
   } else {
-    fmt::format_to(out, ",,,");
+    buffer_.append(std::string_view(",,,"));
   }
-  fmt::format_to(out, "{:.6f}\n", r.command);
+  fmt::format_to(out, FMT_COMPILE("{:.6f}\n"), r.command);
   if (buffer_.size() >= kFlushBytes) flush();
 }
 

@@ -90,11 +90,15 @@ RobotPlace Session::place(std::size_t robot) const {
     const auto edge = edge_index_.find(libsumo::Vehicle::getRoadID(id));
     r.edge = edge == edge_index_.end() ? -1 : edge->second;
     r.lane_position = libsumo::Vehicle::getLanePosition(id);
-    r.acceleration = libsumo::Vehicle::getAcceleration(id);
-    const libsumo::TraCIPosition p = libsumo::Vehicle::getPosition(id);
-    r.x = p.x;
-    r.y = p.y;
     return r;
+  });
+}
+
+RobotDetail Session::detail(std::size_t robot) const {
+  return guarded("read a robot's details", [&] {
+    const std::string& id = vehicles_.at(robot);
+    const libsumo::TraCIPosition p = libsumo::Vehicle::getPosition(id);
+    return RobotDetail{libsumo::Vehicle::getAcceleration(id), p.x, p.y};
   });
 }
 

@@ -15,12 +15,16 @@
 
 namespace jamlab::sumo {
 
-// Where a robot is on the net, for trajectory rows and checks (four more look-ups).
+// Where a robot is on the net, as SUMO says (two look-ups and a string): for checks.
 struct RobotPlace {
   int edge = -1;               // index into the edges given at start; -1 off them
   double lane_position = 0.0;  // m from the start of the edge to the front bumper
-  double acceleration = 0.0;   // m/s², over the last step
-  double x = 0.0;              // m, network coordinates of the front bumper
+};
+
+// What only a trajectory row needs (two look-ups).
+struct RobotDetail {
+  double acceleration = 0.0;  // m/s², over the last step
+  double x = 0.0;             // m, network coordinates of the front bumper
   double y = 0.0;
 };
 
@@ -52,6 +56,7 @@ class Session {
   // of the edge to the front bumper; negative off the road] and speeds [m/s].
   void readMotion(std::vector<double>& lane_positions, std::vector<double>& speeds) const;
   RobotPlace place(std::size_t robot) const;
+  RobotDetail detail(std::size_t robot) const;
   // Speeds to hold during the next step, one per robot [m/s]. SUMO holds a commanded speed
   // until told otherwise, so only changed speeds are sent.
   void command(const double* speeds);
