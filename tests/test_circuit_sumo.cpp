@@ -4,10 +4,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <map>
 #include <sstream>
 
 #include "circuit/circuit_run.hpp"
+#include "common/errors.hpp"
 #include "config/experiment.hpp"
 #include "test_support.hpp"
 
@@ -186,6 +188,30 @@ TEST(CircuitPlacement, QueueStartsAtRestAndDissolves) {
   EXPECT_NEAR(run.ring().position()[1], 10.0 - 3.5, 1e-9);
   EXPECT_NEAR(run.ring().position()[19], std::fmod(10.0 - 19 * 3.5 + 120.0, 120.0), 1e-9);
   EXPECT_EQ(run.ring().leader(1), 0);
+  run.run();
+  run.finish();
+  EXPECT_EQ(run.results().collisions, 0);
+  EXPECT_EQ(run.results().min_laps, 2);
+}
+
+// The loop tracker needs every edge longer than a robot drives in a step (2.1 m here).
+TEST(CircuitRing, EdgesShorterThanOneStepAreAnInputError) {
+  ScratchDirectory dir;
+  const std::string make_ring = std::string(JAMLAB_SOURCE_DIR) + "/scripts/make-ring --perimeter 8 --edges 4 --out " +
+                                dir.path().string() + " > /dev/null";
+  ASSERT_EQ(std::system(make_ring.c_str()), 0);
+  const config::Experiment e = config::loadExperiment(dir / "ring.toml", {"circuit.robots=1"});
+  EXPECT_THROW(CircuitRun(e, dir.path()), InputError);
+}
+
+// A ring from scripts/make-ring drives like the circuit: every robot does its laps.
+TEST(CircuitRing, MakeRingNetsRun) {
+  ScratchDirectory dir;
+  const std::string make_ring = std::string(JAMLAB_SOURCE_DIR) + "/scripts/make-ring --perimeter 300 --edges 5 --out " +
+                                dir.path().string() + " > /dev/null";
+  ASSERT_EQ(std::system(make_ring.c_str()), 0);
+  const config::Experiment e = config::loadExperiment(dir / "ring.toml", {"circuit.robots=50", "circuit.laps=2"});
+  CircuitRun run(e, dir.path());
   run.run();
   run.finish();
   EXPECT_EQ(run.results().collisions, 0);
