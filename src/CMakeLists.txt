@@ -25,10 +25,12 @@ endif()
 add_library(jamlab_sumo sumo/session.cpp)
 target_include_directories(jamlab_sumo PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(jamlab_sumo PRIVATE SUMO::libsumo fmt::fmt jamlab_settings)
+target_compile_definitions(jamlab_sumo PRIVATE JAMLAB_SUMO_HOME="${SUMO_HOME}")
 
 # Outputs and the circuit scenario on top of the adapter.
 add_library(jamlab_core
   circuit/ring.cpp
+  circuit/loop_tracker.cpp
   circuit/scenario_files.cpp
   circuit/circuit_run.cpp
   plant/plant_run.cpp

@@ -42,6 +42,18 @@ TEST(AnalyzeCli, AJamSeededByADelayIsFoundMovingUpstream) {
   EXPECT_NE(readFile(dir / "stdout").find("front speed -"), std::string::npos) << readFile(dir / "stdout");
 }
 
+// SUMO checks the net against its schema, which it finds through SUMO_HOME; a user's shell
+// need not set it.
+TEST(RunCli, WorksWithoutSumoHomeInTheEnvironment) {
+  ScratchDirectory dir;
+  writeFile(dir / "exp.toml", "[circuit]\nrobots = 4\nlaps = 1\n");
+  EXPECT_EQ(jamlab(dir, "run " + (dir / "exp.toml").string() + " --out " + (dir / "run").string()), 0);
+  const std::string command = "env -u SUMO_HOME " + std::string(JAMLAB_BINARY) + " run " + (dir / "exp.toml").string() +
+                              " --out " + (dir / "bare").string() + " > /dev/null 2> " + (dir / "err").string();
+  const int raw = std::system(command.c_str());
+  EXPECT_EQ(WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, 0) << readFile(dir / "err");
+}
+
 TEST(AnalyzeCli, MissingOrMalformedTrajectoryIsAnInputError) {
   ScratchDirectory dir;
   EXPECT_EQ(jamlab(dir, "analyze " + (dir / "none.csv").string()), 2);

@@ -5,10 +5,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <map>
 #include <sstream>
 
 #include "circuit/circuit_run.hpp"
+#include "common/errors.hpp"
 #include "config/experiment.hpp"
 #include "test_support.hpp"
 
@@ -65,10 +67,18 @@ TEST_P(CircuitPerControl, TwentyRobotsSafeAndConsistentWithSumo) {
                        "perturbation.duration=20"});
   CircuitRun run(e, dir.path());
   double worst_odometer_error = 0.0;
+  double worst_position_error = 0.0;
   while (run.advance()) {
     for (Eigen::Index i = 0; i < run.ring().size(); ++i) {
+      const auto robot = static_cast<std::size_t>(i);
       worst_odometer_error =
-          std::max(worst_odometer_error, std::abs(run.ring().distance()[i] - run.session().odometer(static_cast<std::size_t>(i))));
+          std::max(worst_odometer_error, std::abs(run.ring().distance()[i] - run.session().odometer(robot)));
+      // The run follows each robot's edge itself; check it against the edge SUMO reports
+      // (the default loop: four 30 m edges in driving order).
+      const sumo::RobotPlace place = run.session().place(robot);
+      ASSERT_GE(place.edge, 0);
+      const double off = std::abs(30.0 * place.edge + place.lane_position - run.ring().position()[i]);
+      worst_position_error = std::max(worst_position_error, std::min(off, 120.0 - off));
     }
   }
   run.finish();
@@ -77,6 +87,7 @@ TEST_P(CircuitPerControl, TwentyRobotsSafeAndConsistentWithSumo) {
   EXPECT_EQ(results.collisions, 0);
   EXPECT_EQ(results.teleports, 0);
   EXPECT_LT(worst_odometer_error, 1e-6);
+  EXPECT_LT(worst_position_error, 1e-6);
   EXPECT_EQ(results.min_laps, 3);
   EXPECT_LE(results.max_laps, 4);
   for (Eigen::Index i = 0; i < run.ring().size(); ++i) {
@@ -205,6 +216,42 @@ TEST(CircuitPlacement, QueueStartsAtRestAndDissolves) {
   run.finish();
   EXPECT_EQ(run.results().collisions, 0);
   EXPECT_EQ(run.results().min_laps, 2);
+}
+
+// The loop tracker needs every edge longer than a robot drives in a step (2.1 m here).
+TEST(CircuitRing, EdgesShorterThanOneStepAreAnInputError) {
+  ScratchDirectory dir;
+  const std::string make_ring = std::string(JAMLAB_SOURCE_DIR) + "/scripts/make-ring --perimeter 8 --edges 4 --out " +
+                                dir.path().string() + " > /dev/null";
+  ASSERT_EQ(std::system(make_ring.c_str()), 0);
+  const config::Experiment e = config::loadExperiment(dir / "ring.toml", {"circuit.robots=1"});
+  EXPECT_THROW(CircuitRun(e, dir.path()), InputError);
+}
+
+// A ring from scripts/make-ring drives like the circuit: every robot does its laps.
+TEST(CircuitRing, MakeRingNetsRun) {
+  ScratchDirectory dir;
+  const std::string make_ring = std::string(JAMLAB_SOURCE_DIR) + "/scripts/make-ring --perimeter 300 --edges 5 --out " +
+                                dir.path().string() + " > /dev/null";
+  ASSERT_EQ(std::system(make_ring.c_str()), 0);
+  const config::Experiment e = config::loadExperiment(dir / "ring.toml", {"circuit.robots=50", "circuit.laps=2"});
+  CircuitRun run(e, dir.path());
+  run.run();
+  run.finish();
+  EXPECT_EQ(run.results().collisions, 0);
+  EXPECT_EQ(run.results().min_laps, 2);
+}
+
+TEST(CircuitDuration, StopsAtTheDurationShortOfTheLaps) {
+  ScratchDirectory dir;
+  const config::Experiment e = experiment(dir, {"duration=50"});
+  CircuitRun run(e, dir.path());
+  run.run();
+  run.finish();
+  EXPECT_EQ(run.results().steps, 50);
+  EXPECT_EQ(run.results().circulating_time, 50.0);
+  EXPECT_LT(run.results().max_laps, 200);
+  EXPECT_EQ(readTrajectory(dir / "trajectories.csv").size(), 20u * 51u);
 }
 
 TEST(CircuitDeterminism, SameSeedSameBytesOtherSeedOtherBytes) {

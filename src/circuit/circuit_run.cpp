@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "circuit/scenario_files.hpp"
 #include "common/errors.hpp"
@@ -16,7 +17,7 @@ constexpr double kPlacementTolerance = 1e-6;
 
 std::vector<std::string> vehicleIds(int robots) {
   std::vector<std::string> ids;
-  for (int i = 0; i < robots; ++i) ids.push_back(vehicleId(static_cast<std::size_t>(i)));
+  for (int i = 0; i < robots; ++i) ids.push_back(vehicleId(static_cast<std::size_t>(i), static_cast<std::size_t>(robots)));
   return ids;
 }
 
@@ -72,14 +73,24 @@ void CircuitRun::checkLoopMatchesNet(const std::vector<double>& intended) {
     }
     around += length;
   }
-  session_->read(readings_);
-  for (std::size_t i = 0; i < readings_.size(); ++i) {
-    const auto& r = readings_[i];
+  const double step_reach = experiment_.control.speed_limit * experiment_.run.step_length;
+  if (edge_length <= step_reach) {
+    throw InputError(fmt::format("{}: circuit.edges: edges of {} m are not longer than a robot drives in one step "
+                                 "({} m); use fewer, longer edges",
+                                 experiment_.source.string(), edge_length, step_reach));
+  }
+  std::vector<std::size_t> start_edges;
+  std::vector<double> start_lane_positions;
+  for (std::size_t i = 0; i < intended.size(); ++i) {
+    const sumo::RobotPlace r = session_->place(i);
     const double s = r.edge < 0 ? -1.0 : edge_offsets_[static_cast<std::size_t>(r.edge)] + r.lane_position;
     if (std::abs(s - intended[i]) > kPlacementTolerance) {
       throw SimulationError(fmt::format("SUMO placed robot {} at {} m instead of {} m", i, s, intended[i]));
     }
+    start_edges.push_back(static_cast<std::size_t>(r.edge));
+    start_lane_positions.push_back(r.lane_position);
   }
+  loop_.emplace(edge_offsets_, c.perimeter, std::move(start_edges), std::move(start_lane_positions));
 }
 
 double CircuitRun::time() const { return static_cast<double>(steps_) * experiment_.run.step_length; }
@@ -87,7 +98,7 @@ double CircuitRun::time() const { return static_cast<double>(steps_) * experimen
 bool CircuitRun::advance() {
   decide();
   record();
-  if (finished()) return false;
+  if (finished() || time() >= experiment_.run.duration) return false;
   if (time() >= experiment_.run.max_time) {
     throw SimulationError(fmt::format("max_time = {} s reached with a robot still short of its {} laps",
                                       experiment_.run.max_time, experiment_.circuit.laps));
@@ -108,15 +119,9 @@ void CircuitRun::finish() {
 }
 
 void CircuitRun::sense() {
-  session_->read(readings_);
+  session_->readMotion(lane_positions_, speeds_);
+  loop_->update(lane_positions_, positions_);
   const double perimeter = experiment_.circuit.perimeter;
-  positions_.resize(static_cast<Eigen::Index>(readings_.size()));
-  for (std::size_t i = 0; i < readings_.size(); ++i) {
-    const auto& r = readings_[i];
-    if (r.edge < 0) throw SimulationError(fmt::format("robot {} left the loop's edges", i));
-    const double s = edge_offsets_[static_cast<std::size_t>(r.edge)] + r.lane_position;
-    positions_[static_cast<Eigen::Index>(i)] = s >= perimeter ? s - perimeter : s;
-  }
   if (ring_) {
     ring_->update(positions_);
   } else {
@@ -127,10 +132,10 @@ void CircuitRun::sense() {
   Eigen::ArrayXd leader_speed(ring_->size());
   for (Eigen::Index i = 0; i < ring_->size(); ++i) {
     const double previous_speed = observations_.speed[i];
-    const double speed = readings_[static_cast<std::size_t>(i)].speed;
+    const double speed = speeds_[static_cast<std::size_t>(i)];
     observations_.speed[i] = speed;
     const int leader = ring_->leader(i);
-    leader_speed[i] = leader >= 0 ? readings_[static_cast<std::size_t>(leader)].speed : 0.0;
+    leader_speed[i] = leader >= 0 ? speeds_[static_cast<std::size_t>(leader)] : 0.0;
     if (steps_ > 0 && speed < stopped) {
       ++stopped_robot_steps_;
       if (previous_speed >= stopped) ++stop_events_;
@@ -175,7 +180,8 @@ void CircuitRun::record() {
   if (t < window.trajectory_from - 1e-9 || t > window.trajectory_until + 1e-9) return;
   const auto& edges = experiment_.circuit.edges;
   for (Eigen::Index i = 0; i < ring_->size(); ++i) {
-    const auto& r = readings_[static_cast<std::size_t>(i)];
+    const auto robot = static_cast<std::size_t>(i);
+    const sumo::RobotDetail r = session_->detail(robot);
     output::TrajectoryRow row;
     row.time = t;
     row.robot = static_cast<int>(i);
@@ -184,8 +190,8 @@ void CircuitRun::record() {
     row.distance = ring_->distance()[i];
     row.x = r.x;
     row.y = r.y;
-    row.edge = edges[static_cast<std::size_t>(r.edge)];
-    row.speed = r.speed;
+    row.edge = edges[loop_->edge(robot)];  // SUMO's edge: the tracker follows every edge change it makes
+    row.speed = speeds_[robot];
     row.accel = r.acceleration;
     row.mode = decisions_.mode[i];
     row.damper = control::damperName(static_cast<control::Damper>(decisions_.damper[i]));

@@ -12,6 +12,7 @@
 #include <random>
 #include <vector>
 
+#include "circuit/loop_tracker.hpp"
 #include "circuit/ring.hpp"
 #include "config/experiment.hpp"
 #include "control/control_law.hpp"
@@ -40,7 +41,7 @@ class CircuitRun {
   CircuitRun(const config::Experiment& experiment, const std::filesystem::path& directory);
 
   // One step. Returns false, after recording the final state, once every robot has done
-  // its laps; throws SimulationError past run.max_time.
+  // its laps or run.duration is reached; throws SimulationError past run.max_time.
   bool advance();
   void run();
   // Flushes the trajectory and closes SUMO.
@@ -64,7 +65,9 @@ class CircuitRun {
   control::ControlLaw law_;
   std::unique_ptr<sumo::Session> session_;
   std::vector<double> edge_offsets_;  // m, loop position of each edge's start
-  std::vector<sumo::RobotReading> readings_;
+  std::optional<LoopTracker> loop_;
+  std::vector<double> lane_positions_;  // m, as last read
+  std::vector<double> speeds_;          // m/s, as last read
   Eigen::ArrayXd positions_;
   std::optional<Ring> ring_;
   control::Observations observations_;

@@ -33,18 +33,20 @@ std::vector<double> initialPositions(const config::Experiment& e) {
   return positions;
 }
 
-std::string vehicleId(std::size_t robot) { return fmt::format("r{}", robot); }
+std::string vehicleId(std::size_t robot, std::size_t robots) {
+  const auto width = fmt::formatted_size("{}", robots > 0 ? robots - 1 : 0);
+  return fmt::format("r{:0{}}", robot, width);
+}
 
 namespace {
 
-// The route of a robot starting on edge `first`: the loop from there, repeated so that no
-// robot reaches its route's end before the last one has done its laps (without passing,
-// robots' odometers differ by less than one lap, and the start adds less than one more).
-std::string loopFrom(const std::vector<std::string>& edges, std::size_t first) {
+// The loop in driving order, as one route every robot shares (SUMO keeps one copy of a
+// route's edge list however many vehicles use it).
+std::string loop(const std::vector<std::string>& edges) {
   std::string route;
   for (std::size_t k = 0; k < edges.size(); ++k) {
     if (k > 0) route += ' ';
-    route += edges[(first + k) % edges.size()];
+    route += edges[k];
   }
   return route;
 }
@@ -64,17 +66,17 @@ fs::path writeScenarioFiles(const config::Experiment& e, const std::vector<doubl
     out.print("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<!-- Written by jamlab for experiment {} -->\n<routes>\n",
               e.name);
     out.print("{}", scenario::robotVType(e));
-    for (std::size_t k = 0; k < c.edges.size(); ++k) {
-      out.print("    <route id=\"loop_from_{}\" edges=\"{}\" repeat=\"{}\"/>\n", c.edges[k], loopFrom(c.edges, k),
-                c.laps + 2);
-    }
+    // Each robot enters the loop at its edge (departEdge, an index into the route). The route
+    // repeats so that no robot reaches its end before the last one has done its laps: without
+    // passing, odometers differ by less than one lap, and the start costs less than one more.
+    out.print("    <route id=\"loop\" edges=\"{}\" repeat=\"{}\"/>\n", loop(c.edges), c.laps + 2);
     for (std::size_t i = 0; i < positions.size(); ++i) {
       const auto edge = std::min(static_cast<std::size_t>(positions[i] / edge_length), c.edges.size() - 1);
       const double depart_pos = positions[i] - static_cast<double>(edge) * edge_length;
       out.print(
-          "    <vehicle id=\"{}\" type=\"robot\" route=\"loop_from_{}\" depart=\"0\" departLane=\"0\" "
+          "    <vehicle id=\"{}\" type=\"robot\" route=\"loop\" depart=\"0\" departEdge=\"{}\" departLane=\"0\" "
           "departPos=\"{:.6f}\" departSpeed=\"0\"/>\n",
-          vehicleId(i), c.edges[edge], depart_pos);
+          vehicleId(i, positions.size()), edge, depart_pos);
     }
     out.print("</routes>\n");
   }

@@ -251,6 +251,7 @@ const std::vector<Binding>& bindings() {
       bind("max_time", JAMLAB_FIELD(run.max_time), positiveReal),
       bind("allow_collisions", JAMLAB_FIELD(run.allow_collisions), [](const Value& v) { return v.boolean(); }),
       bind("allow_teleports", JAMLAB_FIELD(run.allow_teleports), [](const Value& v) { return v.boolean(); }),
+      bind("duration", JAMLAB_FIELD(run.duration), positiveReal),
 
       bind("circuit.robots", JAMLAB_FIELD(circuit.robots), [](const Value& v) { return requireInt(v, v.integer(), 1); }),
       bind("circuit.laps", JAMLAB_FIELD(circuit.laps), [](const Value& v) { return requireInt(v, v.integer(), 1); }),

@@ -31,6 +31,9 @@ struct RunSettings {
   double max_time = 1e6;    // s; a run still going then fails rather than run forever
   bool allow_collisions = false;  // a run with a collision otherwise counts as failed
   bool allow_teleports = false;   // likewise for a teleport
+  // s; the run ends here, completed, even with robots short of their laps (fixed-length runs
+  // such as benchmarks); infinite: only the laps end it
+  double duration = std::numeric_limits<double>::infinity();
 };
 
 struct CircuitSettings {

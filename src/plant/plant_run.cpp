@@ -195,7 +195,7 @@ void PlantRun::setNextStop(std::size_t robot) {
   r.plan.pop_front();
   const Place& place = places_.at(stop.place);
   const int current = route_states_[robot].route_index;
-  const double here = readings_[robot].lane_position;
+  const double here = lane_positions_[robot];
   for (int k = current; k < static_cast<int>(r.route.size()); ++k) {
     if (r.route[static_cast<std::size_t>(k)] == place.edge && (k > current || place.target >= here - kEps)) {
       r.next_route_index = k;
@@ -231,8 +231,13 @@ void PlantRun::run() {
 }
 
 void PlantRun::sense() {
-  session_->read(readings_);
+  session_->readMotion(lane_positions_, speeds_);
   session_->readRouteStates(route_states_);
+}
+
+// The edge a robot is on, from its place in the route: no road-id look-up needed.
+int PlantRun::currentEdge(std::size_t robot) const {
+  return robots_[robot].route.at(static_cast<std::size_t>(route_states_[robot].route_index));
 }
 
 void PlantRun::handleStopEvents() {
@@ -252,7 +257,7 @@ void PlantRun::handleStopEvents() {
       setNextStop(i);
     }
     // Stop events and queueing: standing still anywhere, or away from its stops.
-    const bool standing = readings_[i].speed < stopped_speed;
+    const bool standing = speeds_[i] < stopped_speed;
     if (standing && !r.was_standing) {
       ++totals_.stop_events;
       if (r.standing_at.empty()) ++totals_.congestion_stop_events;
@@ -307,7 +312,7 @@ void PlantRun::depart(std::size_t robot) {
 double PlantRun::positionOnRoute(std::size_t robot) const {
   const Robot& r = robots_[robot];
   const auto k = static_cast<std::size_t>(route_states_[robot].route_index);
-  return r.route_offset.at(k) + readings_[robot].lane_position;
+  return r.route_offset.at(k) + lane_positions_[robot];
 }
 
 double PlantRun::distanceToNextStop(std::size_t robot) const {
@@ -335,12 +340,12 @@ void PlantRun::senseLeader(std::size_t robot, double range, int& leader, double&
   for (std::size_t j = 0; j < robots_.size(); ++j) {
     if (j == robot || !session_->active(j)) continue;
     const Robot& other = robots_[j];
-    const int other_edge = readings_[j].edge;
+    const int other_edge = currentEdge(j);
     // On my route ahead: the first occurrence of its edge in front of me.
     for (int k = my_index; k < static_cast<int>(me.route.size()); ++k) {
       if (me.route[static_cast<std::size_t>(k)] != other_edge) continue;
-      if (k == my_index && readings_[j].lane_position <= readings_[robot].lane_position) continue;
-      consider(j, me.route_offset[static_cast<std::size_t>(k)] + readings_[j].lane_position - length - me_at);
+      if (k == my_index && lane_positions_[j] <= lane_positions_[robot]) continue;
+      consider(j, me.route_offset[static_cast<std::size_t>(k)] + lane_positions_[j] - length - me_at);
       break;
     }
     // Coming from another branch into an edge of my route: projected by distance to the merge.
@@ -353,7 +358,7 @@ void PlantRun::senseLeader(std::size_t robot, double range, int& leader, double&
         const bool same_branch = other.route[static_cast<std::size_t>(m - 1)] == me.route[static_cast<std::size_t>(k - 1)];
         const double other_distance =
             other.route_offset[static_cast<std::size_t>(m)] - (other.route_offset[static_cast<std::size_t>(other_index)] +
-                                                              readings_[j].lane_position);
+                                                              lane_positions_[j]);
         // Ties go to the robot on the main or passing lane; intermediate lanes yield.
         const bool i_yield = plantEdges()[static_cast<std::size_t>(me.route[static_cast<std::size_t>(k - 1)])].kind ==
                              LaneKind::intermediate;
@@ -382,9 +387,9 @@ void PlantRun::decide() {
     int leader = -1;
     double gap = control::kNoLeader;
     senseLeader(i, destination, leader, gap);
-    observations_.speed[k] = readings_[i].speed;
+    observations_.speed[k] = speeds_[i];
     observations_.gap[k] = gap;
-    observations_.leader_speed[k] = leader >= 0 ? readings_[static_cast<std::size_t>(leader)].speed : 0.0;
+    observations_.leader_speed[k] = leader >= 0 ? speeds_[static_cast<std::size_t>(leader)] : 0.0;
     observations_.destination[k] = destination;
     leaders_[i] = leader;
   }
@@ -399,20 +404,21 @@ void PlantRun::record() {
   for (std::size_t i = 0; i < robots_.size(); ++i) {
     if (!session_->active(i)) continue;
     const auto k = static_cast<Eigen::Index>(i);
-    const auto& reading = readings_[i];
-    const EdgeInfo& edge = plantEdges()[static_cast<std::size_t>(reading.edge)];
-    const double length = edge_length_[static_cast<std::size_t>(reading.edge)];
+    const int edge_index = currentEdge(i);
+    const EdgeInfo& edge = plantEdges()[static_cast<std::size_t>(edge_index)];
+    const double length = edge_length_[static_cast<std::size_t>(edge_index)];
+    const sumo::RobotDetail detail = session_->detail(i);
     output::TrajectoryRow row;
     row.time = t;
     row.robot = static_cast<int>(i);
     row.lap = robots_[i].products;
-    row.s = std::fmod(edge.loop_start + (edge.loop_end - edge.loop_start) * reading.lane_position / length, 120.0);
+    row.s = std::fmod(edge.loop_start + (edge.loop_end - edge.loop_start) * lane_positions_[i] / length, 120.0);
     row.distance = route_states_[i].odometer;
-    row.x = reading.x;
-    row.y = reading.y;
+    row.x = detail.x;
+    row.y = detail.y;
     row.edge = edge.id;
-    row.speed = reading.speed;
-    row.accel = reading.acceleration;
+    row.speed = speeds_[i];
+    row.accel = detail.acceleration;
     row.mode = decisions_.mode[k];
     row.damper = control::damperName(static_cast<control::Damper>(decisions_.damper[k]));
     row.stickiness = decisions_.stickiness[k];

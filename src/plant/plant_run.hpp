@@ -96,6 +96,7 @@ class PlantRun {
   void arrive(std::size_t robot);
   void depart(std::size_t robot);
 
+  int currentEdge(std::size_t robot) const;
   double positionOnRoute(std::size_t robot) const;
   double distanceToNextStop(std::size_t robot) const;
   // The nearest robot ahead within `range` along the robot's route, including robots on
@@ -108,7 +109,8 @@ class PlantRun {
   std::map<std::string, Place> places_;
   std::vector<double> edge_length_;  // m, per plant edge
   std::vector<Robot> robots_;
-  std::vector<sumo::RobotReading> readings_;
+  std::vector<double> lane_positions_;  // m from the start of the current edge
+  std::vector<double> speeds_;          // m/s
   std::vector<sumo::RouteState> route_states_;
   control::Observations observations_;
   control::Decisions decisions_;

@@ -4,10 +4,16 @@
 
 #include <libsumo/libsumo.h>
 
+#include <cstdlib>
 #include <exception>
+#include <limits>
 #include <utility>
 
 #include "common/errors.hpp"
+
+#ifndef JAMLAB_SUMO_HOME
+#error "JAMLAB_SUMO_HOME must name SUMO's data directory"
+#endif
 
 namespace jamlab::sumo {
 namespace {
@@ -25,7 +31,14 @@ auto guarded(std::string_view what, Call&& call) {
 }  // namespace
 
 Session::Session(const SessionOptions& options)
-    : vehicles_(options.vehicles), active_(options.vehicles.size(), true), edges_(options.edges) {
+    : vehicles_(options.vehicles),
+      active_(options.vehicles.size(), true),
+      edges_(options.edges),
+      commanded_(options.vehicles.size(), std::numeric_limits<double>::quiet_NaN()) {
+  for (std::size_t k = 0; k < edges_.size(); ++k) edge_index_.emplace(edges_[k], static_cast<int>(k));
+  // SUMO finds its XML schemas (for the network check below) under SUMO_HOME; without it
+  // it would try to fetch them from the web. Default to the installation CMake found.
+  setenv("SUMO_HOME", JAMLAB_SUMO_HOME, 0);
   try {
     // SUMO's warnings would go to the terminal whatever --log says; what they report that
     // matters (collisions, teleports) is counted through the API instead. The network is
@@ -78,32 +91,43 @@ double Session::edgeLength(int edge) const {
                  [&] { return libsumo::Lane::getLength(edges_.at(static_cast<std::size_t>(edge)) + "_0"); });
 }
 
-void Session::read(std::vector<RobotReading>& readings) const {
-  readings.resize(vehicles_.size());
+void Session::readMotion(std::vector<double>& lane_positions, std::vector<double>& speeds) const {
+  lane_positions.resize(vehicles_.size());
+  speeds.resize(vehicles_.size());
   guarded("read the robots", [&] {
     for (std::size_t i = 0; i < vehicles_.size(); ++i) {
       if (!active_[i]) continue;
-      const std::string& id = vehicles_[i];
-      RobotReading& r = readings[i];
-      const std::string road = libsumo::Vehicle::getRoadID(id);
-      r.edge = -1;
-      for (std::size_t k = 0; k < edges_.size(); ++k) {
-        if (edges_[k] == road) r.edge = static_cast<int>(k);
-      }
-      r.lane_position = libsumo::Vehicle::getLanePosition(id);
-      r.speed = libsumo::Vehicle::getSpeed(id);
-      r.acceleration = libsumo::Vehicle::getAcceleration(id);
-      const libsumo::TraCIPosition p = libsumo::Vehicle::getPosition(id);
-      r.x = p.x;
-      r.y = p.y;
+      lane_positions[i] = libsumo::Vehicle::getLanePosition(vehicles_[i]);
+      speeds[i] = libsumo::Vehicle::getSpeed(vehicles_[i]);
     }
+  });
+}
+
+RobotPlace Session::place(std::size_t robot) const {
+  return guarded("locate a robot", [&] {
+    const std::string& id = vehicles_.at(robot);
+    RobotPlace r;
+    const auto edge = edge_index_.find(libsumo::Vehicle::getRoadID(id));
+    r.edge = edge == edge_index_.end() ? -1 : edge->second;
+    r.lane_position = libsumo::Vehicle::getLanePosition(id);
+    return r;
+  });
+}
+
+RobotDetail Session::detail(std::size_t robot) const {
+  return guarded("read a robot's details", [&] {
+    const std::string& id = vehicles_.at(robot);
+    const libsumo::TraCIPosition p = libsumo::Vehicle::getPosition(id);
+    return RobotDetail{libsumo::Vehicle::getAcceleration(id), p.x, p.y};
   });
 }
 
 void Session::command(const double* speeds) {
   guarded("set the robots' speeds", [&] {
     for (std::size_t i = 0; i < vehicles_.size(); ++i) {
-      if (active_[i]) libsumo::Vehicle::setSpeed(vehicles_[i], speeds[i]);
+      if (!active_[i] || speeds[i] == commanded_[i]) continue;
+      libsumo::Vehicle::setSpeed(vehicles_[i], speeds[i]);
+      commanded_[i] = speeds[i];
     }
   });
 }

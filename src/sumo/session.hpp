@@ -4,10 +4,13 @@
 // teleports, close. Any error SUMO raises comes out as a jamlab::SimulationError.
 //
 // Robots are addressed by index into the vehicle ids given at start; their ids are kept
-// as strings once, so no id is built per step.
+// as strings once, so no id is built per step. Every libsumo call looks its vehicle up by
+// id, so the per-step calls are kept to the fewest the control needs: two reads (motion)
+// and one speed command, skipped when the speed is unchanged.
 
 #include <filesystem>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "common/errors.hpp"
@@ -22,13 +25,16 @@ class LoadError : public SimulationError {
   using SimulationError::SimulationError;
 };
 
-// What SUMO says of one robot at the current time.
-struct RobotReading {
+// Where a robot is on the net, as SUMO says (two look-ups and a string): for checks.
+struct RobotPlace {
   int edge = -1;               // index into the edges given at start; -1 off them
   double lane_position = 0.0;  // m from the start of the edge to the front bumper
-  double speed = 0.0;          // m/s
-  double acceleration = 0.0;   // m/s², over the last step
-  double x = 0.0;              // m, network coordinates of the front bumper
+};
+
+// What only a trajectory row needs (two look-ups).
+struct RobotDetail {
+  double acceleration = 0.0;  // m/s², over the last step
+  double x = 0.0;             // m, network coordinates of the front bumper
   double y = 0.0;
 };
 
@@ -71,8 +77,13 @@ class Session {
   std::size_t robots() const { return vehicles_.size(); }
   double edgeLength(int edge) const;  // m, length of the edge's first lane
 
-  void read(std::vector<RobotReading>& readings) const;
-  // Speeds to hold during the next step, one per robot [m/s].
+  // All the control needs each step, two look-ups a robot: lane positions [m from the start
+  // of the edge to the front bumper; negative off the road] and speeds [m/s].
+  void readMotion(std::vector<double>& lane_positions, std::vector<double>& speeds) const;
+  RobotPlace place(std::size_t robot) const;
+  RobotDetail detail(std::size_t robot) const;
+  // Speeds to hold during the next step, one per robot [m/s]. SUMO holds a commanded speed
+  // until told otherwise, so only changed speeds are sent.
   void command(const double* speeds);
   void step();
 
@@ -105,6 +116,8 @@ class Session {
   std::vector<std::string> vehicles_;
   std::vector<bool> active_;
   std::vector<std::string> edges_;
+  std::unordered_map<std::string, int> edge_index_;
+  std::vector<double> commanded_;  // m/s, last speed sent per robot; NaN before the first
   bool open_ = false;
 };
 
