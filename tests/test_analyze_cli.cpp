@@ -2,11 +2,8 @@
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
-#include <sys/wait.h>
 
-#include <cstdlib>
-
-#include "test_support.hpp"
+#include "cli_support.hpp"
 
 namespace jamlab {
 namespace {
@@ -16,10 +13,7 @@ using jamlab::testing::ScratchDirectory;
 using jamlab::testing::writeFile;
 
 int jamlab(const ScratchDirectory& dir, const std::string& arguments) {
-  const std::string command = std::string(JAMLAB_BINARY) + " " + arguments + " > " + (dir / "stdout").string() +
-                              " 2> " + (dir / "stderr").string();
-  const int raw = std::system(command.c_str());
-  return WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  return jamlab::testing::runJamlab(dir, arguments).status;
 }
 
 TEST(AnalyzeCli, AJamSeededByADelayIsFoundMovingUpstream) {

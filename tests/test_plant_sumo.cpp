@@ -4,30 +4,21 @@
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
-#include <sys/wait.h>
 
-#include <cstdlib>
 #include <map>
 #include <regex>
 #include <sstream>
 
+#include "cli_support.hpp"
 #include "plant/layout.hpp"
-#include "test_support.hpp"
 
 namespace jamlab::plant {
 namespace {
 
 using jamlab::testing::readFile;
+using jamlab::testing::runJamlab;
 using jamlab::testing::ScratchDirectory;
 using jamlab::testing::writeFile;
-
-int runJamlab(const ScratchDirectory& dir, const std::string& arguments, std::string* error_text = nullptr) {
-  const std::string command =
-      std::string(JAMLAB_BINARY) + " " + arguments + " > " + (dir / "stdout").string() + " 2> " + (dir / "stderr").string();
-  const int raw = std::system(command.c_str());
-  if (error_text) *error_text = readFile(dir / "stderr");
-  return WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-}
 
 std::vector<std::string> splitOn(const std::string& text, char separator) {
   std::vector<std::string> parts;
@@ -93,8 +84,8 @@ TEST_P(PlantPerControl, EveryProductDischargedEveryStationVisitedWithItsFullDwel
   writeFile(file, "scenario = \"plant\"\ncontrol = \"" + GetParam() +
                       "\"\nseed = 4\n[plant]\nrobots = 6\nproducts = 24\nprobability = 0.6\n");
   const auto out = dir / "run";
-  std::string error;
-  ASSERT_EQ(runJamlab(dir, "run " + file.string() + " --out " + out.string(), &error), 0) << error;
+  const auto run = runJamlab(dir, "run " + file.string() + " --out " + out.string());
+  ASSERT_EQ(run.status, 0) << run.stderr_text;
 
   const auto summary = nlohmann::json::parse(readFile(out / "summary.json"));
   const auto& results = summary["results"];
@@ -165,7 +156,7 @@ TEST(PlantRouteChoice, LightTasksUseThePassingLanes) {
   ScratchDirectory dir;
   const auto file = dir / "plant.toml";
   writeFile(file, "scenario = \"plant\"\n[plant]\nrobots = 4\nproducts = 12\nprobability = 0.1\n");
-  ASSERT_EQ(runJamlab(dir, "run " + file.string() + " --out " + (dir / "run").string()), 0);
+  ASSERT_EQ(runJamlab(dir, "run " + file.string() + " --out " + (dir / "run").string()).status, 0);
   const std::string trajectory = readFile(dir / "run" / "trajectories.csv");
   for (const char* edge : {",pass_right,", ",pass_bottom,", ",pass_left,", ",link_nw_in,"}) {
     EXPECT_NE(trajectory.find(edge), std::string::npos) << edge;
@@ -189,9 +180,9 @@ TEST_P(PlantBadInput, OneLineExitTwoNoRunDirectory) {
   ScratchDirectory dir;
   const auto file = dir / "plant.toml";
   writeFile(file, std::string("scenario = \"plant\"\n[plant]\n") + GetParam().plant_table);
-  std::string error;
-  EXPECT_EQ(runJamlab(dir, "run " + file.string() + " --out " + (dir / "run").string(), &error), 2);
-  EXPECT_EQ(error, "jamlab: error: " + file.string() + GetParam().message + "\n");
+  const auto run = runJamlab(dir, "run " + file.string() + " --out " + (dir / "run").string());
+  EXPECT_EQ(run.status, 2);
+  EXPECT_EQ(run.stderr_text, "jamlab: error: " + file.string() + GetParam().message + "\n");
   EXPECT_FALSE(std::filesystem::exists(dir / "run"));
   EXPECT_FALSE(std::filesystem::exists(dir / "run.partial"));
 }
