@@ -15,6 +15,7 @@
 #include <toml++/toml.h>
 
 #include "common/errors.hpp"
+#include "config/toml_input.hpp"
 
 #ifndef JAMLAB_DATA_DIR
 #error "JAMLAB_DATA_DIR must name the directory holding net/"
@@ -603,13 +604,7 @@ Experiment loadExperimentText(std::string_view text, const fs::path& file, const
   e.plant.net = fs::path(JAMLAB_DATA_DIR) / "net" / "plant.net.xml";
   e.plant.stations = fs::path(JAMLAB_DATA_DIR) / "additional" / "plant.add.xml";
 
-  toml::table table;
-  try {
-    table = toml::parse(text, file.string());
-  } catch (const toml::parse_error& error) {
-    throw InputError(fmt::format("{}:{}:{}: {}", file.string(), error.source().begin.line, error.source().begin.column,
-                                 error.description()));
-  }
+  const toml::table table = parseToml(text, file);
   const Origin from_file{file.string(), file.parent_path()};
   Origins origins;
   applyTable(table, "", from_file, e, origins);

@@ -11,6 +11,7 @@
 #include <csignal>
 #include <fcntl.h>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <sstream>
 
@@ -18,6 +19,7 @@
 
 #include "common/errors.hpp"
 #include "config/experiment.hpp"
+#include "config/toml_input.hpp"
 
 namespace jamlab::sweep {
 namespace {
@@ -198,13 +200,9 @@ void writeResults(const SweepPlan& plan, const std::map<std::size_t, std::string
 SweepPlan loadSweep(const fs::path& file, const fs::path& out_override) {
   std::error_code ec;
   if (!fs::is_regular_file(file, ec)) throw InputError(fmt::format("{}: no such sweep file", file.string()));
-  toml::table table;
-  try {
-    table = toml::parse_file(file.string());
-  } catch (const toml::parse_error& error) {
-    throw InputError(fmt::format("{}:{}:{}: {}", file.string(), error.source().begin.line, error.source().begin.column,
-                                 error.description()));
-  }
+  std::ifstream in(file, std::ios::binary);
+  const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  const toml::table table = config::parseToml(text, file);
   SweepPlan plan;
   plan.source = file;
   for (const auto& [name, node] : table) {
