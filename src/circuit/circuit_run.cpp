@@ -128,8 +128,18 @@ void CircuitRun::sense() {
     ring_.emplace(perimeter, experiment_.robot.length, positions_);
   }
 
+  // What the law sees of the robot ahead is robot.sensing_delay old (the start state until
+  // then): the last delay + 1 steps sit in a ring of preallocated slots, oldest read.
+  if (sensed_gap_.empty()) {
+    const auto slots = 1 + static_cast<std::size_t>(std::lround(experiment_.robot.sensing_delay / experiment_.run.step_length));
+    sensed_gap_.assign(slots, Eigen::ArrayXd(ring_->size()));
+    sensed_leader_speed_.assign(slots, Eigen::ArrayXd(ring_->size()));
+  }
+  const std::size_t slot = sensed_steps_ % sensed_gap_.size();
+  sensed_gap_[slot] = ring_->gap();
+  Eigen::ArrayXd& leader_speed = sensed_leader_speed_[slot];
+
   const double stopped = experiment_.control.stopped_speed;
-  Eigen::ArrayXd leader_speed(ring_->size());
   for (Eigen::Index i = 0; i < ring_->size(); ++i) {
     const double previous_speed = observations_.speed[i];
     const double speed = speeds_[static_cast<std::size_t>(i)];
@@ -141,13 +151,10 @@ void CircuitRun::sense() {
       if (previous_speed >= stopped) ++stop_events_;
     }
   }
-  // What the law sees of the robot ahead is robot.sensing_delay old (the start state until then).
-  sensed_.emplace_back(ring_->gap(), std::move(leader_speed));
-  const auto delay_steps =
-      static_cast<std::size_t>(std::lround(experiment_.robot.sensing_delay / experiment_.run.step_length));
-  while (sensed_.size() > delay_steps + 1) sensed_.pop_front();
-  observations_.gap = sensed_.front().first;
-  observations_.leader_speed = sensed_.front().second;
+  ++sensed_steps_;
+  const std::size_t oldest = sensed_steps_ < sensed_gap_.size() ? 0 : sensed_steps_ % sensed_gap_.size();
+  observations_.gap = sensed_gap_[oldest];
+  observations_.leader_speed = sensed_leader_speed_[oldest];
 }
 
 void CircuitRun::decide() {

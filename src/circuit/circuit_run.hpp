@@ -6,7 +6,6 @@
 #include <nlohmann/json.hpp>
 
 #include <filesystem>
-#include <deque>
 #include <memory>
 #include <optional>
 #include <random>
@@ -71,8 +70,10 @@ class CircuitRun {
   Eigen::ArrayXd positions_;
   std::optional<Ring> ring_;
   control::Observations observations_;
-  // Gap and leader speed of the last robot.sensing_delay / Δt + 1 steps, oldest first.
-  std::deque<std::pair<Eigen::ArrayXd, Eigen::ArrayXd>> sensed_;
+  // Gap and leader speed of the last robot.sensing_delay / Δt + 1 steps, slots written in turn.
+  std::vector<Eigen::ArrayXd> sensed_gap_;
+  std::vector<Eigen::ArrayXd> sensed_leader_speed_;
+  std::size_t sensed_steps_ = 0;
   control::Decisions decisions_;
   std::optional<output::TrajectoryWriter> trajectory_;
   std::mt19937_64 noise_source_;
