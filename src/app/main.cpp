@@ -79,7 +79,7 @@ int runCommand(const RunRequest& request) {
   fmt::print("{}: {} {} robots, control {}: {} {:.0f} s, mean velocity {:.3f} m/s, {} collisions, {} teleports "
              "({:.1f} s wall) -> {}\n",
              experiment.name, experiment.run.scenario, plant ? experiment.plant.robots : experiment.circuit.robots,
-             control::lawName(experiment.run.control), time_key, r[time_key].get<double>(),
+             config::controlName(experiment.run), time_key, r[time_key].get<double>(),
              r["mean_velocity"].get<double>(), r["collisions"].get<long long>(), r["teleports"].get<long long>(),
              outcome.wall_time, destination.string());
   return 0;

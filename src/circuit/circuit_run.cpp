@@ -45,7 +45,8 @@ CircuitRun::CircuitRun(const config::Experiment& experiment, const std::filesyst
   const auto configuration = writeScenarioFiles(experiment, intended, directory);
   try {
     session_ = std::make_unique<sumo::Session>(sumo::SessionOptions{
-        configuration, directory / "sumo.log", vehicleIds(experiment.circuit.robots), experiment.circuit.edges});
+        configuration, directory / "sumo.log", vehicleIds(experiment.circuit.robots), experiment.circuit.edges,
+        experiment.run.sumo_model.empty()});
   } catch (const sumo::LoadError& error) {
     // The rest of the scenario is written by jamlab from checked input: the net is to blame.
     throw InputError(fmt::format("{}: circuit.net: SUMO cannot load {} ({}; SUMO's messages above say why)",
@@ -103,6 +104,10 @@ bool CircuitRun::advance() {
     throw SimulationError(fmt::format("max_time = {} s reached with a robot still short of its {} laps",
                                       experiment_.run.max_time, experiment_.circuit.laps));
   }
+  if (static_cast<double>(standstill_steps_) * experiment_.run.step_length >= experiment_.run.stall_time) {
+    throw SimulationError(fmt::format("every robot has stood still for stall_time = {} s (a deadlock) at t = {} s",
+                                      experiment_.run.stall_time, time()));
+  }
   actuate();
   sense();
   return true;
@@ -140,6 +145,7 @@ void CircuitRun::sense() {
   Eigen::ArrayXd& leader_speed = sensed_leader_speed_[slot];
 
   const double stopped = experiment_.control.stopped_speed;
+  bool all_stopped = true;
   for (Eigen::Index i = 0; i < ring_->size(); ++i) {
     const double previous_speed = observations_.speed[i];
     const double speed = speeds_[static_cast<std::size_t>(i)];
@@ -150,7 +156,9 @@ void CircuitRun::sense() {
       ++stopped_robot_steps_;
       if (previous_speed >= stopped) ++stop_events_;
     }
+    all_stopped = all_stopped && speed < stopped;
   }
+  standstill_steps_ = steps_ > 0 && all_stopped ? standstill_steps_ + 1 : 0;
   ++sensed_steps_;
   const std::size_t oldest = sensed_steps_ < sensed_gap_.size() ? 0 : sensed_steps_ % sensed_gap_.size();
   observations_.gap = sensed_gap_[oldest];
@@ -158,6 +166,15 @@ void CircuitRun::sense() {
 }
 
 void CircuitRun::decide() {
+  if (!experiment_.run.sumo_model.empty()) {
+    // SUMO's model decides inside SUMO's step: nothing to command, no mode or damper.
+    decisions_.resize(observations_.speed.size());
+    decisions_.command.setConstant(std::numeric_limits<double>::quiet_NaN());
+    decisions_.mode.setZero();
+    decisions_.damper.setConstant(-1);
+    decisions_.stickiness.setZero();
+    return;
+  }
   law_.decide(observations_, decisions_);
 
   const auto& p = experiment_.perturbation;
@@ -201,7 +218,8 @@ void CircuitRun::record() {
     row.speed = speeds_[robot];
     row.accel = r.acceleration;
     row.mode = decisions_.mode[i];
-    row.damper = control::damperName(static_cast<control::Damper>(decisions_.damper[i]));
+    row.damper = decisions_.damper[i] < 0 ? std::string_view{}
+                                          : control::damperName(static_cast<control::Damper>(decisions_.damper[i]));
     row.stickiness = decisions_.stickiness[i];
     row.gap = observations_.gap[i];
     row.leader = ring_->leader(i);
@@ -212,7 +230,7 @@ void CircuitRun::record() {
 }
 
 void CircuitRun::actuate() {
-  session_->command(decisions_.command.data());
+  if (experiment_.run.sumo_model.empty()) session_->command(decisions_.command.data());
   session_->step();
   ++steps_;
   collisions_ += session_->collisions();

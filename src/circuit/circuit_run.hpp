@@ -84,6 +84,7 @@ class CircuitRun {
   long long teleports_ = 0;
   long long stopped_robot_steps_ = 0;
   long long stop_events_ = 0;
+  long long standstill_steps_ = 0;  // consecutive steps with every robot stopped
 };
 
 }  // namespace jamlab::circuit

@@ -1,6 +1,7 @@
 #include "config/experiment.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
 #include <cmath>
@@ -25,6 +26,10 @@ namespace jamlab::config {
 namespace {
 
 namespace fs = std::filesystem;
+
+// SUMO's car-following models a circuit can run instead of jamlab's laws (carFollowModel).
+constexpr const char* kSumoModels[] = {"Krauss", "IDM", "EIDM", "ACC", "CACC", "W99"};
+constexpr std::string_view kSumoParameterPrefix = "sumo.parameters.";
 
 constexpr double kPlantMainLoop = 120.0;  // m, the plant's main lane (IV-A)
 
@@ -167,7 +172,6 @@ nlohmann::ordered_json toJson(const T& x) {
   return x;
 }
 nlohmann::ordered_json toJson(const fs::path& p) { return p.string(); }
-nlohmann::ordered_json toJson(control::Law law) { return std::string(control::lawName(law)); }
 nlohmann::ordered_json toJson(control::ModeTwo mode) { return std::string(control::modeTwoName(mode)); }
 
 std::string_view placementName(Placement p) {
@@ -229,12 +233,29 @@ const std::vector<Binding>& bindings() {
              if (s != "circuit" && s != "plant") v.fail(fmt::format("unknown scenario '{}' (known: circuit, plant)", s));
              return s;
            }),
-      bind("control", JAMLAB_FIELD(run.control),
+      Binding{"control",
+              [](const Value& v, Experiment& e) {
+                const std::string s = v.text();
+                e.run.sumo_model.clear();
+                if (s.rfind("sumo:", 0) == 0) {
+                  for (const char* model : kSumoModels) {
+                    if (s.substr(5) == model) {
+                      e.run.sumo_model = model;
+                      return;
+                    }
+                  }
+                  v.fail(fmt::format("unknown SUMO model '{}' (known: {})", s.substr(5), fmt::join(kSumoModels, ", ")));
+                }
+                if (!control::parseLaw(s, e.run.control)) {
+                  v.fail(fmt::format("unknown control '{}' (known: previous, acc1, acc2, sumo:<model>)", s));
+                }
+              },
+              [](const Experiment& e) -> nlohmann::ordered_json { return controlName(e.run); }},
+      bind("sumo.sigma", JAMLAB_FIELD(run.sumo_sigma),
            [](const Value& v) {
-             const std::string s = v.text();
-             control::Law law{};
-             if (!control::parseLaw(s, law)) v.fail(fmt::format("unknown control '{}' (known: previous, acc1, acc2)", s));
-             return law;
+             const double x = v.real();
+             if (!(x >= 0.0 && x <= 1.0)) v.fail(fmt::format("must lie in [0, 1], got {}", x));
+             return x;
            }),
       bind("seed", JAMLAB_FIELD(run.seed),
            [](const Value& v) {
@@ -250,6 +271,7 @@ const std::vector<Binding>& bindings() {
              return x;
            }),
       bind("max_time", JAMLAB_FIELD(run.max_time), positiveReal),
+      bind("stall_time", JAMLAB_FIELD(run.stall_time), positiveReal),
       bind("allow_collisions", JAMLAB_FIELD(run.allow_collisions), [](const Value& v) { return v.boolean(); }),
       bind("allow_teleports", JAMLAB_FIELD(run.allow_teleports), [](const Value& v) { return v.boolean(); }),
       bind("duration", JAMLAB_FIELD(run.duration), positiveReal),
@@ -352,6 +374,7 @@ const std::vector<Binding>& bindings() {
       bind("noise.sigma", JAMLAB_FIELD(noise.sigma), nonNegativeReal),
 
       bind("output.trajectory", JAMLAB_FIELD(output.trajectory), [](const Value& v) { return v.boolean(); }),
+      bind("output.fcd", JAMLAB_FIELD(output.fcd), [](const Value& v) { return v.boolean(); }),
       bind("output.trajectory_from", JAMLAB_FIELD(output.trajectory_from), nonNegativeReal),
       bind("output.trajectory_until", JAMLAB_FIELD(output.trajectory_until),
            [](const Value& v) {
@@ -403,6 +426,20 @@ const Binding& findBinding(std::string_view key, const Origin& origin) {
 using Origins = std::map<std::string, std::string, std::less<>>;
 
 // Applies every leaf of a TOML table, tables flattened to dotted keys.
+// One key: a bound parameter, or a free vType attribute of a SUMO model.
+void applyKey(const std::string& key, const Value& value, const Origin& origin, Experiment& e) {
+  if (key.rfind(kSumoParameterPrefix, 0) == 0) {
+    const std::string attribute = key.substr(kSumoParameterPrefix.size());
+    const bool name_ok = !attribute.empty() && std::all_of(attribute.begin(), attribute.end(), [](char c) {
+      return std::isalnum(static_cast<unsigned char>(c)) || c == '_';
+    });
+    if (!name_ok) value.fail("is not a vType attribute name");
+    e.run.sumo_parameters[attribute] = value.real();
+    return;
+  }
+  findBinding(key, origin).read(value, e);
+}
+
 void applyTable(const toml::table& table, const std::string& prefix, const Origin& origin, Experiment& e,
                 Origins& origins) {
   for (const auto& [name, node] : table) {
@@ -411,7 +448,7 @@ void applyTable(const toml::table& table, const std::string& prefix, const Origi
       applyTable(*sub, key, origin, e, origins);
       continue;
     }
-    findBinding(key, origin).read(Value(node, origin, key), e);
+    applyKey(key, Value(node, origin, key), origin, e);
     origins[key] = origin.where;
   }
 }
@@ -531,6 +568,10 @@ void validateCircuit(const Experiment& e, Fail fail) {
   if (e.perturbation.duration > 0.0 && e.perturbation.robot >= c.robots) {
     fail("perturbation.robot", fmt::format("there is no robot {} among {} (robots count from 0)", e.perturbation.robot, c.robots));
   }
+  if (e.perturbation.duration >= e.run.stall_time) {
+    fail("stall_time", fmt::format("must be longer than perturbation.duration = {} s, or the braking reads as a deadlock",
+                                   e.perturbation.duration));
+  }
   if (e.perturbation.duration > 0.0 && e.perturbation.start >= e.run.max_time) {
     fail("perturbation.start", fmt::format("{} s is not before max_time = {} s", e.perturbation.start, e.run.max_time));
   }
@@ -540,6 +581,15 @@ void validateCircuit(const Experiment& e, Fail fail) {
     }
   }
   checkNetwork(e, fail);
+}
+
+// SUMO's models drive by themselves: jamlab's disturbances would need its speed override.
+template <class Fail>
+void validateSumoModel(const Experiment& e, Fail fail) {
+  if (e.run.scenario == "plant") fail("control", "SUMO's models run on the circuit only");
+  if (e.noise.sigma > 0.0) fail("noise.sigma", "applies to jamlab's controls only; use sumo.sigma for SUMO's models");
+  if (e.perturbation.duration > 0.0) fail("perturbation.duration", "applies to jamlab's controls only");
+  if (e.robot.sensing_delay > 0.0) fail("robot.sensing_delay", "applies to jamlab's controls only");
 }
 
 template <class Fail>
@@ -576,6 +626,7 @@ void validate(const Experiment& e, const Origins& origins) {
     fail("robot.sensing_delay", fmt::format("must be a whole number of steps of {} s, got {}", e.run.step_length,
                                             e.robot.sensing_delay));
   }
+  if (!e.run.sumo_model.empty()) validateSumoModel(e, fail);
   if (e.run.scenario == "plant") {
     validatePlant(e, fail);
   } else {
@@ -617,12 +668,16 @@ Experiment loadExperimentText(std::string_view text, const fs::path& file, const
       if (node.is_table()) {
         throw InputError(fmt::format("{}: {}: a table cannot be set", from_override.where, name));
       }
-      findBinding(name, from_override).read(Value(node, from_override, name), e);
+      applyKey(name, Value(node, from_override, name), from_override, e);
       origins[name] = from_override.where;
     }
   }
   validate(e, origins);
   return e;
+}
+
+std::string controlName(const RunSettings& run) {
+  return run.sumo_model.empty() ? std::string(control::lawName(run.control)) : "sumo:" + run.sumo_model;
 }
 
 nlohmann::ordered_json resolvedConfiguration(const Experiment& experiment) {
@@ -636,6 +691,7 @@ nlohmann::ordered_json resolvedConfiguration(const Experiment& experiment) {
     }
     (*target)[std::string(rest)] = b.write(experiment);
   }
+  json["sumo"]["parameters"] = experiment.run.sumo_parameters;
   return json;
 }
 

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <limits>
+#include <map>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -26,9 +27,16 @@ enum class Placement {
 struct RunSettings {
   std::string scenario = "circuit";
   control::Law control = control::Law::acc1;
+  // `control = "sumo:<model>"`: SUMO's own car-following model drives (no speed override);
+  // empty when one of jamlab's laws does. One of Krauss, IDM, EIDM, ACC, CACC, W99.
+  std::string sumo_model;
+  double sumo_sigma = 0.0;  // driver imperfection of Krauss-type models (vType sigma)
+  // Further vType attributes of the model (`sumo.parameters.delta = 4`); SUMO checks them.
+  std::map<std::string, double> sumo_parameters;
   std::uint64_t seed = 1;   // seeds SUMO and the speed noise
   double step_length = 1.0; // s; also the control's sampling time Δt (III-C)
   double max_time = 1e6;    // s; a run still going then fails rather than run forever
+  double stall_time = 600.0;  // s; a circuit run whose robots all stand still this long fails (a deadlock)
   bool allow_collisions = false;  // a run with a collision otherwise counts as failed
   bool allow_teleports = false;   // likewise for a teleport
   // s; the run ends here, completed, even with robots short of their laps (fixed-length runs
@@ -80,6 +88,7 @@ struct NoiseSettings {
 
 struct OutputSettings {
   bool trajectory = true;                                             // write trajectories.csv
+  bool fcd = false;  // also SUMO's own --fcd-output (fcd.xml), e.g. to check the trajectory against
   double trajectory_from = 0.0;                                       // s, first time written
   double trajectory_until = std::numeric_limits<double>::infinity();  // s, last time written
 };
@@ -106,6 +115,9 @@ Experiment loadExperiment(const std::filesystem::path& file, const std::vector<s
 // it throws for any text (the fuzz target holds it to that).
 Experiment loadExperimentText(std::string_view text, const std::filesystem::path& source,
                               const std::vector<std::string>& overrides = {});
+
+// "previous", "acc1", "acc2" or "sumo:<model>".
+std::string controlName(const RunSettings& run);
 
 // Every parameter as resolved, keyed as in the experiment file.
 nlohmann::ordered_json resolvedConfiguration(const Experiment& experiment);

@@ -39,7 +39,8 @@ void TrajectoryWriter::write(const TrajectoryRow& r) {
   } else {
     buffer_.append(std::string_view(",,,"));
   }
-  fmt::format_to(out, FMT_COMPILE("{:.6f}\n"), r.command);
+  if (!std::isnan(r.command)) fmt::format_to(out, FMT_COMPILE("{:.6f}"), r.command);
+  buffer_.push_back('\n');
   if (buffer_.size() >= kFlushBytes) flush();
 }
 

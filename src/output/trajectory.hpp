@@ -28,7 +28,7 @@ struct TrajectoryRow {
   double gap = 0.0;           // m; infinite writes an empty cell (no leader)
   int leader = -1;            // -1 writes empty cells for leader and leader_speed
   double leader_speed = 0.0;  // m/s
-  double command = 0.0;       // m/s, speed sent for the next step
+  double command = 0.0;       // m/s, speed sent for the next step; NaN writes an empty cell (SUMO drives)
 };
 
 class TrajectoryWriter {

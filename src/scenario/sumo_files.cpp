@@ -9,12 +9,21 @@ namespace jamlab::scenario {
 
 std::string robotVType(const config::Experiment& e) {
   const auto& p = e.control;
+  const auto& run = e.run;
+  // With a SUMO model the experiment's own model and its parameters; else SUMO's default
+  // (Krauss, sigma 0), which drives only when nobody overrides the speed.
+  std::string model;
+  if (!run.sumo_model.empty()) {
+    model = fmt::format(" carFollowModel=\"{}\"", run.sumo_model);
+    for (const auto& [attribute, value] : run.sumo_parameters) model += fmt::format(" {}=\"{}\"", attribute, value);
+  }
   return fmt::format(
       "    <vType id=\"robot\" length=\"{}\" width=\"0.4\" minGap=\"{}\" maxSpeed=\"{}\" accel=\"{}\" decel=\"{}\" "
-      "emergencyDecel=\"{}\" tau=\"{}\" sigma=\"0\" speedFactor=\"1\" speedDev=\"0\"/>\n",
+      "emergencyDecel=\"{}\" tau=\"{}\" sigma=\"{}\" speedFactor=\"1\" speedDev=\"0\"{}/>\n",
       e.robot.length, p.min_safety_distance, p.speed_limit,
       *std::max_element(p.acceleration.accelerations.begin(), p.acceleration.accelerations.end()), p.braking_rate,
-      p.braking_rate, std::max(p.response_time, e.run.step_length));
+      p.braking_rate, std::max(p.response_time, e.run.step_length), run.sumo_model.empty() ? 0.0 : run.sumo_sigma,
+      model);
 }
 
 void writeSumoConfiguration(const std::filesystem::path& path, const config::Experiment& e, const SumoConfiguration& files) {
@@ -30,8 +39,11 @@ void writeSumoConfiguration(const std::filesystem::path& path, const config::Exp
             fmt::arg("name", e.name), fmt::arg("net", files.net), fmt::arg("routes", files.routes));
   if (!files.additional.empty()) out.print("        <additional-files value=\"{}\"/>\n", files.additional);
   out.print("    </input>\n");
-  if (!files.stop_output.empty()) {
-    out.print("    <output>\n        <stop-output value=\"{}\"/>\n    </output>\n", files.stop_output);
+  if (!files.stop_output.empty() || e.output.fcd) {
+    out.print("    <output>\n");
+    if (!files.stop_output.empty()) out.print("        <stop-output value=\"{}\"/>\n", files.stop_output);
+    if (e.output.fcd) out.print("        <fcd-output value=\"fcd.xml\"/>\n");
+    out.print("    </output>\n");
   }
   out.print(R"(    <time>
         <step-length value="{step}"/>

@@ -59,9 +59,11 @@ Session::Session(const SessionOptions& options)
       throw SimulationError(fmt::format("SUMO inserted {} of {} robots at the start (see {})", present,
                                         vehicles_.size(), options.log.string()));
     }
-    guarded("take over the robots' speed", [this] {
-      for (const std::string& id : vehicles_) libsumo::Vehicle::setSpeedMode(id, 0);
-    });
+    if (options.take_control) {
+      guarded("take over the robots' speed", [this] {
+        for (const std::string& id : vehicles_) libsumo::Vehicle::setSpeedMode(id, 0);
+      });
+    }
   } catch (const SimulationError&) {
     closeQuietly();
     throw;

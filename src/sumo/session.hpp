@@ -57,6 +57,7 @@ struct SessionOptions {
   std::filesystem::path log;            // SUMO's messages go here, not to the terminal
   std::vector<std::string> vehicles;    // robot ids, all departing at the first step
   std::vector<std::string> edges;       // edges whose names a reading resolves to indices
+  bool take_control = true;             // false: SUMO's own model drives (no speed mode 0)
 };
 
 class Session {

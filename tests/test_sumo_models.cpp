@@ -1,0 +1,104 @@
+// SUMO's own car-following models as controls: no speed override, the same trajectory and
+// summary files, and a trajectory that agrees with SUMO's own --fcd-output of the run.
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <map>
+#include <regex>
+#include <sstream>
+
+#include "cli_support.hpp"
+
+namespace jamlab {
+namespace {
+
+using jamlab::testing::readFile;
+using jamlab::testing::runJamlab;
+using jamlab::testing::ScratchDirectory;
+using jamlab::testing::writeFile;
+
+struct State {
+  double s = 0.0;
+  double speed = 0.0;
+};
+
+// fcd.xml as (time, robot) → loop position and speed; the circuit's edges are 30 m each.
+std::map<std::pair<double, int>, State> readFcd(const std::filesystem::path& path) {
+  const std::map<std::string, double> edge_start{{"top", 0.0}, {"right", 30.0}, {"bottom", 60.0}, {"left", 90.0}};
+  const std::regex timestep(R"re(<timestep time="([0-9.]+)")re");
+  const std::regex vehicle(R"re(<vehicle id="r(\d+)".*?speed="([0-9.]+)" pos="([0-9.]+)" lane="([a-z]+)_0")re");
+  std::map<std::pair<double, int>, State> states;
+  std::istringstream in(readFile(path));
+  double time = -1.0;
+  for (std::string line; std::getline(in, line);) {
+    std::smatch m;
+    if (std::regex_search(line, m, timestep)) {
+      time = std::stod(m[1]);
+    } else if (std::regex_search(line, m, vehicle)) {
+      states[{time, std::stoi(m[1])}] = {std::fmod(edge_start.at(m[4]) + std::stod(m[3]), 120.0), std::stod(m[2])};
+    }
+  }
+  return states;
+}
+
+class SumoModel : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(SumoModel, TrajectoryAgreesWithSumosFcdOutput) {
+  ScratchDirectory dir;
+  writeFile(dir / "exp.toml", "control = \"sumo:" + GetParam() +
+                                  "\"\n[sumo]\nsigma = 0.0\n[circuit]\nlaps = 3\n[output]\nfcd = true\n");
+  const auto run = runJamlab(dir, "run " + (dir / "exp.toml").string() + " --out " + (dir / "run").string());
+  ASSERT_EQ(run.status, 0) << run.stderr_text;
+
+  const auto summary = nlohmann::json::parse(readFile(dir / "run" / "summary.json"));
+  EXPECT_EQ(summary["configuration"]["control"], "sumo:" + GetParam());
+  EXPECT_EQ(summary["results"]["collisions"], 0);
+  EXPECT_GE(summary["results"]["laps"]["min"].get<int>(), 3);
+  EXPECT_NE(readFile(dir / "run" / "circuit.rou.xml").find("carFollowModel=\"" + GetParam() + "\""), std::string::npos);
+
+  const auto fcd = readFcd(dir / "run" / "fcd.xml");
+  std::istringstream in(readFile(dir / "run" / "trajectories.csv"));
+  std::string line;
+  std::getline(in, line);
+  std::size_t compared = 0;
+  double worst_s = 0.0, worst_speed = 0.0;
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    std::stringstream fields(line);
+    for (std::string cell; std::getline(fields, cell, ',');) cells.push_back(cell);
+    if (line.back() == ',') cells.emplace_back();
+    ASSERT_EQ(cells.size(), 17u) << line;
+    EXPECT_EQ(cells[10] + cells[11] + cells[12] + cells[16], "") << "mode, damper, D and command are ours only: " << line;
+    const auto it = fcd.find({std::stod(cells[0]), std::stoi(cells[1])});
+    ASSERT_NE(it, fcd.end()) << line;
+    double ds = std::abs(std::stod(cells[3]) - it->second.s);
+    ds = std::min(ds, 120.0 - ds);  // across the wrap
+    worst_s = std::max(worst_s, ds);
+    worst_speed = std::max(worst_speed, std::abs(std::stod(cells[8]) - it->second.speed));
+    ++compared;
+  }
+  EXPECT_GT(compared, 20u * 100u);
+  // fcd.xml rounds to 0.01: positions and speeds agree to that rounding.
+  EXPECT_LT(worst_s, 0.0051);
+  EXPECT_LT(worst_speed, 0.0051);
+}
+
+INSTANTIATE_TEST_SUITE_P(Models, SumoModel, ::testing::Values("Krauss", "IDM"));
+
+TEST(SumoModelInput, UnknownModelAndOurDisturbancesAreBadInput) {
+  ScratchDirectory dir;
+  writeFile(dir / "exp.toml", "control = \"sumo:Gipps\"\n");
+  auto run = runJamlab(dir, "run " + (dir / "exp.toml").string() + " --out " + (dir / "run").string());
+  EXPECT_EQ(run.status, 2);
+  EXPECT_EQ(run.stderr_text, "jamlab: error: " + (dir / "exp.toml").string() +
+                                 ": control: unknown SUMO model 'Gipps' (known: Krauss, IDM, EIDM, ACC, CACC, W99)\n");
+  writeFile(dir / "exp.toml", "control = \"sumo:IDM\"\n[noise]\nsigma = 0.1\n");
+  run = runJamlab(dir, "run " + (dir / "exp.toml").string() + " --out " + (dir / "run").string());
+  EXPECT_EQ(run.status, 2);
+  EXPECT_NE(run.stderr_text.find("noise.sigma: applies to jamlab's controls only"), std::string::npos) << run.stderr_text;
+  EXPECT_FALSE(std::filesystem::exists(dir / "run"));
+}
+
+}  // namespace
+}  // namespace jamlab
