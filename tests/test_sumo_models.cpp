@@ -86,6 +86,34 @@ TEST_P(SumoModel, TrajectoryAgreesWithSumosFcdOutput) {
 
 INSTANTIATE_TEST_SUITE_P(Models, SumoModel, ::testing::Values("Krauss", "IDM"));
 
+class SugiyamaPreset : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(SugiyamaPreset, TwentyTwoCarsCirculateSafely) {
+  ScratchDirectory dir;
+  const auto run = runJamlab(dir, "run " + std::string(JAMLAB_SOURCE_DIR) + "/experiments/sugiyama-ring.toml --set control=" +
+                                      GetParam() + " --set circuit.laps=2 --out " + (dir / "run").string());
+  ASSERT_EQ(run.status, 0) << run.stderr_text;
+  const auto summary = nlohmann::json::parse(readFile(dir / "run" / "summary.json"));
+  EXPECT_EQ(summary["configuration"]["circuit"]["robots"], 22);
+  EXPECT_EQ(summary["configuration"]["circuit"]["perimeter"], 230.0);
+  EXPECT_EQ(summary["results"]["collisions"], 0);
+  EXPECT_EQ(summary["results"]["laps"]["min"], 2);
+}
+
+INSTANTIATE_TEST_SUITE_P(Controls, SugiyamaPreset, ::testing::Values("sumo:Krauss", "sumo:IDM", "acc1"),
+                         [](const ::testing::TestParamInfo<std::string>& param) {
+                           return param.param == "acc1" ? std::string("acc1") : param.param.substr(5);
+                         });
+
+TEST(SumoModelInput, OutputDirectoryWithAColonIsBadInput) {
+  ScratchDirectory dir;
+  writeFile(dir / "exp.toml", "[circuit]\nrobots = 2\nlaps = 1\n");
+  const auto run = runJamlab(dir, "run " + (dir / "exp.toml").string() + " --out " + (dir / "a:b").string());
+  EXPECT_EQ(run.status, 2);
+  EXPECT_NE(run.stderr_text.find("SUMO reads a ':' in a file name as host:port"), std::string::npos) << run.stderr_text;
+  EXPECT_FALSE(std::filesystem::exists(dir / "a:b"));
+}
+
 TEST(SumoModelInput, UnknownModelAndOurDisturbancesAreBadInput) {
   ScratchDirectory dir;
   writeFile(dir / "exp.toml", "control = \"sumo:Gipps\"\n");

@@ -62,6 +62,10 @@ int interrupted(const fs::path& destination) {
 int runCommand(const RunRequest& request) {
   const config::Experiment experiment = config::loadExperiment(request.experiment, request.overrides);
   const fs::path destination = request.out.empty() ? fs::path("runs") / experiment.name : request.out;
+  if (fs::absolute(destination).string().find(':') != std::string::npos) {
+    throw InputError(fmt::format("--out {}: SUMO reads a ':' in a file name as host:port; choose a directory without one",
+                                 destination.string()));
+  }
   if (interrupt_signal != 0) return interrupted(destination);
 
   const app::RunOutcome outcome =
