@@ -5,6 +5,8 @@
         -> fig5-circulating-time.{png,svg}, fig8-mean-velocity.{png,svg}
     scripts/plot_figures.py plant results/fig7-fig9-plant/results.csv -o results
         -> fig7-operation-time.{png,svg}, fig9-mean-velocity.{png,svg}
+    scripts/plot_figures.py fd results/fundamental-diagram/results.csv -o results
+        -> fundamental-diagram.{png,svg}: flow against density, one curve per control
 
 One marker style per control, as in the paper. Plant curves are the mean over seeds, with
 bars from the smallest to the largest seed. Uses Debian's python3-matplotlib.
@@ -99,16 +101,35 @@ def plant(rows, out):
         save(fig, out, name)
 
 
+def fundamental_diagram(rows, out, perimeter=120.0):
+    fig, axis = plt.subplots(figsize=(7, 4.5))
+    markers = "o^sDvP*X"
+    controls = list(dict.fromkeys(r["control"] for r in rows))
+    for k, control in enumerate(controls):
+        points = sorted((int(r["circuit.robots"]), float(r["mean_velocity"])) for r in rows if r["control"] == control)
+        density = [n / (perimeter / 1000.0) for n, _ in points]               # robots per km
+        flow = [d * v * 3.6 for d, (_, v) in zip(density, points)]             # robots per hour
+        label = next((name for c, name, _, _ in CONTROLS if c == control), control)
+        axis.plot(density, flow, marker=markers[k % len(markers)], label=label, linewidth=1.2, markersize=5,
+                  markerfacecolor="none")
+    axis.set_xlabel("Density [robots/km]")
+    axis.set_ylabel("Flow [robots/h]")
+    axis.set_title(f"Fundamental diagram, {perimeter:.0f} m circuit (runs that failed are left out)", fontsize=10)
+    axis.grid(alpha=0.3)
+    axis.legend(fontsize=8)
+    save(fig, out, "fundamental-diagram")
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("kind", choices=["circuit", "plant"])
+    parser.add_argument("kind", choices=["circuit", "plant", "fd"])
     parser.add_argument("results", type=pathlib.Path)
     parser.add_argument("-o", "--output", type=pathlib.Path, default=pathlib.Path("results"))
     args = parser.parse_args()
     if not args.results.is_file():
         sys.exit(f"plot_figures: error: {args.results}: no such results file")
     rows = read_rows(args.results)
-    (circuit if args.kind == "circuit" else plant)(rows, args.output)
+    {"circuit": circuit, "plant": plant, "fd": fundamental_diagram}[args.kind](rows, args.output)
 
 
 if __name__ == "__main__":
