@@ -12,19 +12,11 @@ import json
 import pathlib
 import shutil
 
+from sweep_runs import run_name
+
 PRESETS = [("comparison-circuit", "The paper's circuit: 20 robots on 120 m (IV-B)"),
            ("comparison-sugiyama", "The Sugiyama et al. (2008) ring: 22 cars on 230 m, Krauss with sigma 0.5")]
 
-
-def run_name(row):
-    """The run's directory name, as `jamlab sweep` makes it from the axis columns."""
-    parts = []
-    for key in row:
-        if key == "status":
-            break
-        value = "".join(c if c.isalnum() or c in ".-" else "-" for c in row[key] if c not in "'\"")
-        parts.append(f"{key.split('.')[-1]}={value}")
-    return "_".join(parts)
 
 
 def main():

@@ -17,6 +17,8 @@ import statistics
 import subprocess
 from collections import defaultdict
 
+from sweep_runs import run_name
+
 CONTROLS = ["previous", "acc1", "acc2"]
 NAMES = {"previous": "previous", "acc1": "ACC (I)", "acc2": "ACC (II)"}
 PAPER_V20 = {"previous": 0.21, "acc1": 0.89, "acc2": 0.75}
@@ -246,16 +248,6 @@ def main():
     (docs / "reproduction.md").write_text("\n".join(out) + "\n")
     print(f"wrote {docs / 'reproduction.md'}")
 
-
-def run_name(row):
-    """The run's directory name, as `jamlab sweep` makes it from the axis columns (those before status)."""
-    parts = []
-    for key in row:
-        if key == "status":
-            break
-        value = "".join(c if c.isalnum() or c in ".-" else "-" for c in row[key] if c not in "'\"")
-        parts.append(f"{key.split('.')[-1]}={value}")
-    return "_".join(parts)
 
 
 if __name__ == "__main__":
