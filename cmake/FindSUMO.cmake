@@ -7,12 +7,18 @@
 # Variables:
 #   SUMO_FOUND, SUMO_INCLUDE_DIR, SUMO_VERSION, SUMO_HOME (the data directory, for netconvert)
 #   SUMO_BINARY, SUMO_NETCONVERT (the command-line programs)
+#   SUMO_GUI_BINARY (sumo-gui, for `jamlab run --gui`; optional: where it would be if missing)
 
 find_path(SUMO_INCLUDE_DIR NAMES libsumo/libsumo.h)
 find_library(SUMO_LIBSUMO_LIBRARY NAMES sumocpp libsumocpp)
 find_library(SUMO_LIBTRACI_LIBRARY NAMES tracicpp libtracicpp)
 find_program(SUMO_BINARY NAMES sumo)
 find_program(SUMO_NETCONVERT NAMES netconvert)
+find_program(SUMO_GUI_BINARY NAMES sumo-gui)
+if(NOT SUMO_GUI_BINARY AND SUMO_BINARY)
+  # jamlab still builds; `--gui` then says that this program is missing.
+  set(SUMO_GUI_BINARY "${SUMO_BINARY}-gui")
+endif()
 
 if(NOT SUMO_HOME)
   if(DEFINED ENV{SUMO_HOME})
@@ -52,4 +58,4 @@ if(SUMO_FOUND)
   endif()
 endif()
 
-mark_as_advanced(SUMO_INCLUDE_DIR SUMO_LIBSUMO_LIBRARY SUMO_LIBTRACI_LIBRARY SUMO_BINARY SUMO_NETCONVERT)
+mark_as_advanced(SUMO_INCLUDE_DIR SUMO_LIBSUMO_LIBRARY SUMO_LIBTRACI_LIBRARY SUMO_BINARY SUMO_NETCONVERT SUMO_GUI_BINARY)

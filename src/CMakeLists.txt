@@ -21,11 +21,18 @@ if(JAMLAB_FUZZ)
   target_compile_options(jamlab_control PRIVATE -fsanitize=fuzzer-no-link)
 endif()
 
-# The thin adapter over SUMO (in-process libsumo).
-add_library(jamlab_sumo sumo/session.cpp)
+# The thin adapter over SUMO: session.cpp compiled once for in-process libsumo and once for
+# libtraci (the live view in sumo-gui), whose header renames libsumo's namespace by macro.
+add_library(jamlab_sumo_traci OBJECT sumo/session.cpp sumo/gui_process.cpp)
+target_include_directories(jamlab_sumo_traci PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(jamlab_sumo_traci PRIVATE SUMO::libtraci fmt::fmt jamlab_settings)
+target_compile_definitions(jamlab_sumo_traci PRIVATE JAMLAB_SUMO_VIA_TRACI JAMLAB_SUMO_HOME="${SUMO_HOME}"
+                           JAMLAB_SUMO_GUI="${SUMO_GUI_BINARY}")
+
+add_library(jamlab_sumo sumo/session.cpp sumo/open_session.cpp $<TARGET_OBJECTS:jamlab_sumo_traci>)
 target_include_directories(jamlab_sumo PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(jamlab_sumo PRIVATE SUMO::libsumo fmt::fmt jamlab_settings)
-target_compile_definitions(jamlab_sumo PRIVATE JAMLAB_SUMO_HOME="${SUMO_HOME}")
+target_link_libraries(jamlab_sumo PRIVATE SUMO::libsumo SUMO::libtraci fmt::fmt jamlab_settings)
+target_compile_definitions(jamlab_sumo PRIVATE JAMLAB_SUMO_HOME="${SUMO_HOME}" JAMLAB_SUMO_GUI="${SUMO_GUI_BINARY}")
 
 # Outputs and the circuit scenario on top of the adapter.
 add_library(jamlab_core

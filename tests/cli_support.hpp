@@ -20,10 +20,11 @@ struct Outcome {
   std::string stderr_text;
 };
 
-// `arguments` go through the shell, quoted as the test needs.
-inline Outcome runJamlab(const ScratchDirectory& dir, const std::string& arguments) {
-  const std::string command = std::string(JAMLAB_BINARY) + " " + arguments + " > " + (dir / "stdout").string() +
-                              " 2> " + (dir / "stderr").string();
+// `arguments` go through the shell, quoted as the test needs; `launcher` goes before the
+// binary (`env -u DISPLAY`, `xvfb-run -a`).
+inline Outcome runJamlab(const ScratchDirectory& dir, const std::string& arguments, const std::string& launcher = "") {
+  const std::string command = launcher + " " + std::string(JAMLAB_BINARY) + " " + arguments + " > " +
+                              (dir / "stdout").string() + " 2> " + (dir / "stderr").string();
   const int raw = std::system(command.c_str());
   return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, readFile(dir / "stdout"), readFile(dir / "stderr")};
 }

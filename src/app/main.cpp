@@ -1,6 +1,6 @@
 // jamlab: experiments on congestion of circulating robots, driven through SUMO.
 //
-//   jamlab run experiments/<name>.toml [--set key=value]... [--out DIR]
+//   jamlab run experiments/<name>.toml [--set key=value]... [--out DIR] [--gui [--gui-delay MS]]
 //   jamlab sweep experiments/<sweep>.toml [-j N] [--out DIR]
 //   jamlab analyze trajectories.csv [--perimeter M] [--json]
 //
@@ -22,6 +22,7 @@
 #include "app/run_experiment.hpp"
 #include "common/errors.hpp"
 #include "config/experiment.hpp"
+#include "sumo/session.hpp"
 #include "sweep/sweep.hpp"
 
 namespace {
@@ -36,11 +37,12 @@ volatile std::sig_atomic_t interrupt_signal = 0;
 extern "C" void onInterrupt(int signal) { interrupt_signal = signal; }
 
 // SA_RESETHAND: a second Ctrl-C kills at once, for a run that no longer gets to its next step.
+// SA_RESTART: a step waiting on sumo-gui's socket (--gui) finishes instead of failing with EINTR.
 void installInterruptHandlers() {
   struct sigaction action {};
   action.sa_handler = onInterrupt;
   sigemptyset(&action.sa_mask);
-  action.sa_flags = SA_RESETHAND;
+  action.sa_flags = SA_RESETHAND | SA_RESTART;
   sigaction(SIGINT, &action, nullptr);
   sigaction(SIGTERM, &action, nullptr);
 }
@@ -51,6 +53,7 @@ struct RunRequest {
   fs::path experiment;
   std::vector<std::string> overrides;
   fs::path out;
+  sumo::LiveView live_view;
 };
 
 int interrupted(const fs::path& destination) {
@@ -61,6 +64,7 @@ int interrupted(const fs::path& destination) {
 
 int runCommand(const RunRequest& request) {
   const config::Experiment experiment = config::loadExperiment(request.experiment, request.overrides);
+  if (request.live_view.enabled) sumo::checkLiveViewPossible();
   const fs::path destination = request.out.empty() ? fs::path("runs") / experiment.name : request.out;
   if (fs::absolute(destination).string().find(':') != std::string::npos) {
     throw InputError(fmt::format("--out {}: SUMO reads a ':' in a file name as host:port; choose a directory without one",
@@ -69,7 +73,7 @@ int runCommand(const RunRequest& request) {
   if (interrupt_signal != 0) return interrupted(destination);
 
   const app::RunOutcome outcome =
-      app::runExperiment(experiment, destination, [] { return interrupt_signal != 0; });
+      app::runExperiment(experiment, destination, [] { return interrupt_signal != 0; }, request.live_view);
   switch (outcome.status) {
     case app::RunStatus::interrupted: return interrupted(destination);
     case app::RunStatus::failed:
@@ -132,6 +136,9 @@ int main(int argc, char** argv) {
   run->add_option("experiment", request.experiment, "Experiment file (TOML)")->required();
   run->add_option("--set", request.overrides, "Override a parameter: key=value (repeatable)")->take_all();
   run->add_option("--out", request.out, "Run directory (default: runs/<experiment name>); replaced if it exists");
+  run->add_flag("--gui", request.live_view.enabled, "Watch the run live in sumo-gui (through libtraci; same results)");
+  run->add_option("--gui-delay", request.live_view.delay, "With --gui: ms sumo-gui waits after each step (default 20)")
+      ->check(CLI::NonNegativeNumber);
 
   fs::path sweep_file;
   fs::path sweep_out;

@@ -59,13 +59,13 @@ nlohmann::ordered_json scenarioResults(const Run& run, const config::Experiment&
 
 template <class Run>
 RunOutcome runScenario(const config::Experiment& experiment, const fs::path& destination,
-                       const StopRequest& stop_requested) {
+                       const StopRequest& stop_requested, const sumo::LiveView& live_view) {
   const auto started = std::chrono::steady_clock::now();
   RunOutcome outcome;
   output::RunDirectory directory(destination);
   std::optional<Run> run;
   try {
-    run.emplace(experiment, directory.path());
+    run.emplace(experiment, directory.path(), live_view);
     while (run->advance()) {
       if (stop_requested && stop_requested()) {
         outcome.status = RunStatus::interrupted;
@@ -87,7 +87,8 @@ RunOutcome runScenario(const config::Experiment& experiment, const fs::path& des
   outcome.status = outcome.error.empty() ? RunStatus::completed : RunStatus::failed;
   outcome.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   output::writeJson(directory.path() / "summary.json",
-                    output::runSummary(experiment, sumo::Session::version(), resultsJson(outcome)));
+                    output::runSummary(experiment, sumo::version(), live_view.enabled ? "libtraci/sumo-gui" : "libsumo",
+                                       resultsJson(outcome)));
   directory.commit();
   outcome.directory = directory.finalPath();
   return outcome;
@@ -106,9 +107,11 @@ std::string disallowedEvents(const config::RunSettings& settings, const SafetyEv
 }
 
 RunOutcome runExperiment(const config::Experiment& experiment, const fs::path& destination,
-                         const StopRequest& stop_requested) {
-  if (experiment.run.scenario == "plant") return runScenario<plant::PlantRun>(experiment, destination, stop_requested);
-  return runScenario<circuit::CircuitRun>(experiment, destination, stop_requested);
+                         const StopRequest& stop_requested, const sumo::LiveView& live_view) {
+  if (experiment.run.scenario == "plant") {
+    return runScenario<plant::PlantRun>(experiment, destination, stop_requested, live_view);
+  }
+  return runScenario<circuit::CircuitRun>(experiment, destination, stop_requested, live_view);
 }
 
 }  // namespace jamlab::app

@@ -17,6 +17,7 @@
 #include <string>
 
 #include "config/experiment.hpp"
+#include "sumo/session.hpp"
 
 namespace jamlab::app {
 
@@ -43,7 +44,8 @@ struct SafetyEvents {
 // experiment does not allow. Empty if none.
 std::string disallowedEvents(const config::RunSettings& settings, const SafetyEvents& events);
 
+// With live_view enabled, SUMO runs in sumo-gui (through libtraci) instead of in-process.
 RunOutcome runExperiment(const config::Experiment& experiment, const std::filesystem::path& destination,
-                         const StopRequest& stop_requested = {});
+                         const StopRequest& stop_requested = {}, const sumo::LiveView& live_view = {});
 
 }  // namespace jamlab::app

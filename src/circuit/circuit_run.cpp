@@ -36,7 +36,8 @@ nlohmann::ordered_json CircuitResults::toJson() const {
            {{"circulating_time", "s"}, {"mean_velocity", "m/s"}, {"stopped_fraction", "1"}, {"wall_time", "s"}}}};
 }
 
-CircuitRun::CircuitRun(const config::Experiment& experiment, const std::filesystem::path& directory)
+CircuitRun::CircuitRun(const config::Experiment& experiment, const std::filesystem::path& directory,
+                       const sumo::LiveView& live_view)
     : experiment_(experiment),
       law_(experiment.run.control, experiment.control, experiment.run.step_length),
       noise_source_(experiment.run.seed),
@@ -44,9 +45,8 @@ CircuitRun::CircuitRun(const config::Experiment& experiment, const std::filesyst
   const auto intended = initialPositions(experiment);
   const auto configuration = writeScenarioFiles(experiment, intended, directory);
   try {
-    session_ = std::make_unique<sumo::Session>(sumo::SessionOptions{
-        configuration, directory / "sumo.log", vehicleIds(experiment.circuit.robots), experiment.circuit.edges,
-        experiment.run.sumo_model.empty()});
+    session_ = sumo::openSession({configuration, directory / "sumo.log", vehicleIds(experiment.circuit.robots),
+                                  experiment.circuit.edges, experiment.run.sumo_model.empty(), live_view});
   } catch (const sumo::LoadError& error) {
     // The rest of the scenario is written by jamlab from checked input: the net is to blame.
     throw InputError(fmt::format("{}: circuit.net: SUMO cannot load {} ({}; SUMO's messages above say why)",

@@ -36,8 +36,10 @@ struct CircuitResults {
 
 class CircuitRun {
  public:
-  // Writes the SUMO files into `directory`, starts SUMO and senses the robots at rest.
-  CircuitRun(const config::Experiment& experiment, const std::filesystem::path& directory);
+  // Writes the SUMO files into `directory`, starts SUMO (in sumo-gui with a live view) and
+  // senses the robots at rest.
+  CircuitRun(const config::Experiment& experiment, const std::filesystem::path& directory,
+             const sumo::LiveView& live_view = {});
 
   // One step. Returns false, after recording the final state, once every robot has done
   // its laps or run.duration is reached; throws SimulationError past run.max_time.

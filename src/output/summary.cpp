@@ -13,10 +13,11 @@
 namespace jamlab::output {
 
 nlohmann::ordered_json runSummary(const config::Experiment& experiment, const std::string& sumo_version,
-                                  nlohmann::ordered_json results) {
+                                  const std::string& sumo_library, nlohmann::ordered_json results) {
   nlohmann::ordered_json summary;
   summary["jamlab_version"] = JAMLAB_VERSION;
   summary["sumo_version"] = sumo_version;
+  summary["sumo_library"] = sumo_library;
   summary["experiment"] = experiment.source.string();
   summary["seed"] = experiment.run.seed;
   summary["configuration"] = config::resolvedConfiguration(experiment);

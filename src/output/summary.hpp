@@ -11,8 +11,9 @@
 
 namespace jamlab::output {
 
+// sumo_library: how SUMO ran, "libsumo" (in-process) or "libtraci/sumo-gui" (live view).
 nlohmann::ordered_json runSummary(const config::Experiment& experiment, const std::string& sumo_version,
-                                  nlohmann::ordered_json results);
+                                  const std::string& sumo_library, nlohmann::ordered_json results);
 
 void writeJson(const std::filesystem::path& path, const nlohmann::ordered_json& json);
 

@@ -119,7 +119,7 @@ nlohmann::ordered_json PlantResults::toJson() const {
             {"wall_time", "s"}}}};
 }
 
-PlantRun::PlantRun(const config::Experiment& experiment, const fs::path& directory)
+PlantRun::PlantRun(const config::Experiment& experiment, const fs::path& directory, const sumo::LiveView& live_view)
     : experiment_(experiment),
       law_(experiment.run.control, experiment.control, experiment.run.step_length),
       directory_(directory),
@@ -130,8 +130,8 @@ PlantRun::PlantRun(const config::Experiment& experiment, const fs::path& directo
   writeScenarioFiles(experiment, directory, initial_target_guess);
   scenario::writeSumoConfiguration(directory / "plant.sumocfg", experiment,
                                    {"plant.net.xml", "plant.rou.xml", "plant.add.xml", "stops.xml"});
-  session_ = std::make_unique<sumo::Session>(sumo::SessionOptions{
-      directory / "plant.sumocfg", directory / "sumo.log", robotIds(experiment.plant.robots), allEdgeIds()});
+  session_ = sumo::openSession(
+      {directory / "plant.sumocfg", directory / "sumo.log", robotIds(experiment.plant.robots), allEdgeIds(), true, live_view});
 
   for (const auto& e : plantEdges()) edge_length_.push_back(session_->laneLength(std::string(e.id)));
   std::vector<std::string> names{"initial", "discharge"};

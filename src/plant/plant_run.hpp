@@ -50,7 +50,8 @@ struct PlantResults {
 
 class PlantRun {
  public:
-  PlantRun(const config::Experiment& experiment, const std::filesystem::path& directory);
+  PlantRun(const config::Experiment& experiment, const std::filesystem::path& directory,
+           const sumo::LiveView& live_view = {});
 
   // One step; false once the last product is discharged. Throws SimulationError past
   // run.max_time.

@@ -1,21 +1,42 @@
+// One implementation of sumo::Session, compiled once per SUMO library: as is for libsumo
+// (in-process), with JAMLAB_SUMO_VIA_TRACI for libtraci (sumo-gui over a socket). The two
+// copies differ only in how SUMO is started and closed and in how collisions are counted.
 #include "sumo/session.hpp"
 
 #include <fmt/format.h>
 
+#ifdef JAMLAB_SUMO_VIA_TRACI
+#include <libsumo/libtraci.h>
+#else
 #include <libsumo/libsumo.h>
+#endif
 
 #include <cstdlib>
 #include <exception>
 #include <limits>
+#include <unordered_map>
 #include <utility>
 
 #include "common/errors.hpp"
+#include "sumo/libraries.hpp"
+
+#ifdef JAMLAB_SUMO_VIA_TRACI
+#include "sumo/gui_process.hpp"
+#endif
 
 #ifndef JAMLAB_SUMO_HOME
 #error "JAMLAB_SUMO_HOME must name SUMO's data directory"
 #endif
 
-namespace jamlab::sumo {
+#ifdef JAMLAB_SUMO_VIA_TRACI
+namespace api = libtraci;
+#define JAMLAB_SUMO_LIBRARY over_traci
+#else
+namespace api = libsumo;
+#define JAMLAB_SUMO_LIBRARY in_process
+#endif
+
+namespace jamlab::sumo::JAMLAB_SUMO_LIBRARY {
 namespace {
 
 // Runs a call into SUMO and turns whatever it throws into a SimulationError.
@@ -28,40 +49,82 @@ auto guarded(std::string_view what, Call&& call) {
   }
 }
 
-}  // namespace
+// SUMO's warnings would go to the terminal whatever --log says; what they report that
+// matters (collisions, teleports) is counted through the API instead. The network is
+// checked against its schema (netconvert declares it; SUMO has it locally) because SUMO
+// 1.15 crashes on some malformed networks it would otherwise half-load.
+std::vector<std::string> sumoArguments(const SessionOptions& options) {
+  return {"-c", options.configuration.string(), "--log", options.log.string(), "--no-step-log", "true",
+          "--duration-log.disable", "true", "--no-warnings", "true", "--xml-validation.net", "auto"};
+}
 
-Session::Session(const SessionOptions& options)
+class LibrarySession final : public Session {
+ public:
+  explicit LibrarySession(const SessionOptions& options);
+  ~LibrarySession() override;
+  LibrarySession(const LibrarySession&) = delete;
+  LibrarySession& operator=(const LibrarySession&) = delete;
+
+  double time() const override;
+  std::size_t robots() const override { return vehicles_.size(); }
+  double edgeLength(int edge) const override;
+  void readMotion(std::vector<double>& lane_positions, std::vector<double>& speeds) const override;
+  RobotPlace place(std::size_t robot) const override;
+  RobotDetail detail(std::size_t robot) const override;
+  void command(const double* speeds) override;
+  void step() override;
+  int collisions() const override;
+  int teleports() const override;
+  double odometer(std::size_t robot) const override;
+  void readRouteStates(std::vector<RouteState>& states) const override;
+  StoppingPlace stoppingPlace(const std::string& id) const override;
+  double laneLength(const std::string& edge) const override;
+  void setRoute(std::size_t robot, const std::vector<std::string>& edges) override;
+  std::vector<std::string> route(std::size_t robot) const override;
+  int routeIndex(std::size_t robot) const override;
+  void addStop(std::size_t robot, const std::string& stopping_place, double duration) override;
+  void resume(std::size_t robot) override;
+  void remove(std::size_t robot) override;
+  bool active(std::size_t robot) const override { return active_[robot]; }
+  void close() override;
+
+ private:
+  void start(const SessionOptions& options);
+  void closeQuietly() noexcept;
+
+  std::vector<std::string> vehicles_;
+  std::vector<bool> active_;
+  std::vector<std::string> edges_;
+  std::unordered_map<std::string, int> edge_index_;
+  std::vector<double> commanded_;  // m/s, last speed sent per robot; NaN before the first
+#ifdef JAMLAB_SUMO_VIA_TRACI
+  GuiProcess gui_;
+#endif
+  bool open_ = false;
+};
+
+LibrarySession::LibrarySession(const SessionOptions& options)
     : vehicles_(options.vehicles),
       active_(options.vehicles.size(), true),
       edges_(options.edges),
       commanded_(options.vehicles.size(), std::numeric_limits<double>::quiet_NaN()) {
   for (std::size_t k = 0; k < edges_.size(); ++k) edge_index_.emplace(edges_[k], static_cast<int>(k));
-  // SUMO finds its XML schemas (for the network check below) under SUMO_HOME; without it
-  // it would try to fetch them from the web. Default to the installation CMake found.
+  // SUMO finds its XML schemas (for the network check) under SUMO_HOME; without it it
+  // would try to fetch them from the web. Default to the installation CMake found.
   setenv("SUMO_HOME", JAMLAB_SUMO_HOME, 0);
-  try {
-    // SUMO's warnings would go to the terminal whatever --log says; what they report that
-    // matters (collisions, teleports) is counted through the API instead. The network is
-    // checked against its schema (netconvert declares it; SUMO has it locally) because
-    // SUMO 1.15 crashes on some malformed networks it would otherwise half-load.
-    libsumo::Simulation::load({"-c", options.configuration.string(), "--log", options.log.string(), "--no-step-log",
-                               "true", "--duration-log.disable", "true", "--no-warnings", "true",
-                               "--xml-validation.net", "auto"});
-  } catch (const std::exception& error) {
-    throw LoadError(error.what());
-  }
+  start(options);
   open_ = true;
   // No destructor runs for a constructor that throws, so SUMO is closed here on the way out.
   try {
     step();
-    const int present = guarded("count robots", [] { return libsumo::Vehicle::getIDCount(); });
+    const int present = guarded("count robots", [] { return api::Vehicle::getIDCount(); });
     if (present != static_cast<int>(vehicles_.size())) {
       throw SimulationError(fmt::format("SUMO inserted {} of {} robots at the start (see {})", present,
                                         vehicles_.size(), options.log.string()));
     }
     if (options.take_control) {
       guarded("take over the robots' speed", [this] {
-        for (const std::string& id : vehicles_) libsumo::Vehicle::setSpeedMode(id, 0);
+        for (const std::string& id : vehicles_) api::Vehicle::setSpeedMode(id, 0);
       });
     }
   } catch (const SimulationError&) {
@@ -70,9 +133,23 @@ Session::Session(const SessionOptions& options)
   }
 }
 
-Session::~Session() { closeQuietly(); }
+#ifdef JAMLAB_SUMO_VIA_TRACI
+void LibrarySession::start(const SessionOptions& options) {
+  gui_.start(options.log, sumoArguments(options), options.live_view.delay);
+}
+#else
+void LibrarySession::start(const SessionOptions& options) {
+  try {
+    api::Simulation::load(sumoArguments(options));
+  } catch (const std::exception& error) {
+    throw LoadError(error.what());
+  }
+}
+#endif
 
-void Session::closeQuietly() noexcept {
+LibrarySession::~LibrarySession() { closeQuietly(); }
+
+void LibrarySession::closeQuietly() noexcept {
   try {
     close();
   } catch (const std::exception&) {
@@ -80,134 +157,151 @@ void Session::closeQuietly() noexcept {
   }
 }
 
-std::string Session::version() {
-  return guarded("report its version", [] { return libsumo::Simulation::getVersion().second; });
+double LibrarySession::time() const {
+  return guarded("report the time", [] { return api::Simulation::getTime(); });
 }
 
-double Session::time() const {
-  return guarded("report the time", [] { return libsumo::Simulation::getTime(); });
-}
-
-double Session::edgeLength(int edge) const {
+double LibrarySession::edgeLength(int edge) const {
   return guarded("report an edge length",
-                 [&] { return libsumo::Lane::getLength(edges_.at(static_cast<std::size_t>(edge)) + "_0"); });
+                 [&] { return api::Lane::getLength(edges_.at(static_cast<std::size_t>(edge)) + "_0"); });
 }
 
-void Session::readMotion(std::vector<double>& lane_positions, std::vector<double>& speeds) const {
+void LibrarySession::readMotion(std::vector<double>& lane_positions, std::vector<double>& speeds) const {
   lane_positions.resize(vehicles_.size());
   speeds.resize(vehicles_.size());
   guarded("read the robots", [&] {
     for (std::size_t i = 0; i < vehicles_.size(); ++i) {
       if (!active_[i]) continue;
-      lane_positions[i] = libsumo::Vehicle::getLanePosition(vehicles_[i]);
-      speeds[i] = libsumo::Vehicle::getSpeed(vehicles_[i]);
+      lane_positions[i] = api::Vehicle::getLanePosition(vehicles_[i]);
+      speeds[i] = api::Vehicle::getSpeed(vehicles_[i]);
     }
   });
 }
 
-RobotPlace Session::place(std::size_t robot) const {
+RobotPlace LibrarySession::place(std::size_t robot) const {
   return guarded("locate a robot", [&] {
     const std::string& id = vehicles_.at(robot);
     RobotPlace r;
-    const auto edge = edge_index_.find(libsumo::Vehicle::getRoadID(id));
+    const auto edge = edge_index_.find(api::Vehicle::getRoadID(id));
     r.edge = edge == edge_index_.end() ? -1 : edge->second;
-    r.lane_position = libsumo::Vehicle::getLanePosition(id);
+    r.lane_position = api::Vehicle::getLanePosition(id);
     return r;
   });
 }
 
-RobotDetail Session::detail(std::size_t robot) const {
+RobotDetail LibrarySession::detail(std::size_t robot) const {
   return guarded("read a robot's details", [&] {
     const std::string& id = vehicles_.at(robot);
-    const libsumo::TraCIPosition p = libsumo::Vehicle::getPosition(id);
-    return RobotDetail{libsumo::Vehicle::getAcceleration(id), p.x, p.y};
+    const libsumo::TraCIPosition p = api::Vehicle::getPosition(id);
+    return RobotDetail{api::Vehicle::getAcceleration(id), p.x, p.y};
   });
 }
 
-void Session::command(const double* speeds) {
+void LibrarySession::command(const double* speeds) {
   guarded("set the robots' speeds", [&] {
     for (std::size_t i = 0; i < vehicles_.size(); ++i) {
       if (!active_[i] || speeds[i] == commanded_[i]) continue;
-      libsumo::Vehicle::setSpeed(vehicles_[i], speeds[i]);
+      api::Vehicle::setSpeed(vehicles_[i], speeds[i]);
       commanded_[i] = speeds[i];
     }
   });
 }
 
-void Session::step() {
-  guarded("advance the simulation", [] { libsumo::Simulation::step(); });
+void LibrarySession::step() {
+  guarded("advance the simulation", [] { api::Simulation::step(); });
 }
 
-int Session::collisions() const {
-  return guarded("count collisions", [] { return static_cast<int>(libsumo::Simulation::getCollisions().size()); });
+#ifdef JAMLAB_SUMO_VIA_TRACI
+// libtraci 1.15 answers getCollisions() with an empty list, so a live view counts the
+// robots SUMO reports in a collision instead: another number than in-process (22 against
+// 75 collisions in one test run), but zero exactly when there is none.
+int LibrarySession::collisions() const {
+  return guarded("count collisions", [] { return api::Simulation::getCollidingVehiclesNumber(); });
+}
+#else
+int LibrarySession::collisions() const {
+  return guarded("count collisions", [] { return static_cast<int>(api::Simulation::getCollisions().size()); });
+}
+#endif
+
+int LibrarySession::teleports() const {
+  return guarded("count teleports", [] { return api::Simulation::getStartingTeleportNumber(); });
 }
 
-int Session::teleports() const {
-  return guarded("count teleports", [] { return libsumo::Simulation::getStartingTeleportNumber(); });
+double LibrarySession::odometer(std::size_t robot) const {
+  return guarded("read an odometer", [&] { return api::Vehicle::getDistance(vehicles_.at(robot)); });
 }
 
-double Session::odometer(std::size_t robot) const {
-  return guarded("read an odometer", [&] { return libsumo::Vehicle::getDistance(vehicles_.at(robot)); });
-}
-
-void Session::readRouteStates(std::vector<RouteState>& states) const {
+void LibrarySession::readRouteStates(std::vector<RouteState>& states) const {
   states.resize(vehicles_.size());
   guarded("read the robots' routes", [&] {
     for (std::size_t i = 0; i < vehicles_.size(); ++i) {
       if (!active_[i]) continue;
       const std::string& id = vehicles_[i];
-      states[i].route_index = libsumo::Vehicle::getRouteIndex(id);
-      states[i].stopped = (libsumo::Vehicle::getStopState(id) & 1) != 0;
-      states[i].odometer = libsumo::Vehicle::getDistance(id);
+      states[i].route_index = api::Vehicle::getRouteIndex(id);
+      states[i].stopped = (api::Vehicle::getStopState(id) & 1) != 0;
+      states[i].odometer = api::Vehicle::getDistance(id);
     }
   });
 }
 
-StoppingPlace Session::stoppingPlace(const std::string& id) const {
+StoppingPlace LibrarySession::stoppingPlace(const std::string& id) const {
   return guarded(fmt::format("find the stopping place '{}'", id), [&] {
-    const std::string lane = libsumo::BusStop::getLaneID(id);
-    return StoppingPlace{lane.substr(0, lane.rfind('_')), libsumo::BusStop::getStartPos(id),
-                         libsumo::BusStop::getEndPos(id)};
+    const std::string lane = api::BusStop::getLaneID(id);
+    return StoppingPlace{lane.substr(0, lane.rfind('_')), api::BusStop::getStartPos(id), api::BusStop::getEndPos(id)};
   });
 }
 
-double Session::laneLength(const std::string& edge) const {
-  return guarded(fmt::format("report the length of edge '{}'", edge), [&] { return libsumo::Lane::getLength(edge + "_0"); });
+double LibrarySession::laneLength(const std::string& edge) const {
+  return guarded(fmt::format("report the length of edge '{}'", edge), [&] { return api::Lane::getLength(edge + "_0"); });
 }
 
-void Session::setRoute(std::size_t robot, const std::vector<std::string>& edges) {
-  guarded(fmt::format("route robot {}", robot), [&] { libsumo::Vehicle::setRoute(vehicles_.at(robot), edges); });
+void LibrarySession::setRoute(std::size_t robot, const std::vector<std::string>& edges) {
+  guarded(fmt::format("route robot {}", robot), [&] { api::Vehicle::setRoute(vehicles_.at(robot), edges); });
 }
 
-std::vector<std::string> Session::route(std::size_t robot) const {
-  return guarded(fmt::format("report robot {}'s route", robot), [&] { return libsumo::Vehicle::getRoute(vehicles_.at(robot)); });
+std::vector<std::string> LibrarySession::route(std::size_t robot) const {
+  return guarded(fmt::format("report robot {}'s route", robot), [&] { return api::Vehicle::getRoute(vehicles_.at(robot)); });
 }
 
-int Session::routeIndex(std::size_t robot) const {
+int LibrarySession::routeIndex(std::size_t robot) const {
   return guarded(fmt::format("report robot {}'s route index", robot),
-                 [&] { return libsumo::Vehicle::getRouteIndex(vehicles_.at(robot)); });
+                 [&] { return api::Vehicle::getRouteIndex(vehicles_.at(robot)); });
 }
 
-void Session::addStop(std::size_t robot, const std::string& stopping_place, double duration) {
+void LibrarySession::addStop(std::size_t robot, const std::string& stopping_place, double duration) {
   guarded(fmt::format("add a stop at '{}' for robot {}", stopping_place, robot), [&] {
-    const double end = libsumo::BusStop::getEndPos(stopping_place);
-    libsumo::Vehicle::setStop(vehicles_.at(robot), stopping_place, end, 0, duration, libsumo::STOP_BUS_STOP);
+    const double end = api::BusStop::getEndPos(stopping_place);
+    api::Vehicle::setStop(vehicles_.at(robot), stopping_place, end, 0, duration, libsumo::STOP_BUS_STOP);
   });
 }
 
-void Session::resume(std::size_t robot) {
-  guarded(fmt::format("resume robot {}", robot), [&] { libsumo::Vehicle::resume(vehicles_.at(robot)); });
+void LibrarySession::resume(std::size_t robot) {
+  guarded(fmt::format("resume robot {}", robot), [&] { api::Vehicle::resume(vehicles_.at(robot)); });
 }
 
-void Session::remove(std::size_t robot) {
-  guarded(fmt::format("remove robot {}", robot), [&] { libsumo::Vehicle::remove(vehicles_.at(robot)); });
+void LibrarySession::remove(std::size_t robot) {
+  guarded(fmt::format("remove robot {}", robot), [&] { api::Vehicle::remove(vehicles_.at(robot)); });
   active_[robot] = false;
 }
 
-void Session::close() {
+void LibrarySession::close() {
   if (!open_) return;
   open_ = false;
-  guarded("close", [] { libsumo::Simulation::close(); });
+  guarded("close", [] { api::Simulation::close(); });
+#ifdef JAMLAB_SUMO_VIA_TRACI
+  gui_.waitForExit();
+#endif
 }
 
-}  // namespace jamlab::sumo
+}  // namespace
+
+std::unique_ptr<Session> open(const SessionOptions& options) { return std::make_unique<LibrarySession>(options); }
+
+#ifndef JAMLAB_SUMO_VIA_TRACI
+std::string version() {
+  return guarded("report its version", [] { return api::Simulation::getVersion().second; });
+}
+#endif
+
+}  // namespace jamlab::sumo::JAMLAB_SUMO_LIBRARY

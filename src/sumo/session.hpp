@@ -3,14 +3,19 @@
 // start, step, read each robot's raw state, command speeds, count collisions and
 // teleports, close. Any error SUMO raises comes out as a jamlab::SimulationError.
 //
+// Two libraries answer the same calls: libsumo runs SUMO inside jamlab (the default, and
+// the fast one); libtraci talks to a sumo-gui it starts, for watching a run live. Debian's
+// libtraci header is libsumo's with the namespace renamed by a macro, so session.cpp is
+// compiled once per library and each copy implements this interface.
+//
 // Robots are addressed by index into the vehicle ids given at start; their ids are kept
 // as strings once, so no id is built per step. Every libsumo call looks its vehicle up by
 // id, so the per-step calls are kept to the fewest the control needs: two reads (motion)
 // and one speed command, skipped when the speed is unchanged.
 
 #include <filesystem>
+#include <memory>
 #include <string>
-#include <unordered_map>
 #include <vector>
 
 #include "common/errors.hpp"
@@ -52,74 +57,78 @@ struct StoppingPlace {
   double end = 0.0;
 };
 
+// Watching a run in sumo-gui instead of running SUMO in-process. The simulation is the
+// same; only the library and the process SUMO runs in differ.
+struct LiveView {
+  bool enabled = false;
+  int delay = 20;  // ms sumo-gui waits after each step, so that a jam can be watched forming
+};
+
 struct SessionOptions {
   std::filesystem::path configuration;  // the .sumocfg
   std::filesystem::path log;            // SUMO's messages go here, not to the terminal
   std::vector<std::string> vehicles;    // robot ids, all departing at the first step
   std::vector<std::string> edges;       // edges whose names a reading resolves to indices
   bool take_control = true;             // false: SUMO's own model drives (no speed mode 0)
+  LiveView live_view;
 };
 
 class Session {
  public:
-  // Loads the scenario (LoadError if SUMO refuses it), runs the first step so every robot
-  // is inserted at rest, and hands
-  // their speed to the client: speed mode 0 turns off all of SUMO's own checks (safe
-  // speed, acceleration and deceleration bounds), so the commanded speed is the speed
-  // driven and safety is the control law's alone (modes 1 and 2).
-  explicit Session(const SessionOptions& options);
-  ~Session();
-  Session(const Session&) = delete;
-  Session& operator=(const Session&) = delete;
+  virtual ~Session() = default;
 
-  static std::string version();
-
-  double time() const;  // s, SUMO's clock
-  std::size_t robots() const { return vehicles_.size(); }
-  double edgeLength(int edge) const;  // m, length of the edge's first lane
+  virtual double time() const = 0;  // s, SUMO's clock
+  virtual std::size_t robots() const = 0;
+  virtual double edgeLength(int edge) const = 0;  // m, length of the edge's first lane
 
   // All the control needs each step, two look-ups a robot: lane positions [m from the start
   // of the edge to the front bumper; negative off the road] and speeds [m/s].
-  void readMotion(std::vector<double>& lane_positions, std::vector<double>& speeds) const;
-  RobotPlace place(std::size_t robot) const;
-  RobotDetail detail(std::size_t robot) const;
+  virtual void readMotion(std::vector<double>& lane_positions, std::vector<double>& speeds) const = 0;
+  virtual RobotPlace place(std::size_t robot) const = 0;
+  virtual RobotDetail detail(std::size_t robot) const = 0;
   // Speeds to hold during the next step, one per robot [m/s]. SUMO holds a commanded speed
   // until told otherwise, so only changed speeds are sent.
-  void command(const double* speeds);
-  void step();
+  virtual void command(const double* speeds) = 0;
+  virtual void step() = 0;
 
-  // Since the last step.
-  int collisions() const;
-  int teleports() const;
+  // Since the last step. Collisions in-process; in a live view the robots in one (see
+  // session.cpp): zero in both exactly when there is none.
+  virtual int collisions() const = 0;
+  virtual int teleports() const = 0;
 
   // SUMO's own odometer for a robot [m], to check ours against.
-  double odometer(std::size_t robot) const;
+  virtual double odometer(std::size_t robot) const = 0;
 
   // Routes and stops, for scenarios whose robots stop at stations. Robots taken out with
-  // remove() are skipped by read(), readRouteStates() and command() from then on.
-  void readRouteStates(std::vector<RouteState>& states) const;
-  StoppingPlace stoppingPlace(const std::string& id) const;
-  double laneLength(const std::string& edge) const;  // m, of the edge's first lane
-  void setRoute(std::size_t robot, const std::vector<std::string>& edges);
-  std::vector<std::string> route(std::size_t robot) const;  // as SUMO holds it, driven edges included
-  int routeIndex(std::size_t robot) const;
+  // remove() are skipped by readMotion(), readRouteStates() and command() from then on.
+  virtual void readRouteStates(std::vector<RouteState>& states) const = 0;
+  virtual StoppingPlace stoppingPlace(const std::string& id) const = 0;
+  virtual double laneLength(const std::string& edge) const = 0;  // m, of the edge's first lane
+  virtual void setRoute(std::size_t robot, const std::vector<std::string>& edges) = 0;
+  virtual std::vector<std::string> route(std::size_t robot) const = 0;  // as SUMO holds it, driven edges included
+  virtual int routeIndex(std::size_t robot) const = 0;
   // Adds a stop at a stopping place, held `duration` s once reached.
-  void addStop(std::size_t robot, const std::string& stopping_place, double duration);
-  void resume(std::size_t robot);  // ends the stop the robot stands at
-  void remove(std::size_t robot);
-  bool active(std::size_t robot) const { return active_[robot]; }
+  virtual void addStop(std::size_t robot, const std::string& stopping_place, double duration) = 0;
+  virtual void resume(std::size_t robot) = 0;  // ends the stop the robot stands at
+  virtual void remove(std::size_t robot) = 0;
+  virtual bool active(std::size_t robot) const = 0;
 
-  void close();
-
- private:
-  void closeQuietly() noexcept;
-
-  std::vector<std::string> vehicles_;
-  std::vector<bool> active_;
-  std::vector<std::string> edges_;
-  std::unordered_map<std::string, int> edge_index_;
-  std::vector<double> commanded_;  // m/s, last speed sent per robot; NaN before the first
-  bool open_ = false;
+  virtual void close() = 0;
 };
+
+// Loads the scenario (LoadError if SUMO refuses it), runs the first step so every robot
+// is inserted at rest, and, with take_control, hands their speed to the client: speed
+// mode 0 turns off all of SUMO's own checks (safe speed, acceleration and deceleration
+// bounds), so the commanded speed is the speed driven and safety is the control law's
+// alone (modes 1 and 2). In-process through libsumo, or in sumo-gui through libtraci when
+// live_view is enabled.
+std::unique_ptr<Session> openSession(const SessionOptions& options);
+
+// Throws InputError naming the reason if a live view cannot be opened here: no display,
+// or no sumo-gui.
+void checkLiveViewPossible();
+
+// SUMO's version, as the linked libsumo reports it.
+std::string version();
 
 }  // namespace jamlab::sumo
