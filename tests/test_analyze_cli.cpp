@@ -36,6 +36,35 @@ TEST(AnalyzeCli, AJamSeededByADelayIsFoundMovingUpstream) {
   EXPECT_NE(readFile(dir / "stdout").find("front speed -"), std::string::npos) << readFile(dir / "stdout");
 }
 
+// A run's [jam] table defines its jams, in its summary and for `jamlab analyze` beside it;
+// the command line overrides it.
+TEST(AnalyzeCli, TheRunsJamDefinitionHoldsUnlessTheCommandLineSaysOtherwise) {
+  ScratchDirectory dir;
+  writeFile(dir / "exp.toml",
+            "control = \"previous\"\n[circuit]\nlaps = 20\n[robot]\nsensing_delay = 1.0\n"
+            "[perturbation]\nrobot = 0\nstart = 100.0\nduration = 10.0\n[output]\ntrajectory_until = 1000.0\n"
+            "[jam]\nmin_duration = 5000.0\n");
+  ASSERT_EQ(jamlab(dir, "run " + (dir / "exp.toml").string() + " --out " + (dir / "run").string()), 0)
+      << readFile(dir / "stderr");
+  const auto summary = nlohmann::json::parse(readFile(dir / "run" / "summary.json"));
+  EXPECT_EQ(summary["configuration"]["jam"]["min_duration"], 5000.0);
+  EXPECT_FALSE(summary["results"]["jam_metrics"]["jam_present"].get<bool>());
+
+  const std::string trajectory = (dir / "run" / "trajectories.csv").string();
+  ASSERT_EQ(jamlab(dir, "analyze " + trajectory + " --json"), 0);
+  EXPECT_FALSE(nlohmann::json::parse(readFile(dir / "stdout"))["jam_present"].get<bool>());
+  ASSERT_EQ(jamlab(dir, "analyze " + trajectory + " --json --min-duration 20"), 0);
+  const auto by_default = nlohmann::json::parse(readFile(dir / "stdout"));
+  EXPECT_TRUE(by_default["jam_present"].get<bool>());
+  // Standing robots keep d_min = 3 m plus a 0.5 m length between fronts: never within 2 m.
+  ASSERT_EQ(jamlab(dir, "analyze " + trajectory + " --json --min-duration 20 --cluster-gap 2"), 0);
+  EXPECT_FALSE(nlohmann::json::parse(readFile(dir / "stdout"))["jam_present"].get<bool>());
+  // Counting robots up to 0.3 m/s as slow puts more robot-steps in the jam than up to 0.1.
+  ASSERT_EQ(jamlab(dir, "analyze " + trajectory + " --json --min-duration 20 --slow-speed 0.3"), 0);
+  EXPECT_GT(nlohmann::json::parse(readFile(dir / "stdout"))["jammed_fraction"].get<double>(),
+            by_default["jammed_fraction"].get<double>());
+}
+
 // SUMO checks the net against its schema, which it finds through SUMO_HOME; a user's shell
 // need not set it.
 TEST(RunCli, WorksWithoutSumoHomeInTheEnvironment) {

@@ -98,6 +98,7 @@ const BadInput kCases[] = {
     {"step_finer_than_the_clock", "step_length = 0.005\n", "", "{file}: step_length: must be a multiple of 0.01 s, got 0.005"},
     {"infinite_max_time", "max_time = inf\n", "", "{file}: max_time: must be finite, got inf"},
     {"negative_noise", "", "--set noise.sigma=-0.1", "{file} (--set noise.sigma=-0.1): noise.sigma: must not be negative, got -0.1"},
+    {"zero_jam_slow_speed", "[jam]\nslow_speed = 0\n", "", "{file}: jam.slow_speed: must be positive, got 0"},
     {"negative_acceleration", "[robot]\naccelerations = [0.1, -1, 0.2]\n", "", "{file}: robot.accelerations[1]: must be positive, got -1"},
     {"bands_not_increasing", "[robot]\nacceleration_band_speeds = [1.4, 0.7]\n", "", "{file}: robot.acceleration_band_speeds: must be strictly increasing"},
     {"empty_edge_list", "[circuit]\nedges = []\n", "", "{file}: circuit.edges: must list at least one edge"},

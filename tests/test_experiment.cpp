@@ -47,6 +47,10 @@ TEST(Experiment, DefaultsAreThoseOfTheDesign) {
   EXPECT_EQ(e.control.stopped_speed, 1e-3);
   EXPECT_EQ(e.perturbation.duration, 0.0);
   EXPECT_EQ(e.noise.sigma, 0.0);
+  EXPECT_EQ(e.jam.slow_speed, 0.1);
+  EXPECT_EQ(e.jam.cluster_gap, 5.0);
+  EXPECT_EQ(e.jam.min_size, 2);
+  EXPECT_EQ(e.jam.min_duration, 20.0);
   EXPECT_TRUE(e.output.trajectory);
   EXPECT_TRUE(std::filesystem::exists(e.circuit.net));
 }
@@ -55,12 +59,15 @@ TEST(Experiment, FileValuesAndOverrides) {
   ScratchDirectory dir;
   writeFile(dir / "x.toml", "control = \"previous\"\n[circuit]\nrobots = 12\nlaps = 3\n[noise]\nsigma = 0.01\n");
   const Experiment e =
-      loadExperiment(dir / "x.toml", {"circuit.robots=14", "control=acc2", "robot.length=0.4", "output.trajectory=false"});
+      loadExperiment(dir / "x.toml", {"circuit.robots=14", "control=acc2", "robot.length=0.4", "output.trajectory=false",
+                                      "jam.slow_speed=2", "jam.min_size=3"});
   EXPECT_EQ(e.circuit.robots, 14);
   EXPECT_EQ(e.circuit.laps, 3);
   EXPECT_EQ(e.run.control, control::Law::acc2);
   EXPECT_EQ(e.robot.length, 0.4);
   EXPECT_EQ(e.noise.sigma, 0.01);
+  EXPECT_EQ(e.jam.slow_speed, 2.0);
+  EXPECT_EQ(e.jam.min_size, 3);
   EXPECT_FALSE(e.output.trajectory);
 }
 

@@ -1,13 +1,15 @@
 // `jamlab run --gui`: the same run in sumo-gui through libtraci. Without a display it is a
-// one-line error; on a virtual display (xvfb-run, installed by scripts/setup) it must give
-// the very bytes the in-process libsumo run gives, for the circuit and for the plant.
+// one-line error; on a virtual display (Xvfb, installed by scripts/setup) it must give the
+// very bytes the in-process libsumo run gives, for the circuit and for the plant.
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
@@ -30,13 +32,45 @@ using jamlab::testing::runJamlab;
 using jamlab::testing::ScratchDirectory;
 using jamlab::testing::writeFile;
 
-const std::string kVirtualDisplay = "xvfb-run -a -s '-screen 0 1024x768x24'";
-
 std::string experiment(const char* name) { return std::string(JAMLAB_SOURCE_DIR) + "/experiments/" + name; }
 
-void requireVirtualDisplay() {
-  ASSERT_EQ(std::system("command -v xvfb-run > /dev/null"), 0) << "xvfb-run is missing: scripts/setup installs it";
-}
+// An X server of its own for each test, on a display number Xvfb picks itself and reports
+// (-displayfd), so tests running at once never race for one.
+class LiveViewOnXvfb : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    int report[2];
+    ASSERT_EQ(pipe(report), 0);
+    const std::string fd = std::to_string(report[1]);
+    const char* argv[] = {"Xvfb", "-displayfd", fd.c_str(), "-screen", "0", "1024x768x24", "-nolisten", "tcp", nullptr};
+    posix_spawn_file_actions_t files;
+    posix_spawn_file_actions_init(&files);
+    posix_spawn_file_actions_addclose(&files, report[0]);
+    posix_spawn_file_actions_addopen(&files, STDERR_FILENO, "/dev/null", O_WRONLY, 0);
+    const int spawned = posix_spawnp(&server_, "Xvfb", &files, nullptr, const_cast<char**>(argv), environ);
+    posix_spawn_file_actions_destroy(&files);
+    close(report[1]);
+    ASSERT_EQ(spawned, 0) << "cannot start Xvfb (scripts/setup installs the package xvfb)";
+    std::string number;
+    char c = 0;
+    while (read(report[0], &c, 1) == 1 && c != '\n') number += c;
+    close(report[0]);
+    ASSERT_FALSE(number.empty()) << "Xvfb reported no display";
+    launcher_ = "env DISPLAY=:" + number;
+  }
+
+  void TearDown() override {
+    if (server_ <= 0) return;
+    kill(server_, SIGTERM);
+    waitpid(server_, nullptr, 0);
+  }
+
+  const std::string& launcher() const { return launcher_; }
+
+ private:
+  pid_t server_ = -1;
+  std::string launcher_;
+};
 
 TEST(LiveView, WithoutADisplayIsAOneLineInputError) {
   ScratchDirectory dir;
@@ -68,15 +102,15 @@ TEST(LiveView, ADisplayNobodyServesFailsTheRunWithSumoGuisReason) {
   EXPECT_NE(readFile(out / "sumo-gui.out").find("unable to open display"), std::string::npos);
 }
 
-// Runs `experiment_file` in-process and in sumo-gui; every named output must be equal.
-void expectSameRunInSumoGui(const std::string& experiment_file, const std::string& overrides,
-                            const std::vector<std::string>& outputs) {
-  requireVirtualDisplay();
+// Runs `experiment_file` in-process and in sumo-gui on `launcher`'s display; every named
+// output must be equal.
+void expectSameRunInSumoGui(const std::string& launcher, const std::string& experiment_file,
+                            const std::string& overrides, const std::vector<std::string>& outputs) {
   ScratchDirectory dir;
   const std::string run = "run " + experiment_file + " " + overrides + " --out ";
   const Outcome in_process = runJamlab(dir, run + (dir / "in-process").string());
   ASSERT_EQ(in_process.status, 0) << in_process.stderr_text;
-  const Outcome live = runJamlab(dir, run + (dir / "live").string() + " --gui --gui-delay 0", kVirtualDisplay);
+  const Outcome live = runJamlab(dir, run + (dir / "live").string() + " --gui --gui-delay 0", launcher);
   ASSERT_EQ(live.status, 0) << live.stderr_text;
 
   for (const std::string& name : outputs) {
@@ -89,21 +123,21 @@ void expectSameRunInSumoGui(const std::string& experiment_file, const std::strin
   EXPECT_EQ(nlohmann::json::parse(readFile(dir / "in-process" / "summary.json"))["sumo_library"], "libsumo");
 }
 
-TEST(LiveView, CircuitInSumoGuiGivesTheInProcessTrajectory) {
-  expectSameRunInSumoGui(experiment("circuit-acc1-20.toml"), "--set circuit.laps=2", {"trajectories.csv"});
+TEST_F(LiveViewOnXvfb, CircuitInSumoGuiGivesTheInProcessTrajectory) {
+  expectSameRunInSumoGui(launcher(), experiment("circuit-acc1-20.toml"), "--set circuit.laps=2", {"trajectories.csv"});
 }
 
-TEST(LiveView, PlantInSumoGuiGivesTheInProcessTrajectoryAndTasks) {
-  expectSameRunInSumoGui(experiment("plant-acc1-10.toml"), "--set plant.products=10", {"trajectories.csv", "tasks.csv"});
+TEST_F(LiveViewOnXvfb, PlantInSumoGuiGivesTheInProcessTrajectoryAndTasks) {
+  expectSameRunInSumoGui(launcher(), experiment("plant-acc1-10.toml"), "--set plant.products=10",
+                         {"trajectories.csv", "tasks.csv"});
 }
 
 // A collision is still seen through libtraci (counted as robots involved, not collisions).
-TEST(LiveView, CollisionsAreCountedInSumoGuiToo) {
-  requireVirtualDisplay();
+TEST_F(LiveViewOnXvfb, CollisionsAreCountedInSumoGuiToo) {
   ScratchDirectory dir;
   writeFile(dir / "exp.toml", "step_length = 5.0\n[circuit]\nrobots = 20\nlaps = 3\n");
   const Outcome o = runJamlab(dir, "run " + (dir / "exp.toml").string() + " --gui --gui-delay 0 --out " +
-                                       (dir / "run").string(), kVirtualDisplay);
+                                       (dir / "run").string(), launcher());
   EXPECT_EQ(o.status, 1) << o.stderr_text;
   const auto results = nlohmann::json::parse(readFile(dir / "run" / "summary.json"))["results"];
   EXPECT_GT(results["collisions"].get<long long>(), 0);
@@ -111,15 +145,14 @@ TEST(LiveView, CollisionsAreCountedInSumoGuiToo) {
 
 // Ctrl-C while jamlab waits on sumo-gui's socket: the step finishes, and the run ends as
 // interrupted (SUMO closed, nothing written), not as a failed read.
-TEST(LiveView, InterruptClosesSumoGuiAndLeavesNothing) {
-  requireVirtualDisplay();
+TEST_F(LiveViewOnXvfb, InterruptClosesSumoGuiAndLeavesNothing) {
   ScratchDirectory dir;
   writeFile(dir / "exp.toml", "[circuit]\nrobots = 20\nlaps = 5000\n[output]\ntrajectory_until = 1000.0\n");
   const fs::path out = dir / "run";
   // The inner shell writes its pid and becomes jamlab, so the signal reaches jamlab alone.
   const std::string jamlab = "sh -c 'echo $$ > " + (dir / "pid").string() + "; exec " + JAMLAB_BINARY + " run " +
                              (dir / "exp.toml").string() + " --gui --gui-delay 50 --out " + out.string() + "'";
-  const std::string command = kVirtualDisplay + " " + jamlab + " > " + (dir / "stdout").string() + " 2> " +
+  const std::string command = launcher() + " " + jamlab + " > " + (dir / "stdout").string() + " 2> " +
                               (dir / "stderr").string();
   const char* argv[] = {"/bin/sh", "-c", command.c_str(), nullptr};
   pid_t launcher = 0;

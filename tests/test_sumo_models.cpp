@@ -100,6 +100,21 @@ TEST_P(SugiyamaPreset, TwentyTwoCarsCirculateSafely) {
   EXPECT_EQ(summary["results"]["laps"]["min"], 2);
 }
 
+// Sugiyama et al. saw the jam move upstream at about 20 km/h; SUMO's Krauss with driver
+// imperfection (sigma 0.5) forms one on the preset that the jam metrics find (by the
+// preset's [jam] definition, from the summary) and time at -15 to -25 km/h.
+TEST(SugiyamaJam, KraussFormsAJamThatMovesUpstreamAtAboutTwentyKmPerHour) {
+  ScratchDirectory dir;
+  const auto run = runJamlab(dir, "run " + std::string(JAMLAB_SOURCE_DIR) + "/experiments/sugiyama-ring.toml --out " +
+                                      (dir / "run").string());
+  ASSERT_EQ(run.status, 0) << run.stderr_text;
+  const auto jam = nlohmann::json::parse(readFile(dir / "run" / "summary.json"))["results"]["jam_metrics"];
+  EXPECT_TRUE(jam["jam_present"].get<bool>());
+  const double front = jam["jam_front_speed_kmh"].get<double>();
+  EXPECT_LT(front, -15.0);
+  EXPECT_GT(front, -25.0);
+}
+
 INSTANTIATE_TEST_SUITE_P(Controls, SugiyamaPreset, ::testing::Values("sumo:Krauss", "sumo:IDM", "acc1"),
                          [](const ::testing::TestParamInfo<std::string>& param) {
                            return param.param == "acc1" ? std::string("acc1") : param.param.substr(5);

@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "analysis/jam_parameters.hpp"
+
 namespace jamlab::analysis {
 
 // One robot's state at one time: the columns the metrics need.
@@ -29,16 +31,6 @@ struct Trajectory {
 
 // Reads trajectories.csv; throws InputError naming the file and line on malformed input.
 Trajectory readTrajectory(const std::filesystem::path& csv);
-
-struct JamParameters {
-  double perimeter = 120.0;      // m
-  double slow_speed = 0.1;       // m/s; slower robots may belong to a jam
-  double cluster_gap = 5.0;      // m between the fronts of neighbouring slow robots in one jam
-  int min_size = 2;              // robots
-  double min_duration = 20.0;    // s a jam must last to count
-  double stop_speed = 1e-3;      // m/s, for stop events
-  double braking = 0.1;          // m/s², deceleration that starts a braking event
-};
 
 struct Jam {
   double start = 0.0;          // s

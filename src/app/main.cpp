@@ -2,7 +2,7 @@
 //
 //   jamlab run experiments/<name>.toml [--set key=value]... [--out DIR] [--gui [--gui-delay MS]]
 //   jamlab sweep experiments/<sweep>.toml [-j N] [--out DIR]
-//   jamlab analyze trajectories.csv [--perimeter M] [--json]
+//   jamlab analyze trajectories.csv [--perimeter M] [--slow-speed V] [--cluster-gap G] [--min-duration T] [--json]
 //
 // Exit status: 0 done; 2 bad input (nothing written); 1 the run failed (its directory
 // says why); 128 + the signal's number when SIGINT or SIGTERM stopped it (nothing written).
@@ -14,8 +14,10 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <string>
 #include <thread>
+#include <type_traits>
 #include <vector>
 
 #include "analysis/jam_metrics.hpp"
@@ -93,21 +95,50 @@ int runCommand(const RunRequest& request) {
   return 0;
 }
 
-// The loop's perimeter from the summary.json beside a trajectory, if there is one.
-double perimeterBeside(const fs::path& trajectory, double fallback) {
+// What `jamlab analyze` was told on its command line; unset options come from the run.
+struct AnalyzeRequest {
+  fs::path trajectory;
+  std::optional<double> perimeter;
+  std::optional<double> slow_speed;
+  std::optional<double> cluster_gap;
+  std::optional<double> min_duration;
+  bool as_json = false;
+};
+
+// The loop's perimeter and the [jam] table from the summary.json beside a trajectory, if
+// there is one (the run's own definition of a jam); the defaults otherwise.
+analysis::JamParameters parametersBeside(const fs::path& trajectory) {
+  analysis::JamParameters p;
   std::ifstream in(trajectory.parent_path() / "summary.json");
-  if (!in) return fallback;
+  if (!in) return p;
   const auto summary = nlohmann::json::parse(in, nullptr, false);
-  if (summary.is_discarded()) return fallback;
-  const auto& circuit = summary["configuration"]["circuit"];
-  return circuit.is_object() && circuit["perimeter"].is_number() ? circuit["perimeter"].get<double>() : fallback;
+  if (summary.is_discarded() || !summary["configuration"].is_object()) return p;
+  const auto& configuration = summary["configuration"];
+  const auto take = [](const nlohmann::json& table, const char* key, auto& field) {
+    if (table.is_object() && table.contains(key) && table[key].is_number()) {
+      field = table[key].get<std::remove_reference_t<decltype(field)>>();
+    }
+  };
+  take(configuration.value("circuit", nlohmann::json()), "perimeter", p.perimeter);
+  const auto jam = configuration.value("jam", nlohmann::json());
+  take(jam, "slow_speed", p.slow_speed);
+  take(jam, "cluster_gap", p.cluster_gap);
+  take(jam, "min_size", p.min_size);
+  take(jam, "min_duration", p.min_duration);
+  take(jam, "stop_speed", p.stop_speed);
+  take(jam, "braking", p.braking);
+  return p;
 }
 
-int analyzeTrajectory(const fs::path& trajectory, double perimeter, bool as_json) {
-  analysis::JamParameters parameters;
-  parameters.perimeter = perimeter > 0.0 ? perimeter : perimeterBeside(trajectory, parameters.perimeter);
+int analyzeTrajectory(const AnalyzeRequest& request) {
+  const fs::path& trajectory = request.trajectory;
+  analysis::JamParameters parameters = parametersBeside(trajectory);
+  parameters.perimeter = request.perimeter.value_or(parameters.perimeter);
+  parameters.slow_speed = request.slow_speed.value_or(parameters.slow_speed);
+  parameters.cluster_gap = request.cluster_gap.value_or(parameters.cluster_gap);
+  parameters.min_duration = request.min_duration.value_or(parameters.min_duration);
   const analysis::JamMetrics m = analysis::analyze(analysis::readTrajectory(trajectory), parameters);
-  if (as_json) {
+  if (request.as_json) {
     fmt::print("{}\n", analysis::toJson(m).dump(2));
     return 0;
   }
@@ -148,14 +179,24 @@ int main(int argc, char** argv) {
   sweep->add_option("-j,--jobs", workers, "Runs at once (default: the number of cores)")->check(CLI::PositiveNumber);
   sweep->add_option("--out", sweep_out, "Sweep directory (default: the sweep file's `out`, else runs/<sweep name>)");
 
-  fs::path trajectory_file;
-  double perimeter = 0.0;
-  bool as_json = false;
+  AnalyzeRequest analysis_request;
   CLI::App* analyze = app.add_subcommand("analyze", "Jam metrics of any trajectories.csv");
-  analyze->add_option("trajectory", trajectory_file, "trajectories.csv of a run")->required()->check(CLI::ExistingFile);
-  analyze->add_option("--perimeter", perimeter, "Loop length [m] (default: from summary.json beside it, else 120)")
+  analyze->add_option("trajectory", analysis_request.trajectory, "trajectories.csv of a run")
+      ->required()
+      ->check(CLI::ExistingFile);
+  analyze->add_option("--perimeter", analysis_request.perimeter,
+                      "Loop length [m] (default: from summary.json beside it, else 120)")
       ->check(CLI::PositiveNumber);
-  analyze->add_flag("--json", as_json, "Print the metrics as JSON");
+  analyze->add_option("--slow-speed", analysis_request.slow_speed,
+                      "m/s; slower robots may form a jam (default: the run's jam.slow_speed, else 0.1)")
+      ->check(CLI::PositiveNumber);
+  analyze->add_option("--cluster-gap", analysis_request.cluster_gap,
+                      "m between slow robots of one jam (default: the run's jam.cluster_gap, else 5)")
+      ->check(CLI::PositiveNumber);
+  analyze->add_option("--min-duration", analysis_request.min_duration,
+                      "s a jam must last (default: the run's jam.min_duration, else 20)")
+      ->check(CLI::NonNegativeNumber);
+  analyze->add_flag("--json", analysis_request.as_json, "Print the metrics as JSON");
 
   try {
     app.parse(argc, argv);
@@ -167,7 +208,7 @@ int main(int argc, char** argv) {
   }
 
   try {
-    if (analyze->parsed()) return analyzeTrajectory(trajectory_file, perimeter, as_json);
+    if (analyze->parsed()) return analyzeTrajectory(analysis_request);
     if (sweep->parsed()) {
       const sweep::SweepPlan plan = sweep::loadSweep(sweep_file, sweep_out);
       return sweep::runSweep(plan, workers, fs::read_symlink("/proc/self/exe"));

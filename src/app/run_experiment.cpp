@@ -49,7 +49,7 @@ nlohmann::ordered_json scenarioResults(const Run& run, const config::Experiment&
   nlohmann::ordered_json results = run.results().toJson();
   if constexpr (std::is_same_v<Run, circuit::CircuitRun>) {
     if (finished && experiment.output.trajectory) {
-      analysis::JamParameters jam;
+      analysis::JamParameters jam = experiment.jam;
       jam.perimeter = experiment.circuit.perimeter;
       results["jam_metrics"] = analysis::toJson(analysis::analyze(analysis::readTrajectory(directory / "trajectories.csv"), jam));
     }

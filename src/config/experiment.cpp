@@ -373,6 +373,13 @@ const std::vector<Binding>& bindings() {
 
       bind("noise.sigma", JAMLAB_FIELD(noise.sigma), nonNegativeReal),
 
+      bind("jam.slow_speed", JAMLAB_FIELD(jam.slow_speed), positiveReal),
+      bind("jam.cluster_gap", JAMLAB_FIELD(jam.cluster_gap), positiveReal),
+      bind("jam.min_size", JAMLAB_FIELD(jam.min_size), [](const Value& v) { return requireInt(v, v.integer(), 1); }),
+      bind("jam.min_duration", JAMLAB_FIELD(jam.min_duration), nonNegativeReal),
+      bind("jam.stop_speed", JAMLAB_FIELD(jam.stop_speed), positiveReal),
+      bind("jam.braking", JAMLAB_FIELD(jam.braking), positiveReal),
+
       bind("output.trajectory", JAMLAB_FIELD(output.trajectory), [](const Value& v) { return v.boolean(); }),
       bind("output.fcd", JAMLAB_FIELD(output.fcd), [](const Value& v) { return v.boolean(); }),
       bind("output.trajectory_from", JAMLAB_FIELD(output.trajectory_from), nonNegativeReal),

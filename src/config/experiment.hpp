@@ -13,6 +13,7 @@
 #include <string_view>
 #include <vector>
 
+#include "analysis/jam_parameters.hpp"
 #include "control/control_law.hpp"
 #include "plant/tasks.hpp"
 
@@ -103,6 +104,7 @@ struct Experiment {
   control::ControlParameters control;
   PerturbationSettings perturbation;
   NoiseSettings noise;
+  analysis::JamParameters jam;  // the [jam] table; its perimeter is circuit.perimeter
   OutputSettings output;
 };
 
