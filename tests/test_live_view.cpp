@@ -116,6 +116,10 @@ void expectSameRunInSumoGui(const std::string& launcher, const std::string& expe
   for (const std::string& name : outputs) {
     EXPECT_EQ(readFile(dir / "in-process" / name), readFile(dir / "live" / name)) << name;
   }
+  // The view settings (robots coloured by speed) are written, and sumo-gui reported no error.
+  EXPECT_NE(readFile(dir / "live" / "sumo-gui.view.xml").find("<colorScheme name=\"by speed\""), std::string::npos);
+  EXPECT_EQ(readFile(dir / "live" / "sumo-gui.out").find("Error"), std::string::npos)
+      << readFile(dir / "live" / "sumo-gui.out");
   const auto summary = nlohmann::json::parse(readFile(dir / "live" / "summary.json"));
   EXPECT_EQ(summary["sumo_library"], "libtraci/sumo-gui");
   EXPECT_EQ(summary["results"]["status"], "completed");

@@ -12,6 +12,7 @@
 #include "output/run_directory.hpp"
 #include "output/summary.hpp"
 #include "plant/plant_run.hpp"
+#include "scenario/sumo_files.hpp"
 #include "sumo/session.hpp"
 
 namespace jamlab::app {
@@ -64,8 +65,13 @@ RunOutcome runScenario(const config::Experiment& experiment, const fs::path& des
   RunOutcome outcome;
   output::RunDirectory directory(destination);
   std::optional<Run> run;
+  sumo::LiveView view = live_view;
+  if (view.enabled) {
+    view.view_settings = directory.path() / "sumo-gui.view.xml";
+    scenario::writeGuiSettings(view.view_settings, experiment);
+  }
   try {
-    run.emplace(experiment, directory.path(), live_view);
+    run.emplace(experiment, directory.path(), view);
     while (run->advance()) {
       if (stop_requested && stop_requested()) {
         outcome.status = RunStatus::interrupted;

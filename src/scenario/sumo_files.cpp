@@ -26,6 +26,25 @@ std::string robotVType(const config::Experiment& e) {
       model);
 }
 
+void writeGuiSettings(const std::filesystem::path& path, const config::Experiment& e) {
+  const double limit = e.control.speed_limit;  // m/s
+  auto out = fmt::output_file(path.string());
+  // vehicleMode 8 is sumo-gui's "by speed" colouring; the scheme below replaces its colours.
+  out.print(
+      "<viewsettings>\n"
+      "    <scheme name=\"jamlab: by speed\">\n"
+      "        <vehicles vehicleMode=\"8\" vehicleQuality=\"2\" minVehicleSize=\"1.00\" vehicleExaggeration=\"{:.2f}\">\n"
+      "            <colorScheme name=\"by speed\" interpolated=\"1\">\n"
+      "                <entry color=\"red\" threshold=\"0.00\"/>\n"
+      "                <entry color=\"yellow\" threshold=\"{:.3f}\"/>\n"
+      "                <entry color=\"green\" threshold=\"{:.3f}\"/>\n"
+      "            </colorScheme>\n"
+      "        </vehicles>\n"
+      "    </scheme>\n"
+      "</viewsettings>\n",
+      std::max(1.0, 2.0 / e.robot.length), limit / 2.0, limit);
+}
+
 void writeSumoConfiguration(const std::filesystem::path& path, const config::Experiment& e, const SumoConfiguration& files) {
   auto out = fmt::output_file(path.string());
   out.print(R"(<?xml version="1.0" encoding="UTF-8"?>

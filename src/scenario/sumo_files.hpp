@@ -21,6 +21,11 @@ struct SumoConfiguration {
   std::string stop_output; // empty: none
 };
 
+// Writes `path`, sumo-gui's view settings for a live view: robots coloured by speed (red
+// standing, yellow at half the speed limit, green at it), drawn at least 2 m long so the
+// paper's 0.5 m robots show on a 120 m loop.
+void writeGuiSettings(const std::filesystem::path& path, const config::Experiment& experiment);
+
 // Writes `path` (a .sumocfg) with the processing options every jamlab run uses.
 void writeSumoConfiguration(const std::filesystem::path& path, const config::Experiment& experiment,
                             const SumoConfiguration& files);

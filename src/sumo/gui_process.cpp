@@ -85,7 +85,7 @@ bool GuiProcess::exited(int& status) {
   return true;
 }
 
-void GuiProcess::start(const std::filesystem::path& log, std::vector<std::string> arguments, int delay) {
+void GuiProcess::start(const std::filesystem::path& log, std::vector<std::string> arguments, const LiveView& view) {
   // libtraci writes to its socket without MSG_NOSIGNAL (even to say goodbye after a failed
   // connect): a sumo-gui that is gone must be an error jamlab reports, not a SIGPIPE death.
   signal(SIGPIPE, SIG_IGN);
@@ -93,8 +93,12 @@ void GuiProcess::start(const std::filesystem::path& log, std::vector<std::string
   output_ = log.parent_path() / "sumo-gui.out";
   arguments.insert(arguments.begin(), JAMLAB_SUMO_GUI);
   for (const std::string& a : {std::string("--remote-port"), std::to_string(port), std::string("--start"),
-                               std::string("--quit-on-end"), std::string("--delay"), std::to_string(delay)}) {
+                               std::string("--quit-on-end"), std::string("--delay"), std::to_string(view.delay)}) {
     arguments.push_back(a);
+  }
+  if (!view.view_settings.empty()) {
+    arguments.push_back("--gui-settings-file");
+    arguments.push_back(view.view_settings.string());
   }
   std::vector<char*> argv;
   for (std::string& a : arguments) argv.push_back(a.data());

@@ -135,7 +135,7 @@ LibrarySession::LibrarySession(const SessionOptions& options)
 
 #ifdef JAMLAB_SUMO_VIA_TRACI
 void LibrarySession::start(const SessionOptions& options) {
-  gui_.start(options.log, sumoArguments(options), options.live_view.delay);
+  gui_.start(options.log, sumoArguments(options), options.live_view);
 }
 #else
 void LibrarySession::start(const SessionOptions& options) {

@@ -61,7 +61,8 @@ struct StoppingPlace {
 // same; only the library and the process SUMO runs in differ.
 struct LiveView {
   bool enabled = false;
-  int delay = 20;  // ms sumo-gui waits after each step, so that a jam can be watched forming
+  int delay = 20;                       // ms sumo-gui waits after each step, so that a jam can be watched forming
+  std::filesystem::path view_settings;  // sumo-gui's --gui-settings-file; empty: its defaults
 };
 
 struct SessionOptions {
