@@ -84,6 +84,18 @@ TEST(LiveView, WithoutADisplayIsAOneLineInputError) {
   EXPECT_FALSE(fs::exists(dir / "run.partial"));
 }
 
+TEST(LiveView, GuiOptionsAreCheckedBeforeAnything) {
+  ScratchDirectory dir;
+  const std::string run = "run " + experiment("circuit-acc1-20.toml") + " --out " + (dir / "run").string();
+  Outcome o = runJamlab(dir, run + " --gui-delay 5");
+  EXPECT_EQ(o.status, 2);
+  EXPECT_EQ(o.stderr_text, "jamlab: error: --gui-delay requires --gui\n");
+  o = runJamlab(dir, run + " --gui --gui-delay -5");
+  EXPECT_EQ(o.status, 2);
+  EXPECT_EQ(o.stderr_text, "jamlab: error: --gui-delay: Value -5 not in range 0 to 60000\n");
+  EXPECT_FALSE(fs::exists(dir / "run"));
+}
+
 TEST(LiveView, ADisplayNobodyServesFailsTheRunWithSumoGuisReason) {
   ScratchDirectory dir;
   const fs::path out = dir / "run";

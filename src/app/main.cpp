@@ -167,9 +167,11 @@ int main(int argc, char** argv) {
   run->add_option("experiment", request.experiment, "Experiment file (TOML)")->required();
   run->add_option("--set", request.overrides, "Override a parameter: key=value (repeatable)")->take_all();
   run->add_option("--out", request.out, "Run directory (default: runs/<experiment name>); replaced if it exists");
-  run->add_flag("--gui", request.live_view.enabled, "Watch the run live in sumo-gui (through libtraci; same results)");
+  CLI::Option* gui =
+      run->add_flag("--gui", request.live_view.enabled, "Watch the run live in sumo-gui (through libtraci; same results)");
   run->add_option("--gui-delay", request.live_view.delay, "With --gui: ms sumo-gui waits after each step (default 20)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::Range(0, 60000))
+      ->needs(gui);
 
   fs::path sweep_file;
   fs::path sweep_out;
