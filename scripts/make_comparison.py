@@ -12,7 +12,6 @@ import json
 import pathlib
 import shutil
 
-from sweep_runs import run_name
 
 PRESETS = [("comparison-circuit", "The paper's circuit: 20 robots on 120 m (IV-B)"),
            ("comparison-sugiyama", "The Sugiyama et al. (2008) ring: 22 cars on 230 m, Krauss with sigma 0.5")]
@@ -42,7 +41,7 @@ def main():
         out.append("|---|---|---|---|---|---|---|---|")
         jam_definition = None
         for row in csv.DictReader(open(path, newline="")):
-            summary = json.loads((path.parent / "runs" / run_name(row) / "summary.json").read_text())
+            summary = json.loads((path.parent / row["run"] / "summary.json").read_text())
             jam_definition = summary["configuration"]["jam"]
             r = summary["results"]
             if r.get("status") != "completed":

@@ -17,7 +17,6 @@ import statistics
 import subprocess
 from collections import defaultdict
 
-from sweep_runs import run_name
 
 CONTROLS = ["previous", "acc1", "acc2"]
 NAMES = {"previous": "previous", "acc1": "ACC (I)", "acc2": "ACC (II)"}
@@ -184,9 +183,9 @@ def main():
             w(f"### {label}\n\nnot run yet (`scripts/make-report` runs it).\n")
             continue
         rows = [r for r in read_csv(path) if r["status"] == "completed"]
-        settings_keys = [k for k in rows[0] if k not in ("control", "circuit.robots", "status") and
-                         k not in ("circulating_time", "mean_velocity", "stopped_fraction", "stop_events",
-                                   "collisions", "teleports", "steps", "error")] if rows else []
+        # The sweep's axes are the columns before status; control and robots have their own.
+        axes = list(rows[0])[:list(rows[0]).index("status")] if rows else []
+        settings_keys = [k for k in axes if k not in ("control", "circuit.robots")]
         w(f"### {label}\n")
         w("| " + " | ".join(settings_keys) + " | robots | " +
           " | ".join(f"v {NAMES[c]} [m/s] | stopped {NAMES[c]}" for c in CONTROLS) +
@@ -200,7 +199,7 @@ def main():
                 continue
             cells = [f"{float(by_control[c]['mean_velocity']):.2f} | {float(by_control[c]['stopped_fraction']):.3f}"
                      for c in CONTROLS]
-            track = path.parent / "runs" / run_name(by_control["previous"]) / "trajectories.csv"
+            track = path.parent / by_control["previous"]["run"] / "trajectories.csv"
             speed = jam_speed(track)[0] if track.exists() else None
             collisions = sum(int(by_control[c]["collisions"]) for c in CONTROLS)
             w("| " + " | ".join(setting) + " | " + " | ".join(cells) + f" | {fmt(speed)} | {collisions} |")

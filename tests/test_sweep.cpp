@@ -45,12 +45,16 @@ TEST(Sweep, CrossProductWithAFailedRunBesideGoodOnes) {
   const std::string csv = readFile(dir / "out" / "results.csv");
   EXPECT_EQ(csv.substr(0, csv.find('\n')),
             "control,circuit.robots,max_time,status,circulating_time,mean_velocity,stopped_fraction,stop_events,"
-            "collisions,teleports,steps,error");
+            "collisions,teleports,steps,error,run");
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 2 * 4 * 2);
   EXPECT_NE(csv.find("\nprevious,5,100000.0,completed,"), std::string::npos) << csv;
   EXPECT_NE(csv.find("\nacc2,20,100000.0,completed,"), std::string::npos) << csv;
   EXPECT_NE(csv.find("\nacc2,20,20.0,failed,"), std::string::npos) << csv;
-  EXPECT_NE(csv.find(",20,max_time = 20 s reached with a robot still short of its 40 laps\n"), std::string::npos) << csv;
+  EXPECT_NE(csv.find(",20,max_time = 20 s reached with a robot still short of its 40 laps,"
+                     "runs/control=acc2_robots=20_max_time=20.0\n"),
+            std::string::npos)
+      << csv;
+  EXPECT_TRUE(std::filesystem::exists(dir / "out" / "runs" / "control=acc2_robots=20_max_time=20.0" / "summary.json"));
   EXPECT_NE(readFile(dir / "out.err").find("runs done"), std::string::npos);
 }
 

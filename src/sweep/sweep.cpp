@@ -143,6 +143,8 @@ std::string lastLine(const fs::path& log) {
 }
 
 // Collects the finished runs' summaries into results.csv, written whole and renamed into place.
+// Its last column names each run's directory (relative to the sweep's), so that nothing
+// reading it has to know how run names are made.
 void writeResults(const SweepPlan& plan, const std::map<std::size_t, std::string>& errors) {
   std::vector<std::string> columns;
   std::vector<nlohmann::ordered_json> results(plan.runs.size());
@@ -170,7 +172,7 @@ void writeResults(const SweepPlan& plan, const std::map<std::size_t, std::string
       header += ',';
       header += c;
     }
-    out.print("{},error\n", header);
+    out.print("{},error,run\n", header);
     for (std::size_t k = 0; k < plan.runs.size(); ++k) {
       std::string row;
       for (const auto& v : plan.runs[k].values) row += csvCell(v) + ",";
@@ -189,7 +191,7 @@ void writeResults(const SweepPlan& plan, const std::map<std::size_t, std::string
         row += ',';
         row += csvCell(results[k].value("error", ""));  // a failed run's summary says why
       }
-      out.print("{}\n", row);
+      out.print("{},{}\n", row, csvCell("runs/" + plan.runs[k].name));
     }
   }
   fs::rename(partial, final_path);
