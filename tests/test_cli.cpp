@@ -25,6 +25,28 @@ TEST(Cli, UnknownOptionIsAnInputError) {
   EXPECT_EQ(std::count(o.stderr_text.begin(), o.stderr_text.end(), '\n'), 1);
 }
 
+// A rerun at the same --out replaces the earlier run whole (swapped in one rename); a file
+// at --out is bad input and stays as it was.
+TEST(Cli, RerunReplacesTheEarlierRunAndAFileAtOutIsBadInput) {
+  ScratchDirectory dir;
+  writeFile(dir / "exp.toml", "[circuit]\nrobots = 4\nlaps = 1\n");
+  const std::string run = "run " + (dir / "exp.toml").string() + " --out " + (dir / "run").string();
+  ASSERT_EQ(runJamlab(dir, run).status, 0);
+  writeFile(dir / "run" / "left-by-the-first-run", "x");
+  ASSERT_EQ(runJamlab(dir, run + " --set circuit.laps=2").status, 0);
+  EXPECT_FALSE(std::filesystem::exists(dir / "run" / "left-by-the-first-run"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "run.partial"));
+  EXPECT_EQ(nlohmann::json::parse(readFile(dir / "run" / "summary.json"))["results"]["laps"]["min"], 2);
+
+  writeFile(dir / "a-file", "keep me\n");
+  const Outcome o = runJamlab(dir, "run " + (dir / "exp.toml").string() + " --out " + (dir / "a-file").string());
+  EXPECT_EQ(o.status, 2);
+  EXPECT_EQ(o.stderr_text, "jamlab: error: " + (dir / "a-file").string() +
+                               " is a file, not a run directory; choose another --out\n");
+  EXPECT_EQ(readFile(dir / "a-file"), "keep me\n");
+  EXPECT_FALSE(std::filesystem::exists(dir / "a-file.partial"));
+}
+
 TEST(Cli, RunWritesTrajectorySummaryAndSumoFiles) {
   ScratchDirectory dir;
   const auto file = dir / "exp.toml";

@@ -9,7 +9,8 @@ namespace jamlab::output {
 
 class RunDirectory {
  public:
-  // Starts a fresh `<final>.partial` directory (removing a stale one).
+  // Starts a fresh `<final>.partial` directory (removing a stale one); InputError if the
+  // final path is a file.
   explicit RunDirectory(std::filesystem::path final_path);
   ~RunDirectory();  // removes the partial directory unless committed
   RunDirectory(const RunDirectory&) = delete;
