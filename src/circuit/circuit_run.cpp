@@ -48,7 +48,12 @@ CircuitRun::CircuitRun(const config::Experiment& experiment, const std::filesyst
     session_ = sumo::openSession({configuration, directory / "sumo.log", vehicleIds(experiment.circuit.robots),
                                   experiment.circuit.edges, experiment.run.sumo_model.empty(), live_view});
   } catch (const sumo::LoadError& error) {
-    // The rest of the scenario is written by jamlab from checked input: the net is to blame.
+    // jamlab writes the rest of the scenario from checked input; the routes file carries the
+    // free vType attributes (checked against SUMO's schema), the net is the user's own.
+    if (error.file().filename() == "circuit.rou.xml") {
+      throw InputError(fmt::format("{}: sumo.parameters: SUMO refuses the robots' vehicle type: {}",
+                                   experiment.source.string(), error.what()));
+    }
     throw InputError(fmt::format("{}: circuit.net: SUMO cannot load {} ({}; SUMO's messages above say why)",
                                  experiment.source.string(), experiment.circuit.net.string(), error.what()));
   }

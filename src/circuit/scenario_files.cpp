@@ -63,7 +63,9 @@ fs::path writeScenarioFiles(const config::Experiment& e, const std::vector<doubl
   const double edge_length = c.perimeter / static_cast<double>(c.edges.size());
   {
     auto out = fmt::output_file((directory / "circuit.rou.xml").string());
-    out.print("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<!-- Written by jamlab for experiment {} -->\n<routes>\n",
+    out.print("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<!-- Written by jamlab for experiment {} -->\n"
+              "<routes xmlns:xsi=\"http://www.w3.org/2001/XMLSchema-instance\" "
+              "xsi:noNamespaceSchemaLocation=\"http://sumo.dlr.de/xsd/routes_file.xsd\">\n",
               e.name);
     out.print("{}", scenario::robotVType(e));
     // Each robot enters the loop at its edge (departEdge, an index into the route). The route

@@ -441,6 +441,26 @@ void applyKey(const std::string& key, const Value& value, const Origin& origin, 
       return std::isalnum(static_cast<unsigned char>(c)) || c == '_';
     });
     if (!name_ok) value.fail("is not a vType attribute name");
+    // The vType attributes jamlab writes itself, from the robot's parameters (sumo_files.cpp):
+    // SUMO refuses a vType that names one twice.
+    static const std::map<std::string_view, std::string_view> kSetByJamlab = {
+        {"id", "it is always 'robot'"},
+        {"length", "set robot.length"},
+        {"width", "jamlab draws robots 0.4 m wide"},
+        {"minGap", "set robot.min_safety_distance"},
+        {"maxSpeed", "set robot.speed_limit"},
+        {"accel", "set robot.accelerations"},
+        {"decel", "set robot.braking_rate"},
+        {"emergencyDecel", "it is robot.braking_rate"},
+        {"tau", "set robot.response_time"},
+        {"sigma", "set sumo.sigma"},
+        {"speedFactor", "robots drive at robot.speed_limit exactly"},
+        {"speedDev", "robots drive at robot.speed_limit exactly"},
+        {"carFollowModel", "set control = \"sumo:<model>\""},
+    };
+    if (const auto taken = kSetByJamlab.find(attribute); taken != kSetByJamlab.end()) {
+      value.fail(fmt::format("jamlab sets this vType attribute itself ({})", taken->second));
+    }
     e.run.sumo_parameters[attribute] = value.real();
     return;
   }

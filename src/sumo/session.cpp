@@ -52,10 +52,13 @@ auto guarded(std::string_view what, Call&& call) {
 // SUMO's warnings would go to the terminal whatever --log says; what they report that
 // matters (collisions, teleports) is counted through the API instead. The network is
 // checked against its schema (netconvert declares it; SUMO has it locally) because SUMO
-// 1.15 crashes on some malformed networks it would otherwise half-load.
+// 1.15 crashes on some malformed networks it would otherwise half-load; so are routes that
+// declare theirs (the circuit's, whose vType carries the free sumo.parameters attributes,
+// so a misspelt one is an error rather than ignored).
 std::vector<std::string> sumoArguments(const SessionOptions& options) {
   return {"-c", options.configuration.string(), "--log", options.log.string(), "--no-step-log", "true",
-          "--duration-log.disable", "true", "--no-warnings", "true", "--xml-validation.net", "auto"};
+          "--duration-log.disable", "true", "--no-warnings", "true", "--xml-validation.net", "auto",
+          "--xml-validation.routes", "auto"};
 }
 
 class LibrarySession final : public Session {
@@ -138,11 +141,24 @@ void LibrarySession::start(const SessionOptions& options) {
   gui_.start(options.log, sumoArguments(options), options.live_view);
 }
 #else
+// SUMO's error as one reason and the file it is in: an XML error reads "<reason>\n In file
+// '<file>'\n At line/column ..."; others are one line ("Process Error", after SUMO printed
+// its reasons on stderr).
+LoadError loadError(const std::string& text) {
+  constexpr std::string_view kInFile = "\n In file '";
+  const std::string reason = text.substr(0, text.find('\n'));
+  const auto in_file = text.find(kInFile);
+  if (in_file == std::string::npos) return LoadError(reason, {});
+  const auto start = in_file + kInFile.size();
+  const auto end = text.find('\'', start);
+  return LoadError(reason, end == std::string::npos ? std::string() : text.substr(start, end - start));
+}
+
 void LibrarySession::start(const SessionOptions& options) {
   try {
     api::Simulation::load(sumoArguments(options));
   } catch (const std::exception& error) {
-    throw LoadError(error.what());
+    throw loadError(error.what());
   }
 }
 #endif

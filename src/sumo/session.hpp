@@ -22,12 +22,17 @@
 
 namespace jamlab::sumo {
 
-// SUMO refused the scenario while loading it, most likely a malformed network. SUMO
-// prints its reasons on stderr itself (whatever --log says); its exception only says
-// "Process Error".
+// SUMO refused the scenario while loading it: why, in one line, and the file at fault if
+// SUMO named one. For some errors (a malformed net) SUMO prints its reasons on stderr
+// itself, whatever --log says, and the reason is only "Process Error".
 class LoadError : public SimulationError {
  public:
-  using SimulationError::SimulationError;
+  LoadError(const std::string& reason, std::filesystem::path file)
+      : SimulationError(reason), file_(std::move(file)) {}
+  const std::filesystem::path& file() const { return file_; }  // empty if SUMO named none
+
+ private:
+  std::filesystem::path file_;
 };
 
 // Where a robot is on the net, as SUMO says (two look-ups and a string): for checks.
