@@ -81,8 +81,11 @@ fs::path writeScenarioFiles(const config::Experiment& e, const std::vector<doubl
     out.print("</routes>\n");
   }
 
+  // The loop is exactly its edges (the perimeter is their lengths' sum), so no internal lanes:
+  // jamlab's nets have none, and SUMO's per-step junction-blocking check is then wasted (6 %
+  // of its step on the 20-robot circuit).
   const fs::path sumocfg = directory / "circuit.sumocfg";
-  scenario::writeSumoConfiguration(sumocfg, e, {"circuit.net.xml", "circuit.rou.xml", "", ""});
+  scenario::writeSumoConfiguration(sumocfg, e, {"circuit.net.xml", "circuit.rou.xml", "", "", false});
   return sumocfg;
 }
 

@@ -53,13 +53,14 @@ void writeSumoConfiguration(const std::filesystem::path& path, const config::Exp
         <collision.mingap-factor value="0"/>
         <collision.check-junctions value="false"/>
         <time-to-teleport value="-1"/>
-    </processing>
+{internal_links}    </processing>
     <random_number>
         <seed value="{seed}"/>
     </random_number>
 </configuration>
 )",
-            fmt::arg("step", e.run.step_length), fmt::arg("seed", e.run.seed % 2147483648ULL));
+            fmt::arg("step", e.run.step_length), fmt::arg("seed", e.run.seed % 2147483648ULL),
+            fmt::arg("internal_links", files.internal_links ? "" : "        <no-internal-links value=\"true\"/>\n"));
 }
 
 }  // namespace jamlab::scenario

@@ -19,6 +19,10 @@ struct SumoConfiguration {
   std::string routes;
   std::string additional;  // empty: none
   std::string stop_output; // empty: none
+  // false: SUMO runs without junction-internal lanes (--no-internal-links), so a vehicle
+  // goes from an edge's end straight onto the next edge and SUMO skips its junction-blocking
+  // check (MSVehicle::checkRewindLinkLanes), which only runs with internal lanes.
+  bool internal_links = true;
 };
 
 // Writes `path` (a .sumocfg) with the processing options every jamlab run uses.
