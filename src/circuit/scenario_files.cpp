@@ -63,10 +63,15 @@ fs::path writeScenarioFiles(const config::Experiment& e, const std::vector<doubl
   const double edge_length = c.perimeter / static_cast<double>(c.edges.size());
   {
     auto out = fmt::output_file((directory / "circuit.rou.xml").string());
-    out.print("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<!-- Written by jamlab for experiment {} -->\n"
-              "<routes xmlns:xsi=\"http://www.w3.org/2001/XMLSchema-instance\" "
-              "xsi:noNamespaceSchemaLocation=\"http://sumo.dlr.de/xsd/routes_file.xsd\">\n",
-              e.name);
+    // Free vType attributes (sumo.parameters) are checked against SUMO's schema, so that a
+    // misspelt one is an error, not ignored; SUMO validates only a file that declares it, and
+    // the check costs 50 M instructions, so only then.
+    const char* schema = e.run.sumo_parameters.empty()
+                             ? ""
+                             : " xmlns:xsi=\"http://www.w3.org/2001/XMLSchema-instance\" "
+                               "xsi:noNamespaceSchemaLocation=\"http://sumo.dlr.de/xsd/routes_file.xsd\"";
+    out.print("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<!-- Written by jamlab for experiment {} -->\n<routes{}>\n",
+              e.name, schema);
     out.print("{}", scenario::robotVType(e));
     // Each robot enters the loop at its edge (departEdge, an index into the route). The route
     // repeats so that no robot reaches its end before the last one has done its laps: without

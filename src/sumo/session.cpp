@@ -53,8 +53,8 @@ auto guarded(std::string_view what, Call&& call) {
 // matters (collisions, teleports) is counted through the API instead. The network is
 // checked against its schema (netconvert declares it; SUMO has it locally) because SUMO
 // 1.15 crashes on some malformed networks it would otherwise half-load; so are routes that
-// declare theirs (the circuit's, whose vType carries the free sumo.parameters attributes,
-// so a misspelt one is an error rather than ignored).
+// declare theirs (the circuit's, when its vType carries free sumo.parameters attributes,
+// so that a misspelt one is an error rather than ignored).
 std::vector<std::string> sumoArguments(const SessionOptions& options) {
   return {"-c", options.configuration.string(), "--log", options.log.string(), "--no-step-log", "true",
           "--duration-log.disable", "true", "--no-warnings", "true", "--xml-validation.net", "auto",
