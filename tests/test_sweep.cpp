@@ -6,7 +6,9 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
+#include <filesystem>
 #include <thread>
 
 #include "test_support.hpp"
@@ -92,6 +94,37 @@ TEST(Sweep, ResumesAfterKillNineWithTheSameResults) {
   ASSERT_EQ(runSweep(dir, "cut"), 0);
   EXPECT_NE(readFile(dir / "cut.err").find("skipped as finished"), std::string::npos);
   EXPECT_EQ(readFile(dir / "cut" / "results.csv"), whole);
+}
+
+// Workers are forked from the sweep and never exec its binary again, so replacing the binary
+// (a rebuild) while a sweep runs does not fail its later runs.
+TEST(Sweep, RunsSurviveTheBinaryBeingReplacedMidSweep) {
+  ScratchDirectory dir;
+  writeInputs(dir, "[100000.0]");
+  const auto binary = dir / "jamlab";
+  std::filesystem::copy_file(JAMLAB_BINARY, binary);
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    const std::string out = (dir / "out").string();
+    execl(binary.c_str(), "jamlab", "sweep", (dir / "sweep.toml").c_str(), "-j", "1", "--out", out.c_str(),
+          static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  // Once the first run is done, the binary goes, as a rebuild would replace it.
+  const auto first = dir / "out" / "runs" / "control=previous_robots=5_max_time=100000.0" / "summary.json";
+  for (int wait = 0; wait < 600 && !std::filesystem::exists(first); ++wait) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  ASSERT_TRUE(std::filesystem::exists(first));
+  std::filesystem::remove(binary);
+  int status = 0;
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 0);
+  const std::string csv = readFile(dir / "out" / "results.csv");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 2 * 4);
+  EXPECT_EQ(csv.find(",failed,"), std::string::npos) << csv;
 }
 
 TEST(Sweep, BadRunConfigurationIsCaughtBeforeAnythingRuns) {

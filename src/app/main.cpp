@@ -105,6 +105,28 @@ struct AnalyzeRequest {
   bool as_json = false;
 };
 
+// `jamlab run`, stopping cleanly at the end of a step on SIGINT or SIGTERM.
+int runInterruptibly(const RunRequest& request) {
+  installInterruptHandlers();
+  return runCommand(request);
+}
+
+// Runs a command, turning what it throws into its one-line message and exit status.
+template <class Command>
+int withErrorsReported(Command&& command) {
+  try {
+    return command();
+  } catch (const InputError& e) {
+    fmt::print(stderr, "jamlab: error: {}\n", e.what());
+    return kExitInputError;
+  } catch (const std::exception& e) {
+    // SimulationError outside the run itself (writing the summary, committing the
+    // directory) and anything unforeseen: a failure, never a crash.
+    fmt::print(stderr, "jamlab: failed: {}\n", e.what());
+    return kExitSimulationError;
+  }
+}
+
 // The loop's perimeter and the [jam] table from the summary.json beside a trajectory, if
 // there is one (the run's own definition of a jam); the defaults otherwise.
 analysis::JamParameters parametersBeside(const fs::path& trajectory) {
@@ -209,21 +231,15 @@ int main(int argc, char** argv) {
     return kExitInputError;
   }
 
-  try {
+  return withErrorsReported([&] {
     if (analyze->parsed()) return analyzeTrajectory(analysis_request);
     if (sweep->parsed()) {
       const sweep::SweepPlan plan = sweep::loadSweep(sweep_file, sweep_out);
-      return sweep::runSweep(plan, workers, fs::read_symlink("/proc/self/exe"));
+      // Each run in a forked worker, exactly as `jamlab run` would do it.
+      return sweep::runSweep(plan, workers, [](const sweep::RunArguments& a) {
+        return withErrorsReported([&] { return runInterruptibly({a.experiment, a.overrides, a.out, {}}); });
+      });
     }
-    installInterruptHandlers();
-    return runCommand(request);
-  } catch (const InputError& e) {
-    fmt::print(stderr, "jamlab: error: {}\n", e.what());
-    return kExitInputError;
-  } catch (const std::exception& e) {
-    // SimulationError outside the run itself (writing the summary, committing the
-    // directory) and anything unforeseen: a failure, never a crash.
-    fmt::print(stderr, "jamlab: failed: {}\n", e.what());
-    return kExitSimulationError;
-  }
+    return runInterruptibly(request);
+  });
 }

@@ -9,6 +9,8 @@
 
 #include <chrono>
 #include <csignal>
+#include <cstdio>
+#include <cstdlib>
 #include <fcntl.h>
 #include <fstream>
 #include <iterator>
@@ -106,29 +108,23 @@ struct Worker {
 volatile std::sig_atomic_t interrupted = 0;
 extern "C" void stopSweep(int) { interrupted = 1; }
 
-pid_t startRun(const SweepPlan& plan, const SweepRun& run, const fs::path& jamlab, const fs::path& log) {
-  std::vector<std::string> args{"jamlab", "run", plan.experiment.string()};
-  for (const auto& o : run.overrides) {
-    args.emplace_back("--set");
-    args.push_back(o);
-  }
-  args.emplace_back("--out");
-  args.push_back((plan.out / "runs" / run.name).string());
+pid_t startRun(const SweepPlan& plan, const SweepRun& run, const RunCommand& run_command, const fs::path& log) {
+  const RunArguments arguments{plan.experiment, run.overrides, plan.out / "runs" / run.name};
+  std::fflush(nullptr);  // nothing buffered in the sweep is written twice
   const pid_t pid = fork();
   if (pid < 0) throw SimulationError("sweep: cannot start a worker process");
   if (pid == 0) {
     prctl(PR_SET_PDEATHSIG, SIGKILL);  // a sweep killed outright takes its runs with it
+    std::signal(SIGINT, SIG_DFL);      // the run installs its own handlers
+    std::signal(SIGTERM, SIG_DFL);
     const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     if (fd >= 0) {
       dup2(fd, STDOUT_FILENO);
       dup2(fd, STDERR_FILENO);
       close(fd);
     }
-    std::vector<char*> argv;
-    for (auto& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    execv(jamlab.c_str(), argv.data());
-    _exit(127);
+    // As `jamlab run` ends: flushed, static objects destroyed, no return into the sweep.
+    std::exit(run_command(arguments));
   }
   return pid;
 }
@@ -266,7 +262,7 @@ SweepPlan loadSweep(const fs::path& file, const fs::path& out_override) {
   return plan;
 }
 
-int runSweep(const SweepPlan& plan, int workers, const fs::path& jamlab) {
+int runSweep(const SweepPlan& plan, int workers, const RunCommand& run_command) {
   fs::create_directories(plan.out / "logs");
   std::vector<std::size_t> todo;
   std::size_t skipped = 0;
@@ -298,7 +294,7 @@ int runSweep(const SweepPlan& plan, int workers, const fs::path& jamlab) {
     while (next < todo.size() && static_cast<int>(running.size()) < workers) {
       const std::size_t k = todo[next++];
       const fs::path log = plan.out / "logs" / (plan.runs[k].name + ".log");
-      running.push_back({startRun(plan, plan.runs[k], jamlab, log), k, std::chrono::steady_clock::now()});
+      running.push_back({startRun(plan, plan.runs[k], run_command, log), k, std::chrono::steady_clock::now()});
     }
     int status = 0;
     const pid_t pid = waitpid(-1, &status, 0);

@@ -1,7 +1,9 @@
 #pragma once
-// Sweeps: the cross product of a few parameters over one base experiment, run as
-// independent `jamlab run` processes (libsumo holds one simulation per process), N at a
-// time. Each run's directory appears only once complete (see output::RunDirectory), so a
+// Sweeps: the cross product of a few parameters over one base experiment, each run in a
+// process of its own (libsumo holds one simulation per process), N at a time. A worker is
+// forked from the sweep and runs `jamlab run` in it without exec: the shared libraries are
+// loaded already, which saves each run jamlab's start-up (0.08 s CPU, docs/performance.md),
+// and a binary rebuilt during a sweep cannot break its later runs. Each run's directory appears only once complete (see output::RunDirectory), so a
 // sweep that is interrupted, even by kill -9, resumes where it stopped: finished runs are
 // skipped. One results.csv collects the summaries, in the order of the cross product.
 //
@@ -19,6 +21,7 @@
 //   to = 20
 
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -41,8 +44,19 @@ struct SweepPlan {
 // Reads a sweep file and checks every run's configuration; throws InputError.
 SweepPlan loadSweep(const std::filesystem::path& file, const std::filesystem::path& out_override = {});
 
-// Runs what is not done yet with `workers` processes of `jamlab` and writes results.csv.
+// One run of a sweep, as `jamlab run <experiment> --set <override>... --out <out>` gets it.
+struct RunArguments {
+  std::filesystem::path experiment;
+  std::vector<std::string> overrides;
+  std::filesystem::path out;
+};
+
+// What a worker does: `jamlab run` on these arguments, returning its exit status. Called in
+// the forked worker, with stdout and stderr on the run's log.
+using RunCommand = std::function<int(const RunArguments& arguments)>;
+
+// Runs what is not done yet with `workers` worker processes and writes results.csv.
 // Returns 0 if every run succeeded, 1 if any failed.
-int runSweep(const SweepPlan& plan, int workers, const std::filesystem::path& jamlab);
+int runSweep(const SweepPlan& plan, int workers, const RunCommand& run_command);
 
 }  // namespace jamlab::sweep
