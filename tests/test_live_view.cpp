@@ -109,8 +109,13 @@ TEST(LiveView, ADisplayNobodyServesFailsTheRunWithSumoGuisReason) {
                                "FXApp::openDisplay: unable to open display :97531"),
             std::string::npos)
       << o.stderr_text;
-  const auto summary = nlohmann::json::parse(readFile(out / "summary.json"));
-  EXPECT_EQ(summary["results"]["status"], "failed");
+  // A run that fails before its first step still leaves its summary: the error, no results.
+  const auto results = nlohmann::json::parse(readFile(out / "summary.json"))["results"];
+  EXPECT_EQ(results["status"], "failed");
+  EXPECT_EQ("jamlab: run failed: " + results["error"].get<std::string>() + " (see " + (out / "summary.json").string() +
+                ")\n",
+            o.stderr_text);
+  EXPECT_FALSE(results.contains("circulating_time"));
   EXPECT_NE(readFile(out / "sumo-gui.out").find("unable to open display"), std::string::npos);
 }
 
