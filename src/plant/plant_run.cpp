@@ -128,8 +128,10 @@ PlantRun::PlantRun(const config::Experiment& experiment, const fs::path& directo
   // stations file is read back through SUMO below and checked against it.
   const double initial_target_guess = 22.5 + experiment.robot.length / 2.0;
   writeScenarioFiles(experiment, directory, initial_target_guess);
+  // The plant's net has no internal lanes either (net/plant.netccfg): SUMO skips its
+  // junction-blocking check, which only runs with internal links; merges are jamlab's own.
   scenario::writeSumoConfiguration(directory / "plant.sumocfg", experiment,
-                                   {"plant.net.xml", "plant.rou.xml", "plant.add.xml", "stops.xml"});
+                                   {"plant.net.xml", "plant.rou.xml", "plant.add.xml", "stops.xml", false});
   session_ = sumo::openSession(
       {directory / "plant.sumocfg", directory / "sumo.log", robotIds(experiment.plant.robots), allEdgeIds(), true, live_view});
 
