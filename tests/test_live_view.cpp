@@ -153,6 +153,12 @@ TEST_F(LiveViewOnXvfb, PlantInSumoGuiGivesTheInProcessTrajectoryAndTasks) {
                          {"trajectories.csv", "tasks.csv"});
 }
 
+// SUMO's own model with driver imperfection: the same seed draws the same randomness in
+// sumo-gui as in-process.
+TEST_F(LiveViewOnXvfb, SugiyamaKraussInSumoGuiGivesTheInProcessTrajectory) {
+  expectSameRunInSumoGui(launcher(), experiment("sugiyama-ring.toml"), "--set circuit.laps=3", {"trajectories.csv"});
+}
+
 // A collision is still seen through libtraci (counted as robots involved, not collisions).
 TEST_F(LiveViewOnXvfb, CollisionsAreCountedInSumoGuiToo) {
   ScratchDirectory dir;
