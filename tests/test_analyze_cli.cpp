@@ -77,6 +77,16 @@ TEST(RunCli, WorksWithoutSumoHomeInTheEnvironment) {
   EXPECT_EQ(WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, 0) << readFile(dir / "err");
 }
 
+// A summary.json beside the trajectory that is not a run's (here a JSON array) is no
+// reason to fail: the defaults apply.
+TEST(AnalyzeCli, AForeignSummaryBesideTheTrajectoryFallsBackToTheDefaults) {
+  ScratchDirectory dir;
+  writeFile(dir / "trajectories.csv", "time,robot,s,speed,distance\n0,0,0,0,0\n0,1,60,0,0\n1,0,0,0,0\n1,1,60,0,0\n");
+  writeFile(dir / "summary.json", "[1, 2]\n");
+  ASSERT_EQ(jamlab(dir, "analyze " + (dir / "trajectories.csv").string() + " --json"), 0) << readFile(dir / "stderr");
+  EXPECT_NEAR(nlohmann::json::parse(readFile(dir / "stdout"))["density"].get<double>(), 2.0 / 0.120, 1e-9);
+}
+
 TEST(AnalyzeCli, MissingOrMalformedTrajectoryIsAnInputError) {
   ScratchDirectory dir;
   EXPECT_EQ(jamlab(dir, "analyze " + (dir / "none.csv").string()), 2);

@@ -134,8 +134,8 @@ analysis::JamParameters parametersBeside(const fs::path& trajectory) {
   std::ifstream in(trajectory.parent_path() / "summary.json");
   if (!in) return p;
   const auto summary = nlohmann::json::parse(in, nullptr, false);
-  if (summary.is_discarded() || !summary["configuration"].is_object()) return p;
-  const auto& configuration = summary["configuration"];
+  if (!summary.is_object() || !summary.contains("configuration") || !summary.at("configuration").is_object()) return p;
+  const auto& configuration = summary.at("configuration");
   const auto take = [](const nlohmann::json& table, const char* key, auto& field) {
     if (table.is_object() && table.contains(key) && table[key].is_number()) {
       field = table[key].get<std::remove_reference_t<decltype(field)>>();
