@@ -17,10 +17,10 @@
 #include <chrono>
 #include <cstring>
 #include <exception>
-#include <fstream>
 #include <thread>
 
 #include "common/errors.hpp"
+#include "common/last_line.hpp"
 
 #ifndef JAMLAB_SUMO_GUI
 #error "JAMLAB_SUMO_GUI must name the sumo-gui program"
@@ -50,17 +50,6 @@ int freeLocalPort() {
   ::close(fd);
   if (!ok) throw SimulationError(fmt::format("cannot find a free port for sumo-gui: {}", std::strerror(errno)));
   return ntohs(address.sin_port);
-}
-
-// The last line sumo-gui printed, which says why it gave up.
-std::string lastLine(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  std::string line;
-  std::string last;
-  while (std::getline(in, line)) {
-    if (line.find_first_not_of(" \t\r") != std::string::npos) last = line;
-  }
-  return last.empty() ? "it printed nothing" : last;
 }
 
 std::string describe(int status) {
@@ -133,8 +122,10 @@ void GuiProcess::start(const std::filesystem::path& log, std::vector<std::string
     }
     int status = 0;
     if (exited(status)) {
+      // sumo-gui's last line says why it gave up.
+      const std::string why = lastLine(output_);
       throw SimulationError(fmt::format("sumo-gui stopped ({}) before jamlab could connect: {}", describe(status),
-                                        lastLine(output_)));
+                                        why.empty() ? "it printed nothing" : why));
     }
     if (std::chrono::steady_clock::now() > deadline) {
       throw SimulationError(fmt::format("sumo-gui did not accept jamlab's connection within {} s (see sumo-gui.out)",

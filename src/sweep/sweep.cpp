@@ -20,6 +20,7 @@
 #include <toml++/toml.h>
 
 #include "common/errors.hpp"
+#include "common/last_line.hpp"
 #include "config/experiment.hpp"
 #include "config/toml_input.hpp"
 
@@ -127,15 +128,6 @@ pid_t startRun(const SweepPlan& plan, const SweepRun& run, const RunCommand& run
     std::exit(run_command(arguments));
   }
   return pid;
-}
-
-std::string lastLine(const fs::path& log) {
-  std::ifstream in(log);
-  std::string line, last;
-  while (std::getline(in, line)) {
-    if (!line.empty()) last = line;
-  }
-  return last;
 }
 
 // Collects the finished runs' summaries into results.csv, written whole and renamed into place.
