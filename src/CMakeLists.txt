@@ -75,8 +75,16 @@ add_library(jamlab_runner app/run_experiment.cpp)
 target_include_directories(jamlab_runner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(jamlab_runner PUBLIC jamlab_core PRIVATE fmt::fmt jamlab_settings)
 
-add_executable(jamlab app/main.cpp)
+add_executable(jamlab app/main.cpp app/fit_command.cpp)
 target_link_libraries(jamlab PRIVATE jamlab_runner CLI11::CLI11 fmt::fmt jamlab_settings)
+# `jamlab fit` execs its Python driver (python/, Optuna) with Debian's Python, found beside the
+# binary at ../share/jamlab/python: a link to the checkout's python/ in the build tree, a copy
+# after `cmake --install`.
+target_compile_definitions(jamlab PRIVATE JAMLAB_PYTHON="${Python3_EXECUTABLE}")
+file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/share/jamlab)
+file(CREATE_LINK ${PROJECT_SOURCE_DIR}/python ${PROJECT_BINARY_DIR}/share/jamlab/python SYMBOLIC)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/python/ DESTINATION ${CMAKE_INSTALL_DATADIR}/jamlab/python
+        PATTERN __pycache__ EXCLUDE)
 
 # `cmake --install`: the program (its data, net/ and the rest, stay in this checkout).
 install(TARGETS jamlab RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

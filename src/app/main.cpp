@@ -1,7 +1,8 @@
 // jamlab: experiments on congestion of circulating robots, driven through SUMO.
 //
 //   jamlab run experiments/<name>.toml [--set key=value]... [--out DIR] [--gui [--gui-delay MS]]
-//   jamlab sweep experiments/<sweep>.toml [-j N] [--out DIR]
+//   jamlab sweep experiments/<sweep>.toml [-j N] [--out DIR] [--check]
+//   jamlab fit experiments/fit/<study>.toml [--trials N] [-j N] [--out DIR] [--slurm ...]
 //   jamlab analyze trajectories.csv [--perimeter M] [--slow-speed V] [--cluster-gap G] [--min-duration T] [--json]
 //
 // Exit status: 0 done; 2 bad input (nothing written); 1 the run failed (its directory
@@ -24,6 +25,7 @@
 #include <vector>
 
 #include "analysis/jam_metrics.hpp"
+#include "app/fit_command.hpp"
 #include "app/run_experiment.hpp"
 #include "common/errors.hpp"
 #include "common/parse_number.hpp"
@@ -299,9 +301,13 @@ int main(int argc, char** argv) {
   sweep->add_option("--poll", slurm.poll_seconds, "With --wait: s between squeue queries (default 10)")
       ->check(CLI::PositiveNumber)
       ->needs(wait);
+  bool check_only = false;
+  CLI::Option* check = sweep->add_flag("--check", check_only,
+                                       "Only check every run's configuration (exit 2 naming the first bad one); run nothing")
+                           ->excludes(on_slurm);
   CLI::Option* on_collect = sweep->add_flag(
       "--collect", collect, "Write results.csv from the finished runs of a Slurm sweep and say what is missing");
-  on_collect->excludes(on_slurm);
+  on_collect->excludes(on_slurm)->excludes(check);
   sweep->add_option("--slurm-task", slurm_task, "One Slurm array task's runs (what the batch script runs)")
       ->group("")
       ->check(CLI::NonNegativeNumber)
@@ -341,6 +347,28 @@ int main(int argc, char** argv) {
       ->check(positive("s", true));
   analyze->add_flag("--json", analysis_request.as_json, "Print the metrics as JSON");
 
+  app::FitRequest fit_request;
+  CLI::App* fit = app.add_subcommand("fit", "Fit parameters to an objective with Optuna over sweeps (docs/fit.md)");
+  fit->add_option("study", fit_request.study, "Study file (TOML)")->required();
+  fit->add_option("--trials", fit_request.trials, "Trials in all, those done before counted (default: the study's)")
+      ->check(CLI::PositiveNumber);
+  fit->add_option("-j,--jobs", fit_request.workers, "Runs at once (default: the number of cores)")
+      ->check(CLI::PositiveNumber);
+  fit->add_option("--out", fit_request.out, "Fit directory (default: the study's `out`, else runs/fit-<study name>)");
+  CLI::Option* fit_on_slurm =
+      fit->add_flag("--slurm", fit_request.slurm, "Run each candidate's runs as a Slurm job array (sbatch)");
+  // Each given as `jamlab sweep --slurm` takes it (docs/cluster.md).
+  for (const char* name : {"--partition", "--time", "--cpus-per-task", "--mem", "--runs-per-task", "--max-running",
+                           "--sbatch-arg", "--poll"}) {
+    fit->add_option_function<std::vector<std::string>>(
+           name,
+           [&fit_request, name](const std::vector<std::string>& values) {
+             for (const std::string& v : values) fit_request.slurm_arguments.push_back(fmt::format("{}={}", name, v));
+           },
+           fmt::format("With --slurm: as `jamlab sweep --slurm {}`", name))
+        ->needs(fit_on_slurm);
+  }
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& e) {
@@ -352,6 +380,7 @@ int main(int argc, char** argv) {
 
   return withErrorsReported([&] {
     if (analyze->parsed()) return analyzeTrajectory(analysis_request);
+    if (fit->parsed()) return app::runFit(fit_request);
     if (sweep->parsed()) {
       if (runs_per_task->count() > 0 && !use_slurm && slurm_task < 0) {
         throw InputError("--runs-per-task: needs --slurm");
@@ -363,6 +392,10 @@ int main(int argc, char** argv) {
       const sweep::RunCommand run_in_worker = [](const sweep::RunArguments& a) {
         return withErrorsReported([&] { return runInterruptibly({a.experiment, a.overrides, a.override_base, a.out, {}}); });
       };
+      if (check_only) {
+        fmt::print("{}: {} runs, every configuration valid\n", sweep_file.string(), plan.runs.size());
+        return 0;
+      }
       if (use_slurm) return sweep::slurm::submit(plan, slurm, fs::read_symlink("/proc/self/exe"));
       if (collect) return sweep::slurm::collect(plan, slurm.wait, slurm.poll_seconds);
       if (slurm_task >= 0) return sweep::slurm::runTask(plan, slurm_task, slurm.runs_per_task, workers, run_in_worker);

@@ -1,0 +1,1 @@
+"""`jamlab fit`: calibration and mechanism identification with Optuna over jamlab sweeps (docs/fit.md)."""

@@ -1,0 +1,158 @@
+"""A trial's runs through `jamlab sweep`: one generated sweep file per candidate (a set of values),
+[set] for the values and [[vary]] over the seeds, so the runs are ordinary run directories with
+the sweep's reuse rules (never a stale result), its workers and its Slurm job arrays.
+
+Candidates run side by side, as many worker slots as -j gives; on Slurm each is a job array.
+"""
+
+import csv
+import ctypes
+import json
+import math
+import os
+import signal
+import subprocess
+import time
+
+PR_SET_PDEATHSIG = 1
+
+
+def toml_value(value):
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, int):
+        return str(value)
+    if isinstance(value, float):
+        if math.isnan(value):
+            return "nan"
+        if math.isinf(value):
+            return "inf" if value > 0 else "-inf"
+        return repr(value)
+    if isinstance(value, str):
+        return json.dumps(value)  # a TOML basic string: the same escapes
+    if isinstance(value, (list, tuple)):
+        return "[" + ", ".join(toml_value(v) for v in value) + "]"
+    raise TypeError(f"no TOML text for {value!r}")
+
+
+def overrides(study, values):
+    """Experiment key -> value for a candidate (its fitted values and the study's fixed ones);
+    the elements of a list-valued key are gathered into the list."""
+    result, lists = {}, {}
+    for p in study.parameters:
+        value = p.value if not p.fitted else values[p.name]
+        if p.index is None:
+            result[p.key] = value
+        else:
+            lists.setdefault(p.key, {})[p.index] = value
+    for key, elements in lists.items():
+        result[key] = [elements[i] for i in range(len(elements))]
+    return result
+
+
+def sweep_text(study, values, seeds):
+    lines = [f"# Written by jamlab fit for {study.path}: one candidate over its seeds.",
+             f"experiment = {toml_value(study.experiment)}", "", "[set]"]
+    lines += [f"{key} = {toml_value(value)}" for key, value in overrides(study, values).items()]
+    lines += ["", "[[vary]]", 'key = "seed"', f"values = {toml_value(list(seeds))}", ""]
+    return "\n".join(lines)
+
+
+class Candidate:
+    """One set of values of one trial ("base", or a robust mode's perturbed copy), run over the seeds."""
+
+    def __init__(self, study, directory, variant, values, seeds):
+        self.variant, self.values, self.seeds = variant, values, list(seeds)
+        self.directory = os.path.join(directory, variant)
+        self.sweep_file = self.directory + ".toml"
+        self.text = sweep_text(study, values, seeds)
+        self.exit_status = None
+
+    def run_directory(self, seed):
+        return os.path.join(self.directory, "runs", f"seed={seed}")
+
+    def prepare(self):
+        os.makedirs(os.path.dirname(self.sweep_file), exist_ok=True)
+        if not os.path.isfile(self.sweep_file) or open(self.sweep_file).read() != self.text:
+            with open(self.sweep_file + ".partial", "w") as f:
+                f.write(self.text)
+            os.replace(self.sweep_file + ".partial", self.sweep_file)
+
+    def errors(self):
+        """seed -> why its run did not complete, from the sweep's results.csv (or its log)."""
+        path = os.path.join(self.directory, "results.csv")
+        if not os.path.isfile(path):
+            return {s: f"the sweep wrote no results.csv ({self.log_line()})" for s in self.seeds}
+        errors = {}
+        with open(path, newline="") as f:
+            for row in csv.DictReader(f):
+                if row["status"] != "completed":
+                    errors[int(row["seed"])] = f"{row['status']}: {row.get('error') or 'no error recorded'}"
+        return errors
+
+    def log_path(self):
+        return self.directory + ".log"
+
+    def log_line(self):
+        try:
+            with open(self.log_path()) as f:
+                lines = [line.strip() for line in f if line.strip()]
+            return lines[-1] if lines else "its log is empty"
+        except OSError:
+            return "no log"
+
+
+def _die_with_parent():
+    # A fit killed outright (kill -9) takes its sweeps with it, as a sweep takes its runs.
+    ctypes.CDLL(None, use_errno=True).prctl(PR_SET_PDEATHSIG, signal.SIGKILL)
+
+
+class Interrupted(Exception):
+    def __init__(self, signal_number):
+        super().__init__(signal.Signals(signal_number).name)
+        self.signal_number = signal_number
+
+
+class Runner:
+    """Runs candidates' sweeps: locally with `workers` slots in all, or on Slurm."""
+
+    def __init__(self, jamlab, workers, slurm_arguments):
+        self.jamlab, self.workers, self.slurm = jamlab, workers, slurm_arguments
+
+    def command(self, candidate, jobs):
+        command = [self.jamlab, "sweep", candidate.sweep_file, "--out", candidate.directory]
+        if self.slurm is not None:
+            return command + ["--slurm", "--wait"] + self.slurm
+        return command + ["-j", str(jobs)]
+
+    def run(self, candidates, stop):
+        """Runs every candidate's sweep; `stop()` returns a signal number once the fit is asked to stop."""
+        pending = list(candidates)
+        running = {}  # Popen -> (candidate, slots)
+        free = self.workers
+        try:
+            while pending or running:
+                if (signal_number := stop()) is not None:
+                    raise Interrupted(signal_number)
+                while pending and (free > 0 or self.slurm is not None):
+                    candidate = pending.pop(0)
+                    candidate.prepare()
+                    slots = max(1, min(len(candidate.seeds), free)) if self.slurm is None else 0
+                    free -= slots
+                    with open(candidate.log_path(), "w") as log:
+                        process = subprocess.Popen(self.command(candidate, slots), stdin=subprocess.DEVNULL, stdout=log,
+                                                   stderr=subprocess.STDOUT, start_new_session=True,
+                                                   preexec_fn=_die_with_parent)
+                    running[process] = (candidate, slots)
+                for process in [p for p in running if p.poll() is not None]:
+                    candidate, slots = running.pop(process)
+                    candidate.exit_status = process.returncode
+                    free += slots
+                if running:
+                    time.sleep(0.02)
+        finally:
+            # Interrupted: each sweep stops its runs (each removes its partial directory) and exits.
+            for process in running:
+                process.send_signal(signal.SIGINT)
+            for process in running:
+                process.wait()
