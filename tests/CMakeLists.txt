@@ -94,3 +94,13 @@ set_tests_properties(docs_self_contained PROPERTIES LABELS unit)
 add_test(NAME law_plugins_out_of_tree
          COMMAND ${PROJECT_SOURCE_DIR}/tests/law_plugins_out_of_tree.sh $<TARGET_FILE:jamlab> ${PROJECT_BINARY_DIR})
 set_tests_properties(law_plugins_out_of_tree PROPERTIES LABELS "sumo;slow" ENVIRONMENT "SUMO_HOME=${SUMO_HOME}")
+
+# `jamlab fit` (tests/fit, pytest through tests/fit/run-pytest): the study file, objective parts
+# worked out by hand, the result fields it knows against real runs, and whole fits of a small
+# ring (outputs, bad input, failed trials, resume after SIGINT and kill -9, a changed study).
+foreach(suite units fields cli)
+  add_test(NAME fit_${suite} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fit/run-pytest ${CMAKE_CURRENT_SOURCE_DIR}/fit/test_${suite}.py)
+  set_tests_properties(fit_${suite} PROPERTIES LABELS "fit;sumo" ENVIRONMENT
+                       "SUMO_HOME=${SUMO_HOME};JAMLAB_BINARY=$<TARGET_FILE:jamlab>;PYTHONDONTWRITEBYTECODE=1")
+endforeach()
+set_tests_properties(fit_units PROPERTIES LABELS "fit;unit")

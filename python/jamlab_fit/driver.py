@@ -9,7 +9,6 @@ again with its values, its finished runs reused by the sweep) and a changed stud
 import argparse
 import fcntl
 import os
-import shutil
 import signal
 import subprocess
 import sys
@@ -210,8 +209,8 @@ def evaluate(optuna, study, objective, runner, out, trials, stop):
             b.trial.study.tell(b.trial, state=optuna.trial.TrialState.FAIL)
 
 
-def fit(arguments, optuna):
-    started = time.monotonic()
+def prepare(arguments):
+    """The study, checked whole (and its search space's corners by jamlab) before anything is written."""
     study = study_module.load(arguments.study)
     if arguments.trials is not None and arguments.trials < 1:
         raise StudyError(f"--trials: must be at least 1, got {arguments.trials}")
@@ -231,7 +230,10 @@ def fit(arguments, optuna):
     except ValueError as error:
         raise StudyError(str(error)) from None
     check_configurations(study, arguments.jamlab)
+    return study, objective, budget
 
+
+def fit(arguments, study, objective, budget, optuna, started):
     out = os.path.abspath(arguments.out or study.out or os.path.join("runs", f"fit-{study.name}"))
     os.makedirs(out, exist_ok=True)
     lock = open(os.path.join(out, "fit.lock"), "w")
@@ -275,15 +277,16 @@ def fit(arguments, optuna):
 
 
 def main(argv):
+    started = time.monotonic()
     arguments = parse_arguments(argv)
     try:
-        import optuna
-    except ImportError:
-        print("jamlab: error: jamlab fit needs Optuna: install Debian's python3-optuna "
-              "(apt-get install python3-optuna python3-cmaes)", file=sys.stderr)
-        return EXIT_INPUT_ERROR
-    try:
-        return fit(arguments, optuna)
+        study, objective, budget = prepare(arguments)
+        try:
+            import optuna
+        except ImportError:
+            raise StudyError("jamlab fit needs Optuna: install Debian's python3-optuna (and python3-cmaes "
+                             "for the cmaes sampler)") from None
+        return fit(arguments, study, objective, budget, optuna, started)
     except StudyError as error:
         print(f"jamlab: error: {error}", file=sys.stderr)
         return EXIT_INPUT_ERROR

@@ -29,7 +29,8 @@ RESULTS = {
 }
 JAM_METRICS = ["jam_present", "jam_front_speed", "jam_front_speed_kmh", "jammed_fraction", "speed_stddev", "mean_speed",
                "stop_events", "braking_events", "throughput", "density", "flow"]
-GROUP_RESULTS = ["vehicles", "mean_velocity", "stopped_fraction", "stop_events", "laps"]
+GROUP_RESULTS = ["vehicles", "mean_velocity", "stopped_fraction", "stop_events", "laps"]  # groups.<fleet group>.*
+STATION_RESULTS = ["visits", "utilisation", "busy_time", "queueing_time"]  # the plant's stations.<station>.*
 
 
 class TrialFailure(Exception):
@@ -47,14 +48,15 @@ def check_field(name):
             return None
         return (f"'{name}' is no result field: jam_metrics.<name> or jam_metrics.groups.<group>.<name>, "
                 f"with <name> one of {', '.join(JAM_METRICS)}")
-    if parts[0] == "groups":
-        if len(parts) == 3 and parts[2] in GROUP_RESULTS:
-            return None
-        return f"'{name}' is no result field: groups.<group>.<name>, with <name> one of {', '.join(GROUP_RESULTS)}"
+    for table, fields in (("groups", GROUP_RESULTS), ("stations", STATION_RESULTS)):
+        if parts[0] == table:
+            if len(parts) == 3 and parts[2] in fields:
+                return None
+            return f"'{name}' is no result field: {table}.<name>.<field>, with <field> one of {', '.join(fields)}"
     if name in known:
         return None
-    return (f"'{name}' is no result field; the results are {', '.join(known)}, jam_metrics.<name> and "
-            f"groups.<group>.<name>")
+    return (f"'{name}' is no result field; the results are {', '.join(known)}, jam_metrics.<name>, "
+            f"groups.<group>.<name> and the plant's stations.<station>.<name>")
 
 
 def result_value(summary, name):

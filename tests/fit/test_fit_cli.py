@@ -1,0 +1,172 @@
+"""`jamlab fit` end to end on a small ring: outputs, bad input, failed trials, resume and refusal."""
+
+import csv
+import json
+import os
+import signal
+import subprocess
+import time
+import tomllib
+
+import pytest
+
+from conftest import fit, write_study
+
+STUDY = """
+seeds = [1, 2]
+trials = 4
+batch = 2
+
+[sampler]
+name = "random"
+seed = 7
+
+[[parameter]]
+key = "robot.accelerations[0]"
+low = 0.5
+high = 2.5
+
+[[parameter]]
+key = "robot.response_time"
+low = 0.8
+high = 2.0
+
+[[parameter]]
+key = "circuit.robots"
+fixed = 5
+
+[objective]
+[[objective.target]]
+field = "mean_velocity"
+value = 6.0
+tolerance = 0.5
+"""
+
+
+def read_trials(out):
+    with open(os.path.join(out, "trials.csv"), newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def test_a_fit_writes_its_trials_and_a_runnable_best(jamlab, tmp_path):
+    study = write_study(tmp_path, STUDY)
+    out = str(tmp_path / "fit")
+    result = fit(jamlab, study, out, "-j", "2")
+    assert result.returncode == 0, result.stderr
+    trials = read_trials(out)
+    assert [t["trial"] for t in trials] == ["0", "1", "2", "3"]
+    assert all(t["status"] == "completed" for t in trials)
+    for t in trials:
+        assert 0.5 <= float(t["robot.accelerations[0]"]) <= 2.5
+        # The score is the target's distance, mean over the two seeds, from the runs' own summaries.
+        distances = []
+        for seed in (1, 2):
+            with open(os.path.join(out, t["directory"], "runs", f"seed={seed}", "summary.json")) as f:
+                summary = json.load(f)
+            assert summary["configuration"]["circuit"]["robots"] == 5
+            assert summary["configuration"]["robot"]["accelerations"] == [float(t["robot.accelerations[0]"])]
+            distances.append(abs(summary["results"]["mean_velocity"] - 6.0) / 0.5)
+        assert float(t["score"]) == pytest.approx(sum(distances) / 2, rel=1e-12)
+    best = min(trials, key=lambda t: float(t["score"]))
+    with open(os.path.join(out, "best.toml"), "rb") as f:
+        values = tomllib.load(f)
+    assert values["robot"]["accelerations"] == [float(best["robot.accelerations[0]"])]
+    assert values["robot"]["response_time"] == float(best["robot.response_time"])
+    assert values["circuit"]["robots"] == 5
+    # best.toml runs as it is, and gives the best trial's seed-1 run (the base experiment's seed is 1).
+    rerun = subprocess.run([jamlab, "run", os.path.join(out, "best.toml"), "--out", str(tmp_path / "best")],
+                           capture_output=True, text=True)
+    assert rerun.returncode == 0, rerun.stderr
+    with open(tmp_path / "best" / "trajectories.csv") as a, \
+            open(os.path.join(out, best["directory"], "runs", "seed=1", "trajectories.csv")) as b:
+        assert a.read() == b.read()
+    assert os.path.isfile(os.path.join(out, "fit.md"))
+    assert os.path.isfile(os.path.join(out, "plots", "history.png"))
+
+    # Run again: nothing to do, the same trials.
+    again = fit(jamlab, study, out, "-j", "2")
+    assert again.returncode == 0, again.stderr
+    assert read_trials(out) == trials
+    # A larger budget continues the same study.
+    more = fit(jamlab, study, out, "-j", "2", "--trials", "6")
+    assert more.returncode == 0, more.stderr
+    assert read_trials(out)[:4] == trials and len(read_trials(out)) == 6
+
+
+def test_a_changed_study_file_refuses_to_resume_naming_the_change(jamlab, tmp_path):
+    study = write_study(tmp_path, STUDY.replace("trials = 4", "trials = 2"))
+    out = str(tmp_path / "fit")
+    assert fit(jamlab, study, out).returncode == 0
+    write_study(tmp_path, STUDY.replace("trials = 4", "trials = 2").replace("high = 2.0", "high = 2.2"))
+    refused = fit(jamlab, study, out)
+    assert refused.returncode == 2
+    assert "parameter[1].high: 2.0 -> 2.2" in refused.stderr
+    assert len(refused.stderr.strip().splitlines()) == 1
+
+
+@pytest.mark.parametrize("old, new, message", [
+    ("key = \"robot.response_time\"", "key = \"robot.response_time\"\nbounds = 3", "parameter[1].bounds: unknown key"),
+    ("low = 0.8\nhigh = 2.0", "low = 2.0\nhigh = 0.8", "parameter[1].high: must exceed low (2.0), got 0.8"),
+    ("field = \"mean_velocity\"", "field = \"mean_velocitty\"", "'mean_velocitty' is no result field"),
+    ("low = 0.8\nhigh = 2.0", "type = \"categorical\"\nchoices = [1.0]", "choices: needs at least two values"),
+    ("seeds = [1, 2]", "seeds = [1, 1]", "seeds: lists a seed twice"),
+    ("key = \"robot.response_time\"", "key = \"robot.reaction_time\"", "robot.reaction_time"),  # jamlab's own message
+    ("low = 0.8", "low = -2.0", "robot.response_time"),  # a corner jamlab refuses (a negative t_r)
+    ("[objective]", "[objective]\n[[objective.trajectory]]\nreference = \"none.csv\"", "no such file"),
+])
+def test_bad_input_is_one_line_exit_2_and_nothing_written(jamlab, tmp_path, old, new, message):
+    assert old in STUDY
+    study = write_study(tmp_path, STUDY.replace(old, new, 1))
+    out = tmp_path / "fit"
+    result = fit(jamlab, study, str(out))
+    assert result.returncode == 2, result.stderr
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("jamlab: error: ") and message in lines[0], result.stderr
+    assert not out.exists()
+
+
+def test_a_failing_run_fails_its_trial_with_the_reason(jamlab, tmp_path):
+    # A run longer than max_time fails; those trials are recorded failed, never as the best.
+    study = write_study(tmp_path, STUDY.replace("key = \"robot.response_time\"\nlow = 0.8\nhigh = 2.0",
+                                                "key = \"max_time\"\nlow = 5.0\nhigh = 60.0").replace("trials = 4", "trials = 6"))
+    out = str(tmp_path / "fit")
+    result = fit(jamlab, study, out, "-j", "2")
+    trials = read_trials(out)
+    failed = [t for t in trials if t["status"] == "failed"]
+    completed = [t for t in trials if t["status"] == "completed"]
+    assert failed and completed, trials
+    for t in failed:
+        assert float(t["max_time"]) < 30.0 and "max_time" in t["reason"] and t["score"] == ""
+    for t in completed:
+        assert float(t["max_time"]) >= 30.0
+    assert result.returncode == 0, result.stderr
+    with open(os.path.join(out, "best.toml"), "rb") as f:
+        assert tomllib.load(f)["max_time"] >= 30.0
+
+
+def _wait_for(path, timeout=300):
+    deadline = time.monotonic() + timeout
+    while not os.path.exists(path):
+        assert time.monotonic() < deadline, f"{path} never appeared"
+        time.sleep(0.05)
+
+
+@pytest.mark.parametrize("stop", [signal.SIGINT, signal.SIGKILL])
+def test_a_stopped_fit_resumes_to_what_an_uninterrupted_one_gives(jamlab, tmp_path, stop):
+    study = write_study(tmp_path, STUDY.replace("trials = 4", "trials = 6"))
+    whole = str(tmp_path / "whole")
+    assert fit(jamlab, study, whole, "-j", "2").returncode == 0
+    out = str(tmp_path / "stopped")
+    process = subprocess.Popen([jamlab, "fit", study, "--out", out, "-j", "2"], stdout=subprocess.PIPE,
+                               stderr=subprocess.PIPE, text=True)
+    # Stop it while the second batch's runs are under way.
+    _wait_for(os.path.join(out, "trials", "0002", "base", "logs"))
+    process.send_signal(stop)
+    _, stderr = process.communicate()
+    assert process.returncode == (130 if stop == signal.SIGINT else -9), stderr
+    if stop == signal.SIGINT:
+        assert "resumes where it stopped" in stderr
+    resumed = fit(jamlab, study, out, "-j", "2")
+    assert resumed.returncode == 0, resumed.stderr
+    strip = lambda rows: [{k: v for k, v in r.items()} for r in rows]
+    assert strip(read_trials(out)) == strip(read_trials(whole))
