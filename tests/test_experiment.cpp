@@ -206,6 +206,7 @@ TEST(Experiment, LawReadingsAndRobotBehaviourDefaultToTheLiteralReading) {
   EXPECT_TRUE(std::isinf(e.behaviour.braking_area_factor));
   EXPECT_EQ(e.behaviour.braking_from, 0.0);
   EXPECT_EQ(e.behaviour.release_delay, 0.0);
+  EXPECT_EQ(e.behaviour.protective_stop_dwell, 0.0);
   EXPECT_EQ(e.behaviour.actuation_delay, 0.0);
   const auto json = resolvedConfiguration(e);
   EXPECT_EQ(json["robot"]["inter_robot_distance"], "bumper");
@@ -213,8 +214,11 @@ TEST(Experiment, LawReadingsAndRobotBehaviourDefaultToTheLiteralReading) {
   EXPECT_EQ(json["damper"]["stopped_reference"], "gap");
   EXPECT_EQ(json["damper"]["objective_area"], "kept");
   EXPECT_EQ(json["noise"]["braking_range"], "inf");
+  EXPECT_TRUE(std::isinf(e.control.sensing_range));
+  EXPECT_EQ(json["robot"]["sensing_range"], "inf");
   EXPECT_EQ(json["noise"]["braking_area_factor"], "inf");
-  for (const char* key : {"restart_wait", "restart_probability", "restart_at_start", "release_delay", "actuation_delay"}) {
+  for (const char* key : {"restart_wait", "restart_probability", "restart_at_start", "release_delay",
+                          "protective_stop_dwell", "actuation_delay"}) {
     EXPECT_TRUE(json["robot"].contains(key)) << key;
   }
   for (const char* key : {"braking_probability", "braking_step", "braking_min_speed", "braking_from"}) {
@@ -226,7 +230,8 @@ TEST(Experiment, LawReadingsAndRobotBehaviourAreRead) {
   ScratchDirectory dir;
   writeFile(dir / "x.toml",
             "[robot]\ninter_robot_distance = \"centre\"\nlength = 0.4\nrestart_wait = 18\nrestart_probability = 0.1\n"
-            "restart_at_start = true\nrelease_delay = 6\nactuation_delay = 2\n"
+            "restart_at_start = true\nrelease_delay = 6\nprotective_stop_dwell = 22\nactuation_delay = 2\n"
+            "sensing_range = 16\n"
             "[damper]\ntrigger = \"congested_leader\"\nstopped_reference = \"room\"\nobjective_area = \"removed\"\n"
             "[noise]\nbraking_probability = 0.03\nbraking_step = 0.25\nbraking_min_speed = 0.12\nbraking_range = 12\n"
             "braking_area_factor = 1.1\nbraking_from = 100\n");
@@ -240,6 +245,8 @@ TEST(Experiment, LawReadingsAndRobotBehaviourAreRead) {
   EXPECT_EQ(e.behaviour.restart_probability, 0.1);
   EXPECT_TRUE(e.behaviour.restart_at_start);
   EXPECT_EQ(e.behaviour.release_delay, 6.0);
+  EXPECT_EQ(e.behaviour.protective_stop_dwell, 22.0);
+  EXPECT_EQ(e.control.sensing_range, 16.0);
   EXPECT_EQ(e.behaviour.actuation_delay, 2.0);
   EXPECT_EQ(e.behaviour.braking_probability, 0.03);
   EXPECT_EQ(e.behaviour.braking_step, 0.25);
@@ -271,7 +278,7 @@ TEST(ExperimentErrors, LawReadingsAndRobotBehaviourNameTheKey) {
   EXPECT_EQ(loadError(dir, "[noise]\nbraking_area_factor = -1\n"),
             file + ": noise.braking_area_factor: must be positive (inf: no limit), got -1");
   EXPECT_EQ(loadError(dir, "[noise]\nbraking_step = -0.1\n"), file + ": noise.braking_step: must not be negative, got -0.1");
-  for (const char* key : {"restart_wait", "release_delay", "actuation_delay"}) {
+  for (const char* key : {"restart_wait", "release_delay", "protective_stop_dwell", "actuation_delay"}) {
     EXPECT_EQ(loadError(dir, std::string("[robot]\n") + key + " = 2.5\n"),
               file + ": robot." + key + ": must be a whole number of steps of 1 s, got 2.5");
   }
@@ -282,6 +289,21 @@ TEST(ExperimentErrors, LawReadingsAndRobotBehaviourNameTheKey) {
   EXPECT_EQ(loadError(dir, "scenario = \"plant\"\n[damper]\ntrigger = \"congested_leader\"\n"), "");
   EXPECT_EQ(loadError(dir, "control = \"sumo:IDM\"\n[robot]\nrestart_wait = 5\n"),
             file + ": robot.restart_wait: applies to jamlab's controls only");
+  EXPECT_EQ(loadError(dir, "control = \"sumo:IDM\"\n[robot]\nprotective_stop_dwell = 5\n"),
+            file + ": robot.protective_stop_dwell: applies to jamlab's controls only");
+  EXPECT_EQ(loadError(dir, "[robot]\nprotective_stop_dwell = -1\n"),
+            file + ": robot.protective_stop_dwell: must not be negative, got -1");
+  EXPECT_EQ(loadError(dir, "[robot]\nsensing_range = 0\n"),
+            file + ": robot.sensing_range: must be positive (inf: any distance), got 0");
+  EXPECT_EQ(loadError(dir, "[robot]\nsensing_range = 2.5\n"),
+            file + ": robot.sensing_range: 2.5 m lies below robot.min_safety_distance (3 m): mode 1 could never see the "
+                   "robot it must brake for");
+  EXPECT_EQ(loadError(dir, "[robot]\nsensing_range = 3\n"), "");
+  EXPECT_EQ(loadError(dir, "control = \"sumo:IDM\"\n[robot]\nsensing_range = 16\n"),
+            file + ": robot.sensing_range: applies to jamlab's controls only");
+  writeFile(dir / "law.py", "class Law:\n    pass\n");
+  EXPECT_EQ(loadError(dir, "control = \"python:law.py:Law\"\n[robot]\nsensing_range = 16\n"),
+            file + ": robot.sensing_range: applies to jamlab's built-in laws (previous, acc1, acc2) only");
 }
 
 TEST(ExperimentErrors, TooManyRobotsToFitAtTheMinimumSafetyDistance) {

@@ -241,5 +241,52 @@ TEST(ObjectiveArea, RemovedOnlyWhileSuchADamperActs) {
   EXPECT_EQ(decide(Law::acc1, p, {1.0, 5.0, 0.5, 12.0}).mode, 2);
 }
 
+// robot.sensing_range = 10 m: a leader whose inter-robot distance exceeds the range is not
+// seen, as if there were none (mode 3, no damper); at the range itself it is.
+TEST(SensingRange, ALeaderBeyondTheRangeIsNoLeader) {
+  ControlParameters p;
+  p.sensing_range = 10.0;
+  // ACC (II) behind a slower robot: 1.08 − 1·(1 − 0.5) = 0.58 within range, 1.08 beyond.
+  EXPECT_NEAR(decide(Law::acc2, p, {1.0, 10.0, 0.5}).command, 0.58, kTight);
+  const One unseen = decide(Law::acc2, p, {1.0, 10.5, 0.5});
+  EXPECT_EQ(unseen.mode, 3);
+  EXPECT_EQ(unseen.damper, Damper::none);
+  EXPECT_NEAR(unseen.command, 1.08, kTight);
+  // ACC (I) behind a stopped robot 12 m away: D = 1/12 without a range, none with 10 m.
+  EXPECT_NEAR(decide(Law::acc1, {}, {1.0, 12.0, 0.0}).command, 1.08 - 1.0 / 12.0, kTight);
+  EXPECT_NEAR(decide(Law::acc1, p, {1.0, 12.0, 0.0}).command, 1.08, kTight);
+  // Measured as the laws measure distance: centre to centre adds the 0.5 m robot length.
+  ControlParameters c = centre();
+  c.sensing_range = 10.0;
+  EXPECT_EQ(decide(Law::acc2, c, {1.0, 9.5, 0.5}).damper, Damper::moving);
+  EXPECT_EQ(decide(Law::acc2, c, {1.0, 9.6, 0.5}).damper, Damper::none);
+}
+
+// The safety modes see no farther: with a 5 m range the previous control at 1 m/s ignores a
+// stopped robot 6 m ahead (inside its 6.5 m objective area) until it is within 5 m, then
+// mode 2 brakes at min(b, 1²/(2·2)) = 0.2 m/s².
+TEST(SensingRange, ModesOneAndTwoSeeNoFarther) {
+  ControlParameters p;
+  p.sensing_range = 5.0;
+  const One far = decide(Law::previous, p, {1.0, 6.0, 0.0});
+  EXPECT_EQ(far.mode, 3);
+  EXPECT_NEAR(far.command, 1.08, kTight);
+  const One near = decide(Law::previous, p, {1.0, 5.0, 0.0});
+  EXPECT_EQ(near.mode, 2);
+  EXPECT_NEAR(near.command, 0.8, kTight);
+  EXPECT_EQ(decide(Law::previous, p, {1.0, 2.0, 0.0}).mode, 1);
+}
+
+// damper.trigger = stopped_ahead: a stopped robot farther than the range is not seen either.
+TEST(SensingRange, StoppedRobotAheadBeyondTheRangeIsNotSeen) {
+  ControlParameters p;
+  p.trigger = DamperTrigger::stopped_ahead;
+  EXPECT_NEAR(decide(Law::acc1, p, {1.0, 8.0, 1.0, 12.0}).command, 1.08 - 1.0 / 12.0, kTight);
+  p.sensing_range = 10.0;
+  const One unseen = decide(Law::acc1, p, {1.0, 8.0, 1.0, 12.0});
+  EXPECT_EQ(unseen.damper, Damper::none);
+  EXPECT_NEAR(unseen.command, 1.08, kTight);
+}
+
 }  // namespace
 }  // namespace jamlab::control

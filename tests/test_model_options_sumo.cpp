@@ -1,4 +1,4 @@
-// The options of issue 11 in real SUMO runs: each shows its effect in trajectories.csv (and
+// The options of issues 11 and 19 in real SUMO runs: each shows its effect in trajectories.csv (and
 // the literal reading does not), and no run collides. The "braked" circuit: 6 robots, one
 // (robot 0) braked at b from t = 20 s to 60 s, so it stands still from about t = 25 s and its
 // followers close up on it.
@@ -149,6 +149,92 @@ TEST(ModelOptions, ReleaseDelayHoldsAccelerationAfterSafetyBraking) {
   EXPECT_GT(violations(literal), 0);
   EXPECT_EQ(violations(held), 0);
   EXPECT_EQ(firstMoveAfter(held, 30), 67);
+}
+
+// Halts of a run: the rows where a robot driving at >= stopped_speed is commanded below it.
+// The trajectory rounds speeds to 1e-6 m/s, so rows within a factor 1.5 of the threshold
+// (either side) are left out as undecidable.
+struct Halt {
+  int robot;
+  long time;
+  int mode;
+};
+std::vector<Halt> halts(const RunOutputs& run) {
+  std::vector<Halt> out;
+  for (const auto& [robot, rows] : run.by_robot) {
+    for (const auto& [t, row] : rows) {
+      if (row->speed >= 1.5 * kStopped && row->command < kStopped / 1.5) out.push_back({robot, t, row->mode});
+    }
+  }
+  return out;
+}
+
+// Commands 0 in each of the `steps` rows after t.
+bool heldAtZero(const RunOutputs& run, int robot, long t, int steps) {
+  const auto& rows = run.by_robot.at(robot);
+  for (long k = 1; k <= steps; ++k) {
+    const auto row = rows.find(t + k);
+    if (row == rows.end() || row->second->command != 0.0) return false;
+  }
+  return true;
+}
+
+// A 40 s dwell: robot 0, halted by the perturbation (mode 1) at t_h, commands 0 until
+// t_h + 40 whatever its law asks, so it drives again at t_h + 42 instead of at 61 (the law asks
+// at 60); every halt in mode 1 or 2, of any robot, is followed by 40 commands of 0. Under
+// ACC (I) with the room reading and the objective area removed, followers creep to rest behind
+// robot 0 (braked for 150 s) on their damper (mode 3) and are not held: they move on within
+// the dwell.
+TEST(ModelOptions, ProtectiveStopDwellHoldsOnlyAfterASafetyHalt) {
+  ScratchDirectory dir;
+  constexpr int kDwell = 40;
+  const RunOutputs literal = runCircuit(dir, "literal", braked("previous"), "");
+  const RunOutputs held = runCircuit(dir, "held", braked("previous"), "--set robot.protective_stop_dwell=40");
+  long halted_at = -1;
+  for (const Halt& h : halts(literal)) {
+    if (h.robot == 0 && halted_at < 0) halted_at = h.time;
+  }
+  ASSERT_GT(halted_at, 20);
+  ASSERT_LT(halted_at + kDwell + 2, 100);
+  EXPECT_EQ(firstMoveAfter(literal, 30), 61);
+  EXPECT_EQ(firstMoveAfter(held, 30), halted_at + kDwell + 2);
+  const std::string creeping = " --set damper.stopped_reference=room --set damper.objective_area=removed";
+  const RunOutputs damped = runCircuit(dir, "damped", braked("acc1"),
+                                      "--set perturbation.duration=150 --set robot.protective_stop_dwell=40" + creeping);
+  int safety_halts = 0;
+  int damper_halts_released = 0;
+  for (const RunOutputs* run : {&held, &damped}) {
+    for (const Halt& h : halts(*run)) {
+      if (h.mode == 1 || h.mode == 2) {
+        ++safety_halts;
+        EXPECT_TRUE(heldAtZero(*run, h.robot, h.time, kDwell)) << "robot " << h.robot << " halted at " << h.time;
+      } else if (run == &damped && !heldAtZero(*run, h.robot, h.time, kDwell)) {
+        ++damper_halts_released;
+      }
+    }
+  }
+  EXPECT_GT(safety_halts, 1);
+  EXPECT_GT(damper_halts_released, 0);
+}
+
+// robot.sensing_range = 17 m, three robots: ACC (I) behind the stopped robot 0 damps from
+// 33 m on in the literal reading, and only within 17 m with the range (above the end of the
+// objective control area at the speed limit, 16.1 m, so nobody meets a stopped robot too fast
+// to stop); none collides.
+TEST(ModelOptions, SensingRangeHidesLeadersFartherAway) {
+  ScratchDirectory dir;
+  auto farthest_damped = [](const RunOutputs& run) {
+    double farthest = 0.0;
+    for (const Row& r : run.rows) {
+      if (r.damper == "stopped" || r.damper == "moving") farthest = std::max(farthest, r.gap);
+    }
+    return farthest;
+  };
+  const RunOutputs literal = runCircuit(dir, "literal", braked("acc1"), "--set circuit.robots=3");
+  const RunOutputs ranged = runCircuit(dir, "ranged", braked("acc1"), "--set circuit.robots=3 --set robot.sensing_range=17");
+  EXPECT_GT(farthest_damped(literal), 17.0);
+  EXPECT_GT(farthest_damped(ranged), 3.0);
+  EXPECT_LE(farthest_damped(ranged), 17.0);
 }
 
 // A 3 s lag: the increase robot 0's law asks for at t = 60 is driven from t = 64; the

@@ -1,6 +1,6 @@
 // The robot's own behaviour on the law's commands (issue 11): restart penalty, sporadic
-// braking, release delay, actuation lag, and the draws of its random numbers. Steps of 1 s;
-// "stopped" is below damper.stopped_speed = 1e-3 m/s.
+// braking, release delay, protective-stop dwell, actuation lag, and the draws of its random
+// numbers. Steps of 1 s; "stopped" is below damper.stopped_speed = 1e-3 m/s.
 
 #include <gtest/gtest.h>
 
@@ -189,6 +189,59 @@ TEST(ReleaseDelay, HoldsExactlyKStepsAndNeverHoldsBraking) {
   EXPECT_NEAR(robots.step(0.38, 0.43), 0.38, kTight);
   EXPECT_NEAR(robots.step(0.38, 0.43), 0.38, kTight);
   EXPECT_NEAR(robots.step(0.38, 0.43), 0.43, kTight);
+}
+
+// protective_stop_dwell = 3: a moving robot that mode 2 brings to rest (its command falls
+// below 1e-3 m/s from a speed at or above it) drives that command, then is held at 0 for the
+// next three steps whatever the law asks, and released on the fourth.
+TEST(ProtectiveStopDwell, HaltInModeTwoHeldExactlyKSteps) {
+  RobotBehaviourParameters p;
+  p.protective_stop_dwell = 3.0;
+  Robots robots(p);
+  EXPECT_NEAR(robots.step(0.15, 0.0, 2, 3.1), 0.0, kTight);  // the safety halt
+  for (int k = 0; k < 3; ++k) EXPECT_EQ(robots.step(0.0, 0.05, 3, 5.0), 0.0) << "held step " << k;
+  EXPECT_NEAR(robots.step(0.0, 0.05, 3, 5.0), 0.05, kTight);  // released
+  // Moving again, a halt to a command just below stopped_speed (not exactly 0) counts too,
+  // and the halt step drives that command.
+  EXPECT_NEAR(robots.step(0.01, 0.0005, 2, 3.01), 0.0005, kTight);
+  for (int k = 0; k < 3; ++k) EXPECT_EQ(robots.step(0.0005, 0.0505, 3, 5.0), 0.0) << "held again " << k;
+  EXPECT_NEAR(robots.step(0.0, 0.05, 3, 5.0), 0.05, kTight);
+}
+
+TEST(ProtectiveStopDwell, HaltInModeOneIsHeldToo) {
+  RobotBehaviourParameters p;
+  p.protective_stop_dwell = 2.0;
+  Robots robots(p);
+  EXPECT_NEAR(robots.step(0.1, 0.0, 1, 2.9), 0.0, kTight);  // max(0, 0.1 - 0.2·1)
+  EXPECT_EQ(robots.step(0.0, 0.05, 3, 5.0), 0.0);
+  EXPECT_EQ(robots.step(0.0, 0.05, 3, 5.0), 0.0);
+  EXPECT_NEAR(robots.step(0.0, 0.05, 3, 5.0), 0.05, kTight);
+}
+
+// The robot's own damper (mode 3) creeping it down to rest is no safety halt: nothing is held.
+TEST(ProtectiveStopDwell, DamperCreepDownToRestIsNotHeld) {
+  RobotBehaviourParameters p;
+  p.protective_stop_dwell = 3.0;
+  Robots robots(p);
+  EXPECT_NEAR(robots.step(0.02, 0.004, 3, 3.2), 0.004, kTight);
+  EXPECT_NEAR(robots.step(0.004, 0.0002, 3, 3.2), 0.0002, kTight);  // below 1e-3 in mode 3
+  EXPECT_NEAR(robots.step(0.0002, 0.0502, 3, 5.0), 0.0502, kTight);
+}
+
+// Never at the start: a robot at rest that mode 2 keeps at rest was not moving, so it is no
+// halt; nor is a command that stays at stopped_speed, or a mode-2 step from below it.
+TEST(ProtectiveStopDwell, NoHaltWithoutMovingFirst) {
+  RobotBehaviourParameters p;
+  p.protective_stop_dwell = 3.0;
+  Robots robots(p);
+  EXPECT_EQ(robots.step(0.0, 0.0, 2, 3.0), 0.0);             // at the start, held by mode 2 at rest
+  EXPECT_NEAR(robots.step(0.0, 0.05, 3, 3.1), 0.05, kTight);  // starts at once
+  EXPECT_NEAR(robots.step(0.05, 1e-3, 2, 3.05), 1e-3, kTight);  // at stopped_speed: not at rest
+  EXPECT_NEAR(robots.step(1e-3, 0.0005, 2, 3.05), 0.0005, kTight);  // from stopped_speed: a halt
+  EXPECT_EQ(robots.step(0.0005, 0.05, 3, 5.0), 0.0);
+  Robots fresh(p);
+  EXPECT_EQ(fresh.step(0.0005, 0.0, 2, 3.0), 0.0);  // from below stopped_speed: no halt
+  EXPECT_NEAR(fresh.step(0.0, 0.05, 3, 3.1), 0.05, kTight);
 }
 
 // actuation_delay = 2 at a steady 1 m/s: an increase commanded at step 2 takes effect at

@@ -406,6 +406,12 @@ const std::vector<Binding>& bindings() {
 
       bind("robot.length", JAMLAB_FIELD(robot.length), positiveReal),
       bind("robot.sensing_delay", JAMLAB_FIELD(robot.sensing_delay), nonNegativeReal),
+      bind("robot.sensing_range", JAMLAB_FIELD(control.sensing_range),
+           [](const Value& v) {
+             const double x = v.real();
+             if (!(x > 0.0)) v.fail(fmt::format("must be positive (inf: any distance), got {}", x));
+             return x;
+           }),
       bind("robot.min_safety_distance", JAMLAB_FIELD(control.min_safety_distance), positiveReal),
       bind("robot.response_time", JAMLAB_FIELD(control.response_time), nonNegativeReal),
       bind("robot.braking_rate", JAMLAB_FIELD(control.braking_rate), positiveReal),
@@ -423,6 +429,7 @@ const std::vector<Binding>& bindings() {
       bind("robot.restart_probability", JAMLAB_FIELD(behaviour.restart_probability), probabilityBelowOne),
       bind("robot.restart_at_start", JAMLAB_FIELD(behaviour.restart_at_start), [](const Value& v) { return v.boolean(); }),
       bind("robot.release_delay", JAMLAB_FIELD(behaviour.release_delay), nonNegativeReal),
+      bind("robot.protective_stop_dwell", JAMLAB_FIELD(behaviour.protective_stop_dwell), nonNegativeReal),
       bind("robot.actuation_delay", JAMLAB_FIELD(behaviour.actuation_delay), nonNegativeReal),
       bind("robot.acceleration_band_speeds", JAMLAB_FIELD(control.acceleration.band_speeds),
            [](const Value& v) {
@@ -1043,11 +1050,12 @@ void validateSumoModel(const Experiment& e, Fail fail) {
                         "sumo.sigma, or seed a jam in any model with [perturbation]");
   }
   if (e.robot.sensing_delay > 0.0) fail("robot.sensing_delay", "applies to jamlab's controls only");
+  if (!std::isinf(e.control.sensing_range)) fail("robot.sensing_range", "applies to jamlab's controls only");
   const control::RobotBehaviourParameters& b = e.behaviour;
   const std::pair<std::string_view, bool> behaviours[] = {
       {"robot.restart_wait", b.restart_wait > 0.0},         {"robot.restart_probability", b.restart_probability > 0.0},
       {"noise.braking_probability", b.braking_probability > 0.0}, {"robot.release_delay", b.release_delay > 0.0},
-      {"robot.actuation_delay", b.actuation_delay > 0.0}};
+      {"robot.protective_stop_dwell", b.protective_stop_dwell > 0.0}, {"robot.actuation_delay", b.actuation_delay > 0.0}};
   for (const auto& [key, on] : behaviours) {
     if (on) fail(key, "applies to jamlab's controls only");
   }
@@ -1088,6 +1096,8 @@ void validate(Experiment& e, const Origins& origins) {
   const std::pair<std::string_view, double> durations_in_steps[] = {{"robot.sensing_delay", e.robot.sensing_delay},
                                                                      {"robot.restart_wait", e.behaviour.restart_wait},
                                                                      {"robot.release_delay", e.behaviour.release_delay},
+                                                                     {"robot.protective_stop_dwell",
+                                                                      e.behaviour.protective_stop_dwell},
                                                                      {"robot.actuation_delay", e.behaviour.actuation_delay}};
   for (const auto& [key, seconds] : durations_in_steps) {
     const double steps = seconds / e.run.step_length;
@@ -1101,6 +1111,21 @@ void validate(Experiment& e, const Origins& origins) {
          fmt::format("centre needs robot.length ({} m) below robot.min_safety_distance ({} m), or robots could touch "
                      "before mode 1 brakes",
                      e.robot.length, e.control.min_safety_distance));
+  }
+  if (!std::isinf(e.control.sensing_range)) {
+    if (e.control.sensing_range < e.control.min_safety_distance) {
+      fail("robot.sensing_range", fmt::format("{} m lies below robot.min_safety_distance ({} m): mode 1 could never see "
+                                              "the robot it must brake for",
+                                              e.control.sensing_range, e.control.min_safety_distance));
+    }
+    // Only the built-in laws read it; a user law gets the observations as sensed.
+    const auto user_law = [](const LawChoice& c) {
+      return c.kind == LawChoice::Kind::plugin || c.kind == LawChoice::Kind::python;
+    };
+    const bool any_user_law = e.fleets.empty() ? user_law(e.run.control)
+                                               : std::any_of(e.fleets.begin(), e.fleets.end(),
+                                                             [&](const FleetSettings& f) { return user_law(f.control); });
+    if (any_user_law) fail("robot.sensing_range", "applies to jamlab's built-in laws (previous, acc1, acc2) only");
   }
   if (!e.run.control.parameters.empty() &&
       (e.run.control.kind == LawChoice::Kind::builtin || e.run.control.drivenBySumo())) {

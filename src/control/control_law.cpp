@@ -154,10 +154,10 @@ double ControlLaw::speedToStopWithin(double distance) const {
 }
 
 ControlLaw::Decision ControlLaw::decideOne(const Observations& o, Eigen::Index i) const {
-  const double v = o.speed[i];
-  const double gap = o.gap[i];
-  const double leader_speed = o.leader_speed[i];
   const ControlParameters& p = parameters_;
+  const double v = o.speed[i];
+  const double gap = seenGap(p, o.gap[i]);  // a leader beyond the sensing range is no leader
+  const double leader_speed = o.leader_speed[i];
   const double dt = step_;
   const double distance = interRobotDistance(p, gap);  // m, as every mode and damper measures it
   const bool has_leader = std::isfinite(gap);
@@ -167,9 +167,10 @@ ControlLaw::Decision ControlLaw::decideOne(const Observations& o, Eigen::Index i
   Damper damper = Damper::none;
   double damper_distance = distance;  // m
   if (law_ == Law::acc1 && p.trigger == DamperTrigger::stopped_ahead) {
-    if (std::isfinite(o.stopped_ahead[i])) {
+    const double stopped_ahead = seenGap(p, o.stopped_ahead[i]);
+    if (std::isfinite(stopped_ahead)) {
       damper = Damper::stopped;
-      damper_distance = interRobotDistance(p, o.stopped_ahead[i]);
+      damper_distance = interRobotDistance(p, stopped_ahead);
     }
   } else if (law_ != Law::previous && leader_stopped) {
     damper = Damper::stopped;

@@ -94,6 +94,9 @@ struct ControlParameters {
   // Readings of the law; each default is the literal one.
   InterRobotDistance inter_robot_distance = InterRobotDistance::bumper;
   double robot_length = 0.5;  // [m] front to back bumper; the centre reading adds it to the gap
+  // [m] the farthest inter-robot distance at which a robot sees another, like a range
+  // finder's range: a leader (or stopped robot ahead) farther away is not seen. inf: any.
+  double sensing_range = std::numeric_limits<double>::infinity();
   DamperTrigger trigger = DamperTrigger::stopped_leader;
   StoppedReference stopped_reference = StoppedReference::gap;
   ObjectiveArea objective_area = ObjectiveArea::kept;
@@ -105,6 +108,12 @@ struct ControlParameters {
 // The distance the laws measure to a robot whose back bumper is `gap` m ahead of the front.
 inline double interRobotDistance(const ControlParameters& parameters, double gap) {
   return parameters.inter_robot_distance == InterRobotDistance::centre ? gap + parameters.robot_length : gap;
+}
+
+// The bumper gap as the laws see it: `gap` where its inter-robot distance lies within the
+// sensing range, +inf (nothing seen) beyond it.
+inline double seenGap(const ControlParameters& parameters, double gap) {
+  return interRobotDistance(parameters, gap) > parameters.sensing_range ? std::numeric_limits<double>::infinity() : gap;
 }
 
 // Stopping distance v·t_r + v²/(2b) (section II) and the outer edge of the objective control

@@ -20,10 +20,12 @@ RobotBehaviour::RobotBehaviour(RobotBehaviourParameters parameters, const Contro
       control_(control),
       restart_wait_steps_(wholeSteps(parameters.restart_wait, step)),
       release_delay_steps_(wholeSteps(parameters.release_delay, step)),
+      protective_stop_dwell_steps_(wholeSteps(parameters.protective_stop_dwell, step)),
       actuation_delay_steps_(wholeSteps(parameters.actuation_delay, step)),
       moved_(static_cast<std::size_t>(robots), false),
       waited_(static_cast<std::size_t>(robots), 0),
       held_(static_cast<std::size_t>(robots), 0),
+      dwelling_(static_cast<std::size_t>(robots), 0),
       increases_(static_cast<std::size_t>(actuation_delay_steps_), Eigen::ArrayXd(robots)) {
   std::seed_seq sequence{static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32), kStreamTag};
   source_.seed(sequence);
@@ -34,7 +36,10 @@ double RobotBehaviour::uniform() { return static_cast<double>(source_() >> 11) *
 void RobotBehaviour::apply(double time, const Observations& observations, Decisions& decisions) {
   const RobotBehaviourParameters& p = parameters_;
   const bool random = p.random();
-  if (!random && restart_wait_steps_ == 0 && release_delay_steps_ == 0 && actuation_delay_steps_ == 0) return;
+  if (!random && restart_wait_steps_ == 0 && release_delay_steps_ == 0 && protective_stop_dwell_steps_ == 0 &&
+      actuation_delay_steps_ == 0) {
+    return;
+  }
   const double stopped = control_.stopped_speed;
   const std::size_t slot = actuation_delay_steps_ > 0 ? static_cast<std::size_t>(steps_ % actuation_delay_steps_) : 0;
   const bool lag_known = steps_ >= actuation_delay_steps_;
@@ -72,6 +77,17 @@ void RobotBehaviour::apply(double time, const Observations& observations, Decisi
         command = std::min(command, v);
       }
       if (decisions.mode[i] == 1 || decisions.mode[i] == 2) held_[robot] = release_delay_steps_;
+    }
+    if (protective_stop_dwell_steps_ > 0) {
+      // Counted from the halt: the halt step itself drives its command, the next dwell steps 0.
+      // A robot sensed at >= stopped has moved (moved_), so "has moved" needs no test of its own.
+      const bool safety_halt = v >= stopped && command < stopped && (decisions.mode[i] == 1 || decisions.mode[i] == 2);
+      if (dwelling_[robot] > 0) {
+        --dwelling_[robot];
+        command = 0.0;
+      } else if (safety_halt) {
+        dwelling_[robot] = protective_stop_dwell_steps_;
+      }
     }
     if (actuation_delay_steps_ > 0) {
       const double increase = command - v;  // m/s asked for now

@@ -1,7 +1,7 @@
 #pragma once
 // Properties of the robot rather than of the law, applied to the law's commands after it
 // decides (and after the run's noise and perturbation), in this order each step:
-// sporadic braking → restart penalty → release delay → actuation lag. Free of any simulator,
+// sporadic braking → restart penalty → release delay → protective-stop dwell → actuation lag. Free of any simulator,
 // so the circuit and the plant apply the same behaviour. Every default is off: with them the
 // commands pass through unchanged and no random number is drawn.
 
@@ -39,6 +39,12 @@ struct RobotBehaviourParameters {
   // Release delay [s, whole steps]: after a decision in mode 1 or 2 the robot may not command
   // more than its current speed for this long; braking is never held back.
   double release_delay = 0.0;
+  // Protective-stop dwell [s, whole steps]: a robot that has moved and is brought to rest by a
+  // safety halt (its command falls below stopped_speed from a speed at or above it, in a
+  // decision of mode 1 or 2) is held at 0 for this many steps after the halt, as an AGV's
+  // safety field releases only after a dwell. A robot its own damper (mode 3) slowed to rest
+  // is not held.
+  double protective_stop_dwell = 0.0;
   // Actuation lag [s, whole steps]: a speed increase takes effect only this long after it was
   // commanded (the applied increase is the smaller of now's and the one commanded that long
   // ago, at least 0); decreases act at once. Before the run has this much history, increases
@@ -71,11 +77,13 @@ class RobotBehaviour {
   ControlParameters control_;
   int restart_wait_steps_;
   int release_delay_steps_;
+  int protective_stop_dwell_steps_;
   int actuation_delay_steps_;
   std::mt19937_64 source_;
   std::vector<bool> moved_;       // has driven at >= stopped_speed since the start
   std::vector<int> waited_;       // steps held by the restart wait since it last moved
   std::vector<int> held_;         // steps of release delay still to hold
+  std::vector<int> dwelling_;     // steps of protective-stop dwell still to hold at 0
   // Increases [m/s] commanded over the last actuation_delay_steps_ steps, slot per step in turn.
   std::vector<Eigen::ArrayXd> increases_;
   long long steps_ = 0;
