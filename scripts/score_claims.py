@@ -1,21 +1,27 @@
 #!/usr/bin/python3
-"""Scores the paper's circuit claims C1-C6 on `jamlab sweep` outputs, per combination and seed.
+"""Scores the paper's circuit claims S1-S7, read strictly from its sentences, on `jamlab sweep`
+outputs, per combination and seed.
 
     scripts/score_claims.py SWEEP_DIR [SWEEP_DIR ...] [--json OUT.json] [--markdown OUT.md] [--jamlab PATH] [-j JOBS]
 
 A SWEEP_DIR is what `jamlab sweep` wrote: results.csv (the sweep's axis columns, then
 `status` and the summary columns, the last column `run` naming the run directory) and the
-run directories. The axes `control` (previous, acc1, acc2), `circuit.robots` and `seed` are
-required; the values of every other axis make a combination (a candidate option set), and
-each sweep directory's combinations are scored on their own. A combination needs every
-control at every robot count for every seed; its largest robot count is "the dense case",
-whose runs must keep trajectories.csv over the first WINDOW_END seconds. Jams are jamlab's
-own (`jamlab analyze --json` on the dense trajectories cut to that window).
+run directories. The axes `control` (previous, acc1, acc2) and `circuit.robots` are required;
+`seed` is an axis too unless the sweep has one seed only (a deterministic reading). The
+values of every other axis make a combination (a candidate option set), and each sweep
+directory's combinations are scored on their own. A combination needs every control at
+every robot count for every seed. The claims are the paper's, so their robot counts are the
+paper's (1-20 robots); a claim whose counts the sweep lacks is not met. The 20-robot runs
+must keep trajectories.csv over the first WINDOW_END seconds (a robot may enter late: it
+has no rows before). Congestions are jamlab's own (`jamlab analyze --json`), with the
+definition of CONGESTION_SIZE below.
 
 Each claim is true or false per seed; a claim that uses a run that did not complete is false
-for that seed. The score of a combination is the sum over claims of the fraction of seeds
-meeting it; combinations are ranked by score, then by the claims met in a majority of seeds,
-and any combination with a collision is marked and ranked last.
+for that seed; a claim is met when most seeds meet it. The score of a combination is the sum
+over claims of the fraction of seeds meeting it; combinations are ranked by the claims met
+in a majority of seeds, then by score, and any combination with a collision is marked and
+ranked last. Every definition and tolerance is a named constant here, written down with the
+paper's sentence it scores (CLAIMS) before any result was looked at.
 
 Prints a compact table; --json writes everything, --markdown a report section. Bad input:
 one line on stderr, exit 2, nothing written. Uses python3 and numpy only.
@@ -27,74 +33,107 @@ import csv
 import json
 import math
 import pathlib
-import shutil
 import subprocess
 import sys
-import tempfile
 
 import numpy as np
 
-# The claims, from the paper's text (section IV-B and Figs. 5, 6, 8).
 CONTROLS = ("previous", "acc1", "acc2")
-REQUIRED_AXES = ("control", "circuit.robots", "seed")
+REQUIRED_AXES = ("control", "circuit.robots")
 REQUIRED_COLUMNS = ("status", "mean_velocity", "collisions", "run")
+ONE_SEED = "-"  # the label of the one seed of a sweep without a seed axis
 
-# C1: all three controls equal up to EQUAL_UP_TO robots: (max - min) / max of their mean
-# velocities at most EQUAL_SPREAD at every robot count <= EQUAL_UP_TO present.
-EQUAL_UP_TO = 6
-EQUAL_SPREAD = 0.02
-# C2: the previous control breaks down past ~12 robots: at the dense N its mean velocity is
-# PREVIOUS_DENSE_VELOCITY +- PREVIOUS_DENSE_TOLERANCE m/s; at every N <= INTACT_UP_TO it keeps
-# at least INTACT_RATIO of ACC (I)'s; the breakdown (the first N where it falls below
-# BREAKDOWN_RATIO of ACC (I)'s) lies in BREAKDOWN_RANGE.
-PREVIOUS_DENSE_VELOCITY = 0.21  # m/s
-PREVIOUS_DENSE_TOLERANCE = 0.07  # m/s
-INTACT_UP_TO = 10
-INTACT_RATIO = 0.9
-BREAKDOWN_RATIO = 0.5
-BREAKDOWN_RANGE = (11, 16)
-# C3: ACC (I) 0.89 > ACC (II) 0.75 m/s at the dense N, each within ACC_DENSE_TOLERANCE; and
-# ACC (II) below both others for the majority of the robot counts in ACC2_LOWEST_RANGE present.
-ACC1_DENSE_VELOCITY = 0.89  # m/s
-ACC2_DENSE_VELOCITY = 0.75  # m/s
-ACC_DENSE_TOLERANCE = 0.10  # m/s
-ACC2_LOWEST_RANGE = (7, 12)
-# The jam claims look at the dense runs' first WINDOW_END seconds (the window of Fig. 6).
+# S1 (IV-D): at every N in EQUAL_COUNTS, (max - min) / max of the three mean velocities <= EQUAL_SPREAD.
+EQUAL_COUNTS = range(1, 7)
+EQUAL_SPREAD = 0.01
+# S2 (IV-D): at >= LOWEST_MAJORITY of the N in LOWEST_COUNTS, v_acc2 < (1 - LOWEST_MARGIN) min(v_prev, v_acc1).
+LOWEST_COUNTS = range(7, 13)
+LOWEST_MARGIN = 0.01
+LOWEST_MAJORITY = 4
+# S3 (IV-B, IV-D): the breakdown count N_b is the smallest N from which v_prev < BROKEN_RATIO v_acc1 at every
+# N up to DENSE_ROBOTS; met when N_b lies in BREAKDOWN_RANGE and both ACCs are faster than the previous control
+# at every N >= N_b. Scored over BREAKDOWN_COUNTS (N_b >= 12 needs 11 to be there and not broken down).
+BROKEN_RATIO = 0.8
+BREAKDOWN_RANGE = (12, 15)
+DENSE_ROBOTS = 20
+BREAKDOWN_COUNTS = range(BREAKDOWN_RANGE[0] - 1, DENSE_ROBOTS + 1)
+# S4 (IV-B): at DENSE_ROBOTS, v_prev < v_acc2 < v_acc1, each within DENSE_TOLERANCE (relative) of the paper's.
+PAPER_DENSE_VELOCITY = {"previous": 0.21, "acc1": 0.89, "acc2": 0.75}  # m/s
+DENSE_TOLERANCE = 0.10
+# The jam claims read the 20-robot runs' first WINDOW_END s (Fig. 6). A congestion is at least
+# CONGESTION_SIZE robots stopped together: `jamlab analyze` clusters of robots slower than the run's
+# damper.stopped_speed, neighbours within the run's jam.cluster_gap, counted from their first step
+# (minimum duration 0).
 WINDOW_END = 1000.0  # s
-# C4: the previous control's longest jam starts within JAM_START_RANGE, is still there at the
-# end of the window (ends at JAM_PRESENT_AT or later) and its front moves at
-# JAM_FRONT_SPEED +- JAM_FRONT_TOLERANCE m/s (negative = upstream).
-JAM_START_RANGE = (100.0, 400.0)  # s
-JAM_PRESENT_AT = 950.0  # s
+CONGESTION_SIZE = 3  # robots
+# S5 (IV-B): the previous control's first congestion appears within JAM_START_RANGE, after a flow in which no
+# robot that had moved stopped and moved again (the robots forming it stop before t_jam and stand to t_jam); a
+# congestion is
+# there in every window of PERSIST_WINDOW s from then to WINDOW_END; its front moves at JAM_FRONT_SPEED
+# +- JAM_FRONT_TOLERANCE m/s (analyze's duration-weighted front speed; negative = upstream).
+JAM_START_RANGE = (100.0, 300.0)  # s
+PERSIST_WINDOW = 20.0  # s
 JAM_FRONT_SPEED = -0.2  # m/s
 JAM_FRONT_TOLERANCE = 0.1  # m/s
-# C5: ACC (I) has no jam after DISSOLVED_BY (every jam ends by then) and is equally spaced over
-# SPACING_WINDOW: the coefficient of variation of the centre-to-centre distances, averaged
-# over the times in the window, at most SPACING_CV.
-DISSOLVED_BY = 500.0  # s
+# S6 (IV-B): ACC (I) has a congestion after the start-up; the last one ends within SOLVED_RANGE; no robot is
+# stopped after NO_STOP_AFTER (to WINDOW_END); the coefficient of variation of the distances between
+# neighbours (front to front around the loop), averaged over the times in SPACING_WINDOW, is at most SPACING_CV.
+SOLVED_RANGE = (300.0, 500.0)  # s
+NO_STOP_AFTER = 500.0  # s
 SPACING_WINDOW = (900.0, 1000.0)  # s
-SPACING_CV = 0.10
-# C6: ACC (II) never forms a jam in [0, WINDOW_END].
+SPACING_CV = 0.05
+# S7 (IV-B): ACC (II) has no congestion after the start-up, and its moving-leader damper acts (trajectory
+# column damper = MOVING_DAMPER) in at least one robot-step after it.
+MOVING_DAMPER = "moving"
+# The start-up ends when every robot of the run (circuit.robots) has entered and moved (driven at least
+# damper.stopped_speed).
 THRESHOLDS = {  # as written into --json
-    "equal_up_to": EQUAL_UP_TO, "equal_spread": EQUAL_SPREAD,
-    "previous_dense_velocity": PREVIOUS_DENSE_VELOCITY, "previous_dense_tolerance": PREVIOUS_DENSE_TOLERANCE,
-    "intact_up_to": INTACT_UP_TO, "intact_ratio": INTACT_RATIO, "breakdown_ratio": BREAKDOWN_RATIO,
-    "breakdown_range": BREAKDOWN_RANGE, "acc1_dense_velocity": ACC1_DENSE_VELOCITY,
-    "acc2_dense_velocity": ACC2_DENSE_VELOCITY, "acc_dense_tolerance": ACC_DENSE_TOLERANCE,
-    "acc2_lowest_range": ACC2_LOWEST_RANGE, "window_end": WINDOW_END, "jam_start_range": JAM_START_RANGE,
-    "jam_present_at": JAM_PRESENT_AT, "jam_front_speed": JAM_FRONT_SPEED, "jam_front_tolerance": JAM_FRONT_TOLERANCE,
-    "dissolved_by": DISSOLVED_BY, "spacing_window": SPACING_WINDOW, "spacing_cv": SPACING_CV,
+    "equal_counts": list(EQUAL_COUNTS), "equal_spread": EQUAL_SPREAD, "lowest_counts": list(LOWEST_COUNTS),
+    "lowest_margin": LOWEST_MARGIN, "lowest_majority": LOWEST_MAJORITY, "broken_ratio": BROKEN_RATIO,
+    "breakdown_range": BREAKDOWN_RANGE, "dense_robots": DENSE_ROBOTS, "paper_dense_velocity": PAPER_DENSE_VELOCITY,
+    "dense_tolerance": DENSE_TOLERANCE, "window_end": WINDOW_END, "congestion_size": CONGESTION_SIZE,
+    "jam_start_range": JAM_START_RANGE, "persist_window": PERSIST_WINDOW, "jam_front_speed": JAM_FRONT_SPEED,
+    "jam_front_tolerance": JAM_FRONT_TOLERANCE, "solved_range": SOLVED_RANGE, "no_stop_after": NO_STOP_AFTER,
+    "spacing_window": SPACING_WINDOW, "spacing_cv": SPACING_CV, "moving_damper": MOVING_DAMPER,
 }
-CLAIMS = ("C1", "C2", "C3", "C4", "C5", "C6")
-CLAIM_TEXT = {
-    "C1": f"equal up to {EQUAL_UP_TO} robots",
-    "C2": f"previous breaks down past ~12, {PREVIOUS_DENSE_VELOCITY} m/s dense",
-    "C3": f"ACC (I) {ACC1_DENSE_VELOCITY} > ACC (II) {ACC2_DENSE_VELOCITY} dense, ACC (II) lowest at "
-          f"{ACC2_LOWEST_RANGE[0]}-{ACC2_LOWEST_RANGE[1]}",
-    "C4": "previous: a jam from ~200 s to the end, front -0.2 m/s",
-    "C5": f"ACC (I): no jam after {DISSOLVED_BY:g} s, equal spacing at the end",
-    "C6": f"ACC (II): no jam in {WINDOW_END:g} s",
+# Each claim: the paper's sentence(s) it scores, and the definition scored (docs/reproduction.md shows both).
+CLAIMS = {
+    "S1": ("IV-D: \"Up to 6 robots, ... three control techniques resulted in the same average velocities.\"",
+           f"at every N = 1-6, (max - min) / max of the three mean velocities <= {EQUAL_SPREAD:.0%}"),
+    "S2": ("IV-D: \"After that up to 12 robots, ACC (II) resulted in the lowest average velocity due to the damping "
+           "force by the preceding moving robot.\"",
+           f"at >= {LOWEST_MAJORITY} of N = 7-12, v_acc2 < (1 - {LOWEST_MARGIN:.0%}) x min(v_prev, v_acc1)"),
+    "S3": ("IV-B: \"when the number of robots was more than 12, the robots finished circulating earlier than they "
+           "did in the result of the previous control ... the congestion ... emerged spontaneously at the so-called "
+           "phase transition point\"; IV-D: \"For more than 12 robots ... the average velocity was drastically "
+           "decreased.\"",
+           f"N_b = the smallest N from which v_prev < {BROKEN_RATIO:g} x v_acc1 at every N up to {DENSE_ROBOTS}: "
+           f"{BREAKDOWN_RANGE[0]} <= N_b <= {BREAKDOWN_RANGE[1]}, and v_acc1 > v_prev and v_acc2 > v_prev at every "
+           f"N >= N_b"),
+    "S4": ("IV-B: \"The average velocities of the 20 robots were 0.21 (previous control), 0.89 (ACC (I)), and 0.75 "
+           "(ACC (II)) [m/s].\"",
+           f"at {DENSE_ROBOTS} robots v_prev < v_acc2 < v_acc1, each within +-{DENSE_TOLERANCE:.0%} of 0.21 / 0.89 / "
+           f"0.75 m/s"),
+    "S5": ("IV-B: \"The previous control resulted in the congestion of the robots around 200 seconds later as shown "
+           "in Fig. 6(a); then, the congestion was not solved until the end of the simulation. ... The congestion, "
+           "then, moved in the opposite direction at a velocity of 0.2 [m/s] while maintaining its size.\"",
+           f"previous, {DENSE_ROBOTS} robots, first {WINDOW_END:g} s: the first congestion (>= {CONGESTION_SIZE} "
+           f"robots stopped together) appears at t_jam in [{JAM_START_RANGE[0]:g}, {JAM_START_RANGE[1]:g}] s; before "
+           f"t_jam no robot that had moved stopped and moved again (the robots forming it stand from their stop to "
+           f"t_jam); a congestion in every {PERSIST_WINDOW:g} s window from t_jam to {WINDOW_END:g} s; its front at "
+           f"{JAM_FRONT_SPEED:g} +- {JAM_FRONT_TOLERANCE:g} m/s"),
+    "S6": ("IV-B: \"In Fig. 6(b), on the other hand, the proposed ACC (I) solved the congestion around 400 seconds "
+           "later; after that, each robot circulated while maintaining equal intervals.\"",
+           f"ACC (I), {DENSE_ROBOTS} robots: a congestion after the start-up; the last congestion ends in "
+           f"[{SOLVED_RANGE[0]:g}, {SOLVED_RANGE[1]:g}] s; no robot stopped after {NO_STOP_AFTER:g} s (to "
+           f"{WINDOW_END:g} s); spacing CV over {SPACING_WINDOW[0]:g}-{SPACING_WINDOW[1]:g} s <= {SPACING_CV:g}"),
+    "S7": ("IV-B: \"Fig. 6(c) shows the result with the use of the ACC (II). As can be seen in this figure, the "
+           "congestion was not formed. ... In fact, deceleration behavior was sometimes observed\"",
+           f"ACC (II), {DENSE_ROBOTS} robots: no congestion after the start-up (every robot entered and moved), to "
+           f"{WINDOW_END:g} s; the moving-leader damper acts (damper = {MOVING_DAMPER}) in at least one robot-step "
+           f"after it"),
 }
+CLAIM_NAMES = tuple(CLAIMS)
 
 
 class InputProblem(Exception):
@@ -125,7 +164,7 @@ def read_sweep(directory):
     for name in REQUIRED_COLUMNS:
         if name not in header:
             raise InputProblem(f"{results}: no '{name}' column")
-    other_axes = [a for a in axes if a not in REQUIRED_AXES]
+    other_axes = [a for a in axes if a not in REQUIRED_AXES + ("seed",)]
     combinations = {}
     for line, cells in enumerate(rows, start=2):
         if len(cells) != len(header):
@@ -140,9 +179,10 @@ def read_sweep(directory):
             raise InputProblem(f"{where}: circuit.robots '{row['circuit.robots']}' is not a whole number") from None
         values = tuple((a, row[a]) for a in other_axes)
         combination = combinations.setdefault(values, {})
-        key = (row["control"], robots, row["seed"])
+        key = (row["control"], robots, row.get("seed", ONE_SEED))
         if key in combination:
-            raise InputProblem(f"{where}: a second run of control {key[0]}, {robots} robots, seed {key[2]}")
+            raise InputProblem(f"{where}: a second run of control {key[0]}, {robots} robots, seed {key[2]}"
+                               f"{'' if 'seed' in axes else ' (the sweep has no seed axis)'}")
         combination[key] = read_run(row, directory, where)
     if not combinations:
         raise InputProblem(f"{results}: no runs")
@@ -195,214 +235,298 @@ def seed_order(seed):
         return (1, 0, seed)
 
 
-# --- the dense runs' trajectories --------------------------------------------------------
+# --- the 20-robot runs' trajectories -------------------------------------------------------
 
-def read_summary(run_directory):
+def read_configuration(run_directory):
+    """(perimeter [m], robots, damper.stopped_speed [m/s]) from the run's summary.json."""
     path = run_directory / "summary.json"
     try:
-        summary = json.loads(path.read_text())
-        configuration = summary["configuration"]
-        return float(configuration["circuit"]["perimeter"]), float(configuration["robot"]["length"])
+        configuration = json.loads(path.read_text())["configuration"]
+        perimeter = float(configuration["circuit"]["perimeter"])
+        robots = int(configuration["circuit"]["robots"])
+        stopped_speed = float(configuration["damper"]["stopped_speed"])
     except FileNotFoundError:
         raise InputProblem(f"{path}: missing") from None
     except (ValueError, KeyError, TypeError):
-        raise InputProblem(f"{path}: no configuration with circuit.perimeter and robot.length") from None
+        raise InputProblem(f"{path}: no configuration with circuit.perimeter, circuit.robots and "
+                           f"damper.stopped_speed") from None
+    if stopped_speed <= 0.0:
+        raise InputProblem(f"{path}: damper.stopped_speed is {stopped_speed:g}: no robot would count as stopped")
+    return perimeter, robots, stopped_speed
 
 
-def read_positions(path):
-    """time -> {robot: s}, from trajectories.csv."""
-    steps = {}
+def read_trajectory(path):
+    """Rows up to WINDOW_END: (times, robots, s, speed, damper or None per row) as arrays, in file order,
+    and the last time of the file."""
+    times, robots, positions, speeds, dampers = [], [], [], [], []
+    last = -math.inf
     with path.open(newline="") as f:
         reader = csv.reader(f)
         header = next(reader, [])
         try:
-            time_at, robot_at, s_at = (header.index(c) for c in ("time", "robot", "s"))
+            time_at, robot_at, s_at, speed_at = (header.index(c) for c in ("time", "robot", "s", "speed"))
         except ValueError:
-            raise InputProblem(f"{path}: the header lacks one of time, robot, s") from None
+            raise InputProblem(f"{path}: the header lacks one of time, robot, s, speed") from None
+        damper_at = header.index("damper") if "damper" in header else None
         for line, cells in enumerate(reader, start=2):
             try:
-                steps.setdefault(float(cells[time_at]), {})[int(cells[robot_at])] = float(cells[s_at])
+                time = float(cells[time_at])
+                last = max(last, time)
+                if time > WINDOW_END:
+                    continue
+                times.append(time)
+                robots.append(int(cells[robot_at]))
+                positions.append(float(cells[s_at]))
+                speeds.append(float(cells[speed_at]))
+                dampers.append(cells[damper_at] if damper_at is not None else None)
             except (ValueError, IndexError):
                 raise InputProblem(f"{path}:{line}: not a trajectory row") from None
-    return steps
+    return {"time": np.array(times), "robot": np.array(robots, dtype=int), "s": np.array(positions),
+            "speed": np.array(speeds), "damper": dampers if damper_at is not None else None, "last": last}
 
 
-def spacing(steps, perimeter, length):
-    """Mean coefficient of variation of the centre-to-centre distances over SPACING_WINDOW (None
-    without a time in it), and the smallest bumper-to-bumper gap (m) over all the steps. A lone
-    robot is a perimeter from itself."""
-    cvs, smallest = [], math.inf
-    for time, positions in steps.items():
-        s = np.sort(np.fromiter(positions.values(), float))
-        distances = np.diff(np.append(s, s[0] + perimeter))  # centre to centre, around the loop
-        smallest = min(smallest, float(distances.min()) - length)
-        if SPACING_WINDOW[0] <= time <= SPACING_WINDOW[1]:
-            cvs.append(float(distances.std() / distances.mean()))
-    return (float(np.mean(cvs)) if cvs else None), smallest
+def start_up_end(rows, robots, stopped_speed):
+    """The first time by which every robot 0..robots-1 has a row and has moved; None if not by WINDOW_END."""
+    moved = rows["speed"] >= stopped_speed
+    ends = []
+    for robot in range(robots):
+        first = rows["time"][(rows["robot"] == robot) & moved]
+        if first.size == 0:
+            return None
+        ends.append(first.min())
+    return float(max(ends))
 
 
-def analyze_jams(jamlab, run_directory, longer_than_window):
-    """jamlab's own jams in the first WINDOW_END s of a run's trajectory."""
+def stops_before(rows, stopped_speed, t_jam):
+    """Robots that had moved, stopped before t_jam and moved again before it: (robot, stop time) of each."""
+    restarted = []
+    early = rows["time"] < t_jam
+    for robot in np.unique(rows["robot"][early]):
+        mine = early & (rows["robot"] == robot)
+        order = np.argsort(rows["time"][mine])
+        times, speeds = rows["time"][mine][order], rows["speed"][mine][order]
+        stopped = speeds < stopped_speed
+        has_moved = np.maximum.accumulate(~stopped)
+        stops = np.flatnonzero(stopped & np.concatenate(([False], has_moved[:-1])))
+        if stops.size and (~stopped[stops[0]:]).any():
+            restarted.append((int(robot), float(times[stops[0]])))
+    return restarted
+
+
+def spacing_cv(rows, perimeter):
+    """Mean coefficient of variation of the distances between neighbours (front to front around the loop) over
+    the times in SPACING_WINDOW with at least two robots; None without such a time."""
+    cvs = []
+    inside = (rows["time"] >= SPACING_WINDOW[0]) & (rows["time"] <= SPACING_WINDOW[1])
+    for time in np.unique(rows["time"][inside]):
+        s = np.sort(rows["s"][rows["time"] == time])
+        if s.size < 2:
+            continue
+        distances = np.diff(np.append(s, s[0] + perimeter))
+        cvs.append(float(distances.std() / distances.mean()))
+    return float(np.mean(cvs)) if cvs else None
+
+
+def congestions(jamlab, run_directory, stopped_speed):
+    """jamlab's own congestions in the first WINDOW_END s: (jams, duration-weighted front speed or None)."""
     trajectory = run_directory / "trajectories.csv"
-    with tempfile.TemporaryDirectory(prefix="score_claims.") as scratch:
-        if longer_than_window:  # cut to the window, keeping the summary that defines a jam
-            cut = pathlib.Path(scratch) / "trajectories.csv"
-            with trajectory.open(newline="") as source, cut.open("w", newline="") as target:
-                reader, writer = csv.reader(source), csv.writer(target, lineterminator="\n")
-                header = next(reader)
-                writer.writerow(header)
-                time_at = header.index("time")
-                writer.writerows(cells for cells in reader if float(cells[time_at]) <= WINDOW_END)
-            shutil.copy(run_directory / "summary.json", pathlib.Path(scratch) / "summary.json")
-            trajectory = cut
-        done = subprocess.run([str(jamlab), "analyze", "--json", str(trajectory)], capture_output=True, text=True)
+    command = [str(jamlab), "analyze", "--json", str(trajectory), "--until", f"{WINDOW_END:g}",
+               "--slow-speed", repr(stopped_speed), "--min-size", str(CONGESTION_SIZE), "--min-duration", "0"]
+    done = subprocess.run(command, capture_output=True, text=True)
     if done.returncode != 0:
         last = (done.stderr.strip().splitlines() or ["no message"])[-1]
         raise InputProblem(f"{run_directory}: jamlab analyze failed: {last}")
     try:
-        listed = json.loads(done.stdout).get("jams")
-    except ValueError:
-        raise InputProblem(f"{run_directory}: jamlab analyze --json printed no JSON") from None
-    if not isinstance(listed, list):
-        raise InputProblem(f"{run_directory}: jamlab analyze --json gave no 'jams' list")
-    jams = []
-    for jam in listed:
-        try:  # a front speed may be null (no front to fit), but it must be there
-            front = jam["front_speed"]
-            jams.append({"start": float(jam["start"]), "end": float(jam["end"]), "max_size": jam.get("max_size"),
-                         "front_speed": None if front is None else float(front)})
-        except (KeyError, TypeError, ValueError, AttributeError):
-            raise InputProblem(f"{run_directory}: jamlab analyze --json gave a jam without start, end and "
-                               f"front_speed: {json.dumps(jam)}") from None
-    return jams
+        metrics = json.loads(done.stdout)
+        jams = [{"start": float(j["start"]), "end": float(j["end"]), "max_size": int(j["max_size"]),
+                 "front_speed": float(j["front_speed"])} for j in metrics["jams"]]
+        front = metrics["jam_front_speed"]
+        front = None if front is None else float(front)
+    except (ValueError, KeyError, TypeError):
+        raise InputProblem(f"{run_directory}: jamlab analyze --json gave no jams with start, end, max_size and "
+                           f"front_speed") from None
+    return sorted(jams, key=lambda j: j["start"]), front
 
 
 def dense_run(jamlab, run):
-    """Jams, spacing and the smallest gap of a completed dense run."""
+    """What the jam claims read of a completed 20-robot run."""
     directory = run["directory"]
     trajectory = directory / "trajectories.csv"
     if not trajectory.is_file():
-        raise InputProblem(f"{trajectory}: missing (the jam claims need the dense runs' trajectories)")
-    perimeter, length = read_summary(directory)
-    steps = read_positions(trajectory)
-    if not steps or min(steps) > 0.0 or max(steps) < WINDOW_END:
-        span = f"{min(steps):g}-{max(steps):g} s" if steps else "no rows"
+        raise InputProblem(f"{trajectory}: missing (the jam claims need the {DENSE_ROBOTS}-robot runs' trajectories)")
+    perimeter, robots, stopped_speed = read_configuration(directory)
+    rows = read_trajectory(trajectory)
+    if rows["last"] < WINDOW_END:
+        span = f"up to {rows['last']:g} s" if rows["time"].size else "no rows"
         raise InputProblem(f"{trajectory}: covers {span}; the jam claims need 0-{WINDOW_END:g} s "
                            f"(more laps, output.trajectory_from = 0, output.trajectory_until >= {WINDOW_END:g})")
-    longer_than_window = max(steps) > WINDOW_END
-    cv, smallest_gap = spacing({t: p for t, p in steps.items() if t <= WINDOW_END}, perimeter, length)
-    return {"jams": analyze_jams(jamlab, directory, longer_than_window), "spacing_cv": cv, "min_gap": smallest_gap}
+    jams, front = congestions(jamlab, directory, stopped_speed)
+    t_up = start_up_end(rows, robots, stopped_speed)
+    after_up = rows["time"] > (t_up if t_up is not None else math.inf)
+    late = rows["time"] > NO_STOP_AFTER
+    return {
+        "stopped_speed": stopped_speed,
+        "congestions": jams,
+        "front_speed": front,
+        "start_up_end": t_up,
+        "restarted_before_first": stops_before(rows, stopped_speed, jams[0]["start"]) if jams else [],
+        "slowest_after_no_stop": float(rows["speed"][late].min()) if late.any() else None,
+        "spacing_cv": spacing_cv(rows, perimeter),
+        "moving_damper_steps": (None if rows["damper"] is None else
+                                int(sum(1 for d, a in zip(rows["damper"], after_up) if a and d == MOVING_DAMPER))),
+    }
 
 
 # --- the claims --------------------------------------------------------------------------
-
-def within(value, centre, tolerance):
-    return value is not None and abs(value - centre) <= tolerance + 1e-12
-
-
-def failed_runs(runs, keys):
-    return [f"{c} N={n}" for c, n in keys if runs[(c, n)]["status"] != "completed"]
-
 
 def outcome(met, reason):
     return {"met": bool(met), "reason": reason}
 
 
-def score_seed(runs, robot_counts, dense):
-    """runs: (control, N) -> run of one seed, the dense ones with their trajectory analysis."""
+def within(value, centre, relative):
+    return abs(value - centre) <= relative * centre + 1e-12
+
+
+def longest_gap(intervals, start, end):
+    """The longest time in [start, end] covered by none of the (from, to) intervals: before the first, between
+    them (merged) and after the last."""
+    gap, reached = 0.0, start
+    for a, b in sorted(intervals):
+        gap = max(gap, a - reached)
+        reached = max(reached, b)
+    return max(gap, end - reached)
+
+
+def score_seed(runs, robot_counts):
+    """runs: (control, N) -> run of one seed, the 20-robot ones with their trajectory analysis."""
     v = {key: run["mean_velocity"] for key, run in runs.items()}
     claims = {}
 
-    def guarded(name, keys, judge):
-        failed = failed_runs(runs, keys)
-        claims[name] = outcome(False, "run not completed: " + ", ".join(failed)) if failed else judge()
+    def judged(name, counts, judge, controls=CONTROLS):
+        missing = [n for n in counts if n not in robot_counts]
+        failed = [f"{c} N={n}" for c in controls for n in counts if n in robot_counts and
+                  runs[(c, n)]["status"] != "completed"]
+        if missing:
+            claims[name] = outcome(False, "not in the sweep: N = " + ", ".join(map(str, missing)))
+        elif failed:
+            claims[name] = outcome(False, "run not completed: " + ", ".join(failed))
+        else:
+            claims[name] = judge()
 
-    few = [n for n in robot_counts if n <= EQUAL_UP_TO]
-
-    def c1():
-        if not few:
-            return outcome(False, f"no robot count <= {EQUAL_UP_TO}")
+    def s1():
         spreads = {}
-        for n in few:
+        for n in EQUAL_COUNTS:
             fastest, slowest = max(v[(c, n)] for c in CONTROLS), min(v[(c, n)] for c in CONTROLS)
             spreads[n] = (fastest - slowest) / fastest if fastest > 0.0 else 0.0  # all standing: equal
         worst = max(spreads, key=spreads.get)
         return outcome(all(s <= EQUAL_SPREAD for s in spreads.values()),
                        f"largest spread {spreads[worst]:.2%} at N={worst}")
-    guarded("C1", [(c, n) for c in CONTROLS for n in few], c1)
+    judged("S1", EQUAL_COUNTS, s1)
 
-    intact = [n for n in robot_counts if n <= INTACT_UP_TO]
+    def s2():
+        lowest = [n for n in LOWEST_COUNTS if v[("acc2", n)] < (1.0 - LOWEST_MARGIN) * min(v[("previous", n)],
+                                                                                          v[("acc1", n)])]
+        return outcome(len(lowest) >= LOWEST_MAJORITY,
+                       f"ACC (II) lowest by {LOWEST_MARGIN:.0%} at {len(lowest)} of {len(LOWEST_COUNTS)} "
+                       f"(N = {', '.join(map(str, lowest)) or 'none'})")
+    judged("S2", LOWEST_COUNTS, s2)
+
     breakdown = None
-    for n in robot_counts:
-        if v[("previous", n)] is None or v[("acc1", n)] is None:
-            break
-        if v[("previous", n)] < BREAKDOWN_RATIO * v[("acc1", n)]:
+    if all(n in robot_counts and v[(c, n)] is not None for c in ("previous", "acc1") for n in BREAKDOWN_COUNTS):
+        for n in reversed(BREAKDOWN_COUNTS):
+            if not v[("previous", n)] < BROKEN_RATIO * v[("acc1", n)]:
+                break
             breakdown = n
-            break
 
-    def c2():
-        dense_ok = within(v[("previous", dense)], PREVIOUS_DENSE_VELOCITY, PREVIOUS_DENSE_TOLERANCE)
-        intact_ok = bool(intact) and all(v[("previous", n)] >= INTACT_RATIO * v[("acc1", n)] for n in intact)
-        breakdown_ok = breakdown is not None and BREAKDOWN_RANGE[0] <= breakdown <= BREAKDOWN_RANGE[1]
-        return outcome(dense_ok and intact_ok and breakdown_ok,
-                       f"previous {v[('previous', dense)]:.3f} m/s at N={dense}; "
-                       f"{'kept' if intact_ok else 'not kept'} {INTACT_RATIO:g} x ACC (I) up to {INTACT_UP_TO}"
-                       f"{'' if intact else ' (no such N)'}; breakdown at {breakdown if breakdown else 'no N'}")
-    guarded("C2", [(c, n) for c in ("previous", "acc1") for n in robot_counts], c2)
+    def s3():
+        if breakdown is None:
+            return outcome(False, f"not broken down at {DENSE_ROBOTS} (v_prev {v[('previous', DENSE_ROBOTS)]:.3f} >= "
+                                  f"{BROKEN_RATIO:g} x v_acc1 {v[('acc1', DENSE_ROBOTS)]:.3f})")
+        slower = [n for n in range(breakdown, DENSE_ROBOTS + 1)
+                  if not (v[("acc1", n)] > v[("previous", n)] and v[("acc2", n)] > v[("previous", n)])]
+        in_range = BREAKDOWN_RANGE[0] <= breakdown <= BREAKDOWN_RANGE[1]
+        return outcome(in_range and not slower,
+                       f"N_b {'<=' if breakdown == BREAKDOWN_COUNTS[0] else '='} {breakdown}"
+                       f"{'' if in_range else ' (outside the range)'}" +
+                       (f"; an ACC not faster than previous at N = {', '.join(map(str, slower))}" if slower else ""))
+    judged("S3", BREAKDOWN_COUNTS, s3)
 
-    middle = [n for n in robot_counts if ACC2_LOWEST_RANGE[0] <= n <= ACC2_LOWEST_RANGE[1]]
+    def s4():
+        d = {c: v[(c, DENSE_ROBOTS)] for c in CONTROLS}
+        ordered = d["previous"] < d["acc2"] < d["acc1"]
+        off = [c for c in CONTROLS if not within(d[c], PAPER_DENSE_VELOCITY[c], DENSE_TOLERANCE)]
+        return outcome(ordered and not off,
+                       f"{d['previous']:.3f} / {d['acc1']:.3f} / {d['acc2']:.3f} m/s (prev / I / II)"
+                       f"{'' if ordered else ', not in the order prev < II < I'}"
+                       f"{'; outside +-10 %: ' + ', '.join(off) if off else ''}")
+    judged("S4", [DENSE_ROBOTS], s4)
 
-    def c3():
-        acc1, acc2 = v[("acc1", dense)], v[("acc2", dense)]
-        lowest = [n for n in middle if v[("acc2", n)] < min(v[("previous", n)], v[("acc1", n)])]
-        dense_ok = acc1 > acc2 and within(acc1, ACC1_DENSE_VELOCITY, ACC_DENSE_TOLERANCE) and \
-            within(acc2, ACC2_DENSE_VELOCITY, ACC_DENSE_TOLERANCE)
-        lowest_ok = 2 * len(lowest) > len(middle)
-        return outcome(dense_ok and lowest_ok,
-                       f"ACC (I) {acc1:.3f}, ACC (II) {acc2:.3f} m/s at N={dense}; ACC (II) lowest at "
-                       f"{len(lowest)} of {len(middle)} N in {ACC2_LOWEST_RANGE[0]}-{ACC2_LOWEST_RANGE[1]}")
-    guarded("C3", [("acc1", dense), ("acc2", dense)] + [(c, n) for c in CONTROLS for n in middle], c3)
+    def analysis(control):
+        return runs[(control, DENSE_ROBOTS)]["analysis"]
 
-    def longest(jams):
-        return max(jams, key=lambda j: (j["end"] - j["start"], -j["start"])) if jams else None
+    def s5():
+        a = analysis("previous")
+        if not a["congestions"]:
+            return outcome(False, "no congestion")
+        t_jam = a["congestions"][0]["start"]
+        problems = []
+        if not JAM_START_RANGE[0] <= t_jam <= JAM_START_RANGE[1]:
+            problems.append("outside the window")
+        if a["restarted_before_first"]:
+            robot, at = a["restarted_before_first"][0]
+            problems.append(f"robot {robot} stopped at {at:g} s and moved again before it")
+        gap = longest_gap([(j["start"], j["end"]) for j in a["congestions"]], t_jam, WINDOW_END)
+        if gap > PERSIST_WINDOW:
+            problems.append(f"no congestion for {gap:g} s")
+        front = a["front_speed"]
+        if front is None or abs(front - JAM_FRONT_SPEED) > JAM_FRONT_TOLERANCE + 1e-12:
+            problems.append("front off")
+        return outcome(not problems, f"first congestion at {t_jam:g} s, longest gap after it {gap:g} s, front "
+                                     f"{'-' if front is None else f'{front:.3f}'} m/s" +
+                       (" (" + "; ".join(problems) + ")" if problems else ""))
+    judged("S5", [DENSE_ROBOTS], s5, ("previous",))
 
-    def c4():
-        jam = longest(runs[("previous", dense)]["analysis"]["jams"])
-        if jam is None:
-            return outcome(False, "no jam")
-        met = (JAM_START_RANGE[0] <= jam["start"] <= JAM_START_RANGE[1] and jam["end"] >= JAM_PRESENT_AT and
-               within(jam["front_speed"], JAM_FRONT_SPEED, JAM_FRONT_TOLERANCE))
-        front = "none" if jam["front_speed"] is None else f"{jam['front_speed']:.3f} m/s"
-        return outcome(met, f"longest jam {jam['start']:g}-{jam['end']:g} s, front {front}")
-    guarded("C4", [("previous", dense)], c4)
+    def s6():
+        a = analysis("acc1")
+        t_up = a["start_up_end"]
+        problems = []
+        if t_up is None:
+            problems.append(f"start-up not over by {WINDOW_END:g} s")
+        formed = t_up is not None and any(j["end"] > t_up for j in a["congestions"])
+        if not formed:
+            problems.append("no congestion after the start-up")
+        last_end = max((j["end"] for j in a["congestions"]), default=None)
+        if last_end is None or not SOLVED_RANGE[0] <= last_end <= SOLVED_RANGE[1]:
+            problems.append("last congestion not gone in the window")
+        slowest, cv = a["slowest_after_no_stop"], a["spacing_cv"]
+        if slowest is None or slowest < a["stopped_speed"]:
+            problems.append(f"a robot stopped after {NO_STOP_AFTER:g} s")
+        if cv is None or cv > SPACING_CV:
+            problems.append("unequal intervals")
+        return outcome(not problems,
+                       f"last congestion ends {'-' if last_end is None else f'{last_end:g} s'}, slowest after "
+                       f"{NO_STOP_AFTER:g} s {'-' if slowest is None else f'{slowest:.3f}'} m/s, spacing CV "
+                       f"{'-' if cv is None else f'{cv:.3f}'}" + (" (" + "; ".join(problems) + ")" if problems else ""))
+    judged("S6", [DENSE_ROBOTS], s6, ("acc1",))
 
-    def c5():
-        analysis = runs[("acc1", dense)]["analysis"]
-        last_end = max((j["end"] for j in analysis["jams"]), default=None)
-        cv = analysis["spacing_cv"]
-        met = (last_end is None or last_end <= DISSOLVED_BY) and cv is not None and cv <= SPACING_CV
-        return outcome(met, f"last jam ends {'-' if last_end is None else f'{last_end:g} s'}, spacing CV "
-                            f"{'-' if cv is None else f'{cv:.3f}'}")
-    guarded("C5", [("acc1", dense)], c5)
+    def s7():
+        a = analysis("acc2")
+        t_up = a["start_up_end"]
+        if t_up is None:
+            return outcome(False, f"start-up not over by {WINDOW_END:g} s")
+        after = [j for j in a["congestions"] if j["end"] > t_up]
+        steps = a["moving_damper_steps"]
+        problems = ([f"{len(after)} congestion(s) after it"] if after else []) + \
+            (["no damper column"] if steps is None else ["the moving-leader damper never acts"] if steps == 0 else [])
+        return outcome(not problems, f"start-up over at {t_up:g} s; {len(after)} congestion(s) after it; "
+                                     f"moving-leader damper in {'-' if steps is None else steps} robot-steps")
+    judged("S7", [DENSE_ROBOTS], s7, ("acc2",))
 
-    def c6():
-        jams = runs[("acc2", dense)]["analysis"]["jams"]
-        return outcome(not jams, f"{len(jams)} jam(s)")
-    guarded("C6", [("acc2", dense)], c6)
-
-    previous_jam = None
-    if runs[("previous", dense)].get("analysis"):
-        previous_jam = longest(runs[("previous", dense)]["analysis"]["jams"])
-    acc1_analysis = runs[("acc1", dense)].get("analysis")
+    dense = {c: runs[(c, DENSE_ROBOTS)].get("analysis") for c in CONTROLS} if DENSE_ROBOTS in robot_counts else {}
     quantities = {
         "velocities": {c: {str(n): v[(c, n)] for n in robot_counts} for c in CONTROLS},
         "breakdown_robots": breakdown,
-        "previous_jam": previous_jam,
-        "acc1_last_jam_end": max((j["end"] for j in acc1_analysis["jams"]), default=None) if acc1_analysis else None,
-        "acc1_spacing_cv": acc1_analysis["spacing_cv"] if acc1_analysis else None,
-        "acc2_jams": len(runs[("acc2", dense)]["analysis"]["jams"]) if runs[("acc2", dense)].get("analysis") else None,
-        "min_gap": {c: runs[(c, dense)]["analysis"]["min_gap"] if runs[(c, dense)].get("analysis") else None
-                    for c in CONTROLS},
+        "dense": {c: a for c, a in dense.items() if a is not None},
         "collisions": sum(run["collisions"] for run in runs.values()),
         "not_completed": [{"control": c, "robots": n, "status": run["status"], "error": run["error"]}
                           for (c, n), run in sorted(runs.items()) if run["status"] != "completed"],
@@ -411,11 +535,12 @@ def score_seed(runs, robot_counts, dense):
 
 
 def analyze_dense_runs(jamlab, combinations, jobs):
-    """Checks every combination's grid, then analyzes its completed dense runs, `jobs` at a time."""
+    """Checks every combination's grid, then analyzes its completed 20-robot runs, `jobs` at a time."""
     dense_runs = []
     for name, _, runs in combinations:
         robot_counts, seeds = check_grid(name, runs)
-        dense_runs += [runs[(c, robot_counts[-1], s)] for c in CONTROLS for s in seeds]
+        if DENSE_ROBOTS in robot_counts:
+            dense_runs += [runs[(c, DENSE_ROBOTS, s)] for c in CONTROLS for s in seeds]
     dense_runs = [run for run in dense_runs if run["status"] == "completed"]
     if jobs == 1:
         for run in dense_runs:
@@ -429,12 +554,11 @@ def analyze_dense_runs(jamlab, combinations, jobs):
 
 def score_combination(name, values, runs):
     robot_counts, seeds = check_grid(name, runs)
-    dense = robot_counts[-1]
     per_seed = {}
     for seed in seeds:
         seed_runs = {(c, n): runs[(c, n, seed)] for c in CONTROLS for n in robot_counts}
-        per_seed[seed] = score_seed(seed_runs, robot_counts, dense)
-    met = {claim: sum(per_seed[s]["claims"][claim]["met"] for s in seeds) for claim in CLAIMS}
+        per_seed[seed] = score_seed(seed_runs, robot_counts)
+    met = {claim: sum(per_seed[s]["claims"][claim]["met"] for s in seeds) for claim in CLAIM_NAMES}
     mean_velocities = {}
     for control in CONTROLS:
         mean_velocities[control] = {}
@@ -442,25 +566,23 @@ def score_combination(name, values, runs):
             completed = [runs[(control, n, s)]["mean_velocity"] for s in seeds
                          if runs[(control, n, s)]["status"] == "completed"]
             mean_velocities[control][str(n)] = float(np.mean(completed)) if completed else None
-    collisions = sum(run["collisions"] for run in runs.values())
     return {
         "combination": name,
         "axes": dict(values),
         "robot_counts": robot_counts,
-        "dense_robots": dense,
         "seeds": seeds,
         "claims_met": met,
         "mean_velocities": mean_velocities,  # m/s, over the completed seeds
-        "score": sum(met[c] / len(seeds) for c in CLAIMS),
-        "claims_met_in_majority": sum(2 * met[c] > len(seeds) for c in CLAIMS),
-        "collisions": collisions,
+        "score": sum(met[c] / len(seeds) for c in CLAIM_NAMES),
+        "claims_met_in_majority": sum(2 * met[c] > len(seeds) for c in CLAIM_NAMES),
+        "collisions": sum(run["collisions"] for run in runs.values()),
         "not_completed": sum(run["status"] != "completed" for run in runs.values()),
         "per_seed": per_seed,
     }
 
 
 def rank(scored):
-    scored.sort(key=lambda r: (r["collisions"] > 0, -r["score"], -r["claims_met_in_majority"], r["combination"]))
+    scored.sort(key=lambda r: (r["collisions"] > 0, -r["claims_met_in_majority"], -r["score"], r["combination"]))
     for place, result in enumerate(scored, start=1):
         result["rank"] = place
     return scored
@@ -476,15 +598,15 @@ def ranking_rows(scored):
     rows = []
     for r in scored:
         n = len(r["seeds"])
-        dense = " / ".join(fmt(r["mean_velocities"][c][str(r["dense_robots"])], 2) for c in CONTROLS)
-        rows.append([str(r["rank"]), r["combination"]] + [f"{r['claims_met'][c]}/{n}" for c in CLAIMS] +
-                    [f"{r['score']:.2f}", str(r["claims_met_in_majority"]), f"{dense} (N={r['dense_robots']})",
+        dense = " / ".join(fmt(r["mean_velocities"][c].get(str(DENSE_ROBOTS)), 2) for c in CONTROLS)
+        rows.append([str(r["rank"]), r["combination"]] + [f"{r['claims_met'][c]}/{n}" for c in CLAIM_NAMES] +
+                    [str(r["claims_met_in_majority"]), f"{r['score']:.2f}", dense,
                      f"{r['collisions']} COLLISION" if r["collisions"] else "0", str(r["not_completed"])])
     return rows
 
 
-RANKING_HEADER = ["rank", "combination"] + list(CLAIMS) + ["score", "majority", "dense v prev / I / II [m/s]",
-                                                           "collisions", "not completed"]
+RANKING_HEADER = (["rank", "combination"] + list(CLAIM_NAMES) +
+                  ["majority", "score", f"v{DENSE_ROBOTS} prev / I / II [m/s]", "collisions", "not completed"])
 
 
 def text_table(scored):
@@ -493,33 +615,27 @@ def text_table(scored):
     return "\n".join("  ".join(cell.ljust(w) for cell, w in zip(row, widths)).rstrip() for row in rows) + "\n"
 
 
+def definitions_markdown():
+    """The claims, each beside the sentence of the paper it scores."""
+    lines = ["| claim | the paper | met in a seed when |", "|---|---|---|"]
+    lines += [f"| **{c}** | {sentence} | {definition} |" for c, (sentence, definition) in CLAIMS.items()]
+    return "\n".join(lines) + "\n"
+
+
 def markdown(scored):
-    lines = ["## Claim scores", "",
-             "Per combination, how many seeds meet each claim; score = sum over claims of the fraction "
-             "of seeds; majority = claims met in more than half the seeds; a combination with a "
-             "collision is ranked last.", "",
+    lines = ["## Strict claim scores", "",
+             "Per combination, how many seeds meet each claim; majority = claims met in more than half the seeds; "
+             "score = sum over claims of the fraction of seeds; a combination with a collision is ranked last.", "",
              "| " + " | ".join(RANKING_HEADER) + " |", "|" + "---|" * len(RANKING_HEADER)]
     lines += ["| " + " | ".join(row) + " |" for row in ranking_rows(scored)]
-    lines += ["", "Claims: " + "; ".join(f"{c} {CLAIM_TEXT[c]}" for c in CLAIMS) + ".", ""]
+    lines += ["", definitions_markdown()]
     for r in scored:
-        dense = r["dense_robots"]
-        shown = [n for n in (EQUAL_UP_TO, ACC2_LOWEST_RANGE[1]) if n in r["robot_counts"] and n != dense] + [dense]
-        lines += [f"### {r['rank']}. {r['combination']}", "",
-                  "| seed | " + " | ".join(f"v{n} prev / ACC I / ACC II [m/s]" for n in shown) +
-                  " | breakdown N | previous jam [s] | front [m/s] | ACC (I) last jam end [s] | ACC (I) spacing CV"
-                  " | min gap [m] | collisions | claims met |",
-                  "|---|" + "---|" * (len(shown) + 8)]
+        lines += [f"### {r['rank']}. {r['combination']}", "", "| seed | " + " | ".join(CLAIM_NAMES) + " |",
+                  "|---|" + "---|" * len(CLAIM_NAMES)]
         for seed, result in r["per_seed"].items():
-            q = result["quantities"]
-            velocities = [" / ".join(fmt(q["velocities"][c][str(n)]) for c in CONTROLS) for n in shown]
-            jam = q["previous_jam"]
-            gaps = [g for g in q["min_gap"].values() if g is not None]
-            met = [c for c in CLAIMS if result["claims"][c]["met"]]
-            lines.append(f"| {seed} | " + " | ".join(velocities) + f" | {q['breakdown_robots'] or '-'} | " +
-                         (f"{jam['start']:g}-{jam['end']:g}" if jam else "-") + " | " +
-                         (fmt(jam["front_speed"]) if jam else "-") + f" | {fmt(q['acc1_last_jam_end'], 0)} | "
-                         f"{fmt(q['acc1_spacing_cv'])} | {fmt(min(gaps) if gaps else None, 2)} | "
-                         f"{q['collisions']} | {' '.join(met) or 'none'} |")
+            cells = [("**yes**: " if result["claims"][c]["met"] else "no: ") + result["claims"][c]["reason"]
+                     for c in CLAIM_NAMES]
+            lines.append(f"| {seed} | " + " | ".join(cells) + " |")
         lines.append("")
         for seed, result in r["per_seed"].items():
             for run in result["quantities"]["not_completed"]:
@@ -545,7 +661,7 @@ def main():
     parser.add_argument("--markdown", type=pathlib.Path, metavar="OUT.md", help="write a report section")
     parser.add_argument("--jamlab", type=pathlib.Path, default=default_jamlab(),
                         help="the jamlab binary for `analyze` (default: build/src/jamlab of this checkout)")
-    parser.add_argument("-j", "--jobs", type=int, default=2, help="dense runs read and analyzed at once (default 2)")
+    parser.add_argument("-j", "--jobs", type=int, default=2, help="20-robot runs read and analyzed at once (default 2)")
     args = parser.parse_args()
     if args.jobs < 1:
         parser.error("--jobs must be at least 1")
@@ -561,7 +677,8 @@ def main():
     except InputProblem as problem:
         print(f"score_claims: {problem}", file=sys.stderr)
         return 2
-    report = {"claims": CLAIM_TEXT, "thresholds": THRESHOLDS, "combinations": scored}
+    report = {"claims": {c: {"paper": s, "definition": d} for c, (s, d) in CLAIMS.items()},
+              "thresholds": THRESHOLDS, "combinations": scored}
     if args.json:
         write_whole(args.json, json.dumps(report, indent=2) + "\n")
     if args.markdown:

@@ -192,6 +192,56 @@ TEST(AnalyzeCli, ANegativePerimeterIsOneShortLine) {
   EXPECT_EQ(readFile(dir / "stderr"), "jamlab: error: --min-duration: must be a non-negative number of s, got '-1'\n");
 }
 
+// Six robots at 1 m/s on a 120 m loop for 300 s; robots 0-2 stand at 10, 13 and 16 m from
+// 100 to 200 s: a jam of 3 robots from 100 to 200 s with a standing front.
+std::string threeStanding() {
+  std::string csv = "time,robot,s,speed\n";
+  for (int t = 0; t <= 300; ++t) {
+    for (int i = 0; i < 6; ++i) {
+      const bool standing = i < 3 && t >= 100 && t <= 200;
+      const int driven = i >= 3 ? 40 + 20 * i + t : 10 + 3 * i + (t < 100 ? t - 100 : t > 200 ? t - 200 : 0);
+      csv += fmt::format("{},{},{},{}\n", t, i, ((driven % 120) + 120) % 120, standing ? 0 : 1);
+    }
+  }
+  return csv;
+}
+
+TEST(AnalyzeCli, ATimeWindowAndAMinimumSizeSelectTheJams) {
+  ScratchDirectory dir;
+  writeFile(dir / "t.csv", threeStanding());
+  const auto jams = [&](const std::string& options) {
+    EXPECT_EQ(jamlab(dir, "analyze " + (dir / "t.csv").string() + " --perimeter 120 --json --min-duration 0 " +
+                              options),
+              0)
+        << readFile(dir / "stderr");
+    return nlohmann::json::parse(readFile(dir / "stdout"));
+  };
+  const auto whole = jams("--min-size 3");
+  ASSERT_EQ(whole["jams"].size(), 1u);
+  EXPECT_EQ(whole["jams"][0]["start"], 100.0);
+  EXPECT_EQ(whole["jams"][0]["end"], 200.0);
+  EXPECT_EQ(whole["jams"][0]["max_size"], 3);
+  EXPECT_EQ(whole["jams"][0]["front_speed"], 0.0);
+  EXPECT_TRUE(jams("--min-size 4")["jams"].empty());
+  const auto late = jams("--min-size 3 --from 150");
+  ASSERT_EQ(late["jams"].size(), 1u);
+  EXPECT_EQ(late["jams"][0]["start"], 150.0);
+  const auto early = jams("--min-size 3 --until 120.5");
+  ASSERT_EQ(early["jams"].size(), 1u);
+  EXPECT_EQ(early["jams"][0]["end"], 120.0);
+  const auto before = jams("--until 99");
+  EXPECT_TRUE(before["jams"].empty());
+  EXPECT_EQ(before["mean_speed"], 1.0);
+  EXPECT_NEAR(before["density"].get<double>(), 6.0 / 0.120, 1e-9);
+
+  EXPECT_EQ(jamlab(dir, "analyze " + (dir / "t.csv").string() + " --perimeter 120 --from 400"), 2);
+  EXPECT_EQ(readFile(dir / "stderr"),
+            "jamlab: error: " + (dir / "t.csv").string() + ": no rows between 400 s and the end (the trajectory covers 0 to 300 s)\n");
+  EXPECT_EQ(jamlab(dir, "analyze " + (dir / "t.csv").string() + " --from 200 --until 100"), 2);
+  EXPECT_EQ(readFile(dir / "stderr"), "jamlab: error: --from 200 s is after --until 100 s\n");
+  EXPECT_EQ(jamlab(dir, "analyze " + (dir / "t.csv").string() + " --min-size 0"), 2);
+}
+
 // No jam, no front speed: null, not a 0.0 that reads as a standing jam.
 TEST(AnalyzeCli, NoJamHasANullFrontSpeed) {
   ScratchDirectory dir;

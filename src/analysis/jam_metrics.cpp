@@ -281,6 +281,19 @@ double checkedPerimeter(const Trajectory& trajectory, std::optional<double> give
   return *given;
 }
 
+Trajectory timeWindow(const Trajectory& trajectory, std::optional<double> from, std::optional<double> until) {
+  Trajectory part;
+  part.robot_ids = trajectory.robot_ids;
+  part.robot_groups = trajectory.robot_groups;
+  for (std::size_t k = 0; k < trajectory.steps.size(); ++k) {
+    const double time = trajectory.times[k];
+    if ((from && time < *from) || (until && time > *until)) continue;
+    part.times.push_back(time);
+    part.steps.push_back(trajectory.steps[k]);
+  }
+  return part;
+}
+
 JamMetrics analyze(const Trajectory& trajectory, const JamParameters& p) {
   JamMetrics m;
   std::vector<Track> tracks;

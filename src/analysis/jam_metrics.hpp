@@ -57,6 +57,10 @@ LoopEvidence loopEvidence(const Trajectory& trajectory);
 // disagree, or if nothing is given and no robot ever passes s = 0.
 double checkedPerimeter(const Trajectory& trajectory, std::optional<double> given, std::string_view given_by);
 
+// The steps of `trajectory` at times in [from, until] (s; either bound may be open), with
+// its robots as they were: the metrics of a time window.
+Trajectory timeWindow(const Trajectory& trajectory, std::optional<double> from, std::optional<double> until);
+
 struct Jam {
   double start = 0.0;          // s
   double end = 0.0;            // s, last time seen

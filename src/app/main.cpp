@@ -2,7 +2,8 @@
 //
 //   jamlab run experiments/<name>.toml [--set key=value]... [--out DIR] [--gui [--gui-delay MS]]
 //   jamlab sweep experiments/<sweep>.toml [-j N] [--out DIR]
-//   jamlab analyze trajectories.csv [--perimeter M] [--slow-speed V] [--cluster-gap G] [--min-duration T] [--json]
+//   jamlab analyze trajectories.csv [--perimeter M] [--slow-speed V] [--cluster-gap G] [--min-duration T]
+//                  [--min-size N] [--from T0] [--until T1] [--json]
 //
 // Exit status: 0 done; 2 bad input (nothing written); 1 the run failed (its directory
 // says why); 128 + the signal's number when SIGINT or SIGTERM stopped it (nothing written).
@@ -143,6 +144,9 @@ struct AnalyzeRequest {
   std::optional<double> slow_speed;
   std::optional<double> cluster_gap;
   std::optional<double> min_duration;
+  std::optional<int> min_size;
+  std::optional<double> from;   // s, the window's first time
+  std::optional<double> until;  // s, its last
   bool as_json = false;
 };
 
@@ -208,13 +212,24 @@ int analyzeTrajectory(const AnalyzeRequest& request) {
   parameters.slow_speed = request.slow_speed.value_or(parameters.slow_speed);
   parameters.cluster_gap = request.cluster_gap.value_or(parameters.cluster_gap);
   parameters.min_duration = request.min_duration.value_or(parameters.min_duration);
-  const analysis::Trajectory data = analysis::readTrajectory(trajectory);
+  parameters.min_size = request.min_size.value_or(parameters.min_size);
+  if (request.from && request.until && *request.from > *request.until) {
+    throw InputError(fmt::format("--from {} s is after --until {} s", *request.from, *request.until));
+  }
+  const analysis::Trajectory whole = analysis::readTrajectory(trajectory);
   const std::optional<double> perimeter = request.perimeter ? request.perimeter : beside.perimeter;
   try {
     parameters.perimeter = analysis::checkedPerimeter(
-        data, perimeter, request.perimeter ? "--perimeter" : "circuit.perimeter of the summary.json beside it");
+        whole, perimeter, request.perimeter ? "--perimeter" : "circuit.perimeter of the summary.json beside it");
   } catch (const InputError& error) {
     throw InputError(fmt::format("{}: {}", trajectory.string(), error.what()));
+  }
+  const analysis::Trajectory data = analysis::timeWindow(whole, request.from, request.until);
+  if (data.steps.empty()) {
+    throw InputError(fmt::format("{}: no rows between {} and {} (the trajectory covers {} to {} s)",
+                                 trajectory.string(), request.from ? fmt::format("{} s", *request.from) : "the start",
+                                 request.until ? fmt::format("{} s", *request.until) : "the end", whole.times.front(),
+                                 whole.times.back()));
   }
   const analysis::JamMetrics m = analysis::analyze(data, parameters);
   const auto groups = analysis::analyzeGroups(data, parameters);
@@ -339,6 +354,11 @@ int main(int argc, char** argv) {
   analyze->add_option("--min-duration", analysis_request.min_duration,
                       "s a jam must last (default: the run's jam.min_duration, else 20)")
       ->check(positive("s", true));
+  analyze->add_option("--min-size", analysis_request.min_size,
+                      "robots a jam needs at least (default: the run's jam.min_size, else 2)")
+      ->check(CLI::PositiveNumber);
+  analyze->add_option("--from", analysis_request.from, "s; analyze the rows from this time on (default: the first)");
+  analyze->add_option("--until", analysis_request.until, "s; analyze the rows up to this time (default: the last)");
   analyze->add_flag("--json", analysis_request.as_json, "Print the metrics as JSON");
 
   try {
