@@ -419,7 +419,7 @@ def score_seed(runs, robot_counts):
             fastest, slowest = max(v[(c, n)] for c in CONTROLS), min(v[(c, n)] for c in CONTROLS)
             spreads[n] = (fastest - slowest) / fastest if fastest > 0.0 else 0.0  # all standing: equal
         worst = max(spreads, key=spreads.get)
-        return outcome(all(s <= EQUAL_SPREAD for s in spreads.values()),
+        return outcome(all(s <= EQUAL_SPREAD + 1e-12 for s in spreads.values()),
                        f"largest spread {spreads[worst]:.2%} at N={worst}")
     judged("S1", EQUAL_COUNTS, s1)
 
