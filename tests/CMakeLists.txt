@@ -74,7 +74,9 @@ add_dependencies(jamlab_slurm_tests jamlab)
 gtest_discover_tests(jamlab_slurm_tests PROPERTIES LABELS slurm FIXTURES_REQUIRED slurm_cluster
                      ENVIRONMENT "SUMO_HOME=${SUMO_HOME}" DISCOVERY_TIMEOUT 60)
 
-# The plant claim's scoring (scripts/score_plant.py): hand-made outcomes, refusals, a real sweep.
+# The plant claims' scoring (scripts/score_plant.py): hand-made outcomes of every claim, refusals, a real sweep.
+add_test(NAME score_plant_synthetic COMMAND ${PROJECT_SOURCE_DIR}/tests/test_score_plant.py)
+set_tests_properties(score_plant_synthetic PROPERTIES LABELS unit)
 add_test(NAME score_plant COMMAND ${PROJECT_SOURCE_DIR}/tests/score_plant_test.sh $<TARGET_FILE:jamlab>)
 set_tests_properties(score_plant PROPERTIES LABELS sumo ENVIRONMENT "SUMO_HOME=${SUMO_HOME}")
 

@@ -371,7 +371,8 @@ class Claims(unittest.TestCase):
         # Creepers 0.01 x 250 = 2.5 m ahead: two distances of 3.5 and 8.5 m among 6 m ones, CV sqrt(2 x 2.5^2 / 20) / 6.
         self.assertIn(f"spacing CV {math.sqrt(2 * 2.5 ** 2 / 20) / 6:.3f}", self.reason("s6_unequal", "S6"))
         self.assertIn("no congestion after the start-up", self.reason("s6_none", "S6"))
-        self.assertEqual(self.reason("meets", "S7"), "start-up over at 0 s; 0 congestion(s) after it; "
+        # Every robot's first row stands (speed 0, write_run): all have moved at 1 s.
+        self.assertEqual(self.reason("meets", "S7"), "start-up over at 1 s; 0 congestion(s) after it; "
                                                      "moving-leader damper in 2 robot-steps")
         self.assertEqual(self.reason("s7_queued_start", "S7"), "start-up over at 135 s; 0 congestion(s) after it; "
                                                                "moving-leader damper in 2 robot-steps")
