@@ -162,6 +162,7 @@ def build_of(results):
 
 
 def copy_figures(results, target):
+    """Copies the figures the results hold; removes an earlier copy of one they do not, so none is stale."""
     target.mkdir(parents=True, exist_ok=True)
     copied = []
     for name in FIGURES:
@@ -169,6 +170,8 @@ def copy_figures(results, target):
         if source.exists():
             shutil.copy(source, target / source.name)
             copied.append(name)
+        else:
+            (target / source.name).unlink(missing_ok=True)
     return copied
 
 
@@ -307,7 +310,7 @@ def sensitivity_cells(config, key, centre_value, centre):
         cells[entry["value"]] = (f"{entry['value']}: loses {', '.join(lost) or 'none'}"
                                  f"{'; gains ' + ', '.join(gained) if gained else ''}")
     if not isinstance(centre_value, (int, float)) or isinstance(centre_value, bool):
-        return "not numeric", "not numeric"
+        return "– (a choice, not a number)", "– (a choice, not a number)"
     below = [v for v in cells if isinstance(v, (int, float)) and v < centre_value]
     above = [v for v in cells if isinstance(v, (int, float)) and v > centre_value]
     return (cells[below[0]] if below else "not run"), (cells[above[0]] if above else "not run")
