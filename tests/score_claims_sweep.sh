@@ -1,3 +1,4 @@
+#!/usr/bin/env bash
 # scripts/score_claims.py on a small real sweep: the literal reading, 1-6 and 20 robots, two
 # seeds, two values of damper.stopped_gain (two combinations), 1000 s each (the jam claims'
 # window). Up to 6 robots the three controls drive alike (S1 met in both seeds); the literal
