@@ -2,6 +2,7 @@
 Each is written whole and renamed into place."""
 
 import csv
+import glob
 import io
 import json
 import math
@@ -207,15 +208,15 @@ def fit_md(study, stored, out, budget, wall_time, drawn):
         lines.append(f"Trial {best.number}: objective {best.value:.6g}"
                      + (f" (robust score; unperturbed {attrs['score']:.6g})" if study.robust_fraction else "")
                      + f", runs in `{attrs.get('directory')}`; `best.toml` runs it.")
-        lines += ["", "Per seed:", "", "| seed | score | " + " | ".join(study.parts) + " | "
-                  + " | ".join(t.field for t in study.targets) + " |",
-                  "|---" * (2 + len(study.parts) + len(study.targets)) + "|"]
+        columns = ["seed", "score"] + study.parts + [t.field for t in study.targets]
+        lines += ["", "Per seed (the parts, then each target's field):", "", "| " + " | ".join(columns) + " |",
+                  "|---" * len(columns) + "|"]
         for seed in study.seeds:
             parts = attrs["seed_parts"][str(seed)]
             results = attrs.get("seed_results", {}).get(str(seed), {})
-            lines.append(f"| {seed} | {attrs['seed_scores'][str(seed)]:.6g} | "
-                         + " | ".join(f"{parts[p]:.6g}" for p in study.parts) + " | "
-                         + " | ".join(_number(results.get(t.field)) for t in study.targets) + " |")
+            cells = [str(seed), f"{attrs['seed_scores'][str(seed)]:.6g}"] + [f"{parts[p]:.6g}" for p in study.parts]
+            cells += [_number(results.get(t.field)) for t in study.targets]
+            lines.append("| " + " | ".join(cells) + " |")
         spreads = []
         for t in study.targets:
             values = [v for v in (attrs.get("seed_results", {}).get(str(s), {}).get(t.field) for s in study.seeds)
@@ -231,11 +232,14 @@ def fit_md(study, stored, out, budget, wall_time, drawn):
     if found:
         lines += ["", "Parameter importance (Optuna's fANOVA over the completed trials): "
                   + ", ".join(f"{k} {v:.2f}" for k, v in found.items()) + "."]
-    run_count = len(trials) * len(study.seeds)
+    run_times = []
+    for path in glob.glob(os.path.join(out, "trials", "*", "*", "runs", "*", "summary.json")):
+        with open(path) as f:
+            run_times.append(json.load(f).get("results", {}).get("wall_time", 0.0))
     lines += ["", "## Budget", "",
-              f"{len(trials)} of {budget} trials finished ({len(failed)} failed), {run_count} runs of the candidates"
-              + (" and their robust copies" if study.robust_fraction else "")
-              + f"; this session's wall time {wall_time:.1f} s."]
+              f"{len(trials)} of {budget} trials finished ({len(failed)} failed); {len(run_times)} runs"
+              + (" of the candidates and their robust copies" if study.robust_fraction else "")
+              + f", {sum(run_times):.1f} s of simulation in all; this session's wall time {wall_time:.1f} s."]
     for t in failed[:10]:
         lines.append(f"- trial {t.number} failed: {t.user_attrs.get('reason', '')}")
     if drawn:

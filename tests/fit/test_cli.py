@@ -170,3 +170,53 @@ def test_a_stopped_fit_resumes_to_what_an_uninterrupted_one_gives(jamlab, tmp_pa
     assert resumed.returncode == 0, resumed.stderr
     strip = lambda rows: [{k: v for k, v in r.items()} for r in rows]
     assert strip(read_trials(out)) == strip(read_trials(whole))
+
+
+def test_robust_mode_scores_the_worst_of_the_candidate_and_its_copies(jamlab, tmp_path):
+    # A Python objective (the run's mean velocity, read from the trajectory it is given) beside a target.
+    (tmp_path / "score.py").write_text(
+        "import csv\n"
+        "def speed(summary, trajectory):\n"
+        "    with open(trajectory) as f:\n"
+        "        speeds = [float(r['speed']) for r in csv.DictReader(f)]\n"
+        "    assert summary['results']['status'] == 'completed'\n"
+        "    return sum(speeds) / len(speeds)\n")
+    study = write_study(tmp_path, """
+        seeds = [1]
+        trials = 2
+        batch = 2
+        [sampler]
+        name = "random"
+        [[parameter]]
+        key = "robot.accelerations[0]"
+        low = 0.5
+        high = 2.5
+        [objective]
+        robust = { perturbation = 0.1 }
+        [[objective.target]]
+        field = "mean_velocity"
+        value = 6.0
+        tolerance = 0.5
+        [[objective.python]]
+        function = "score.py:speed"
+        weight = 0.5
+        """)
+    out = str(tmp_path / "fit")
+    result = fit(jamlab, study, out, "-j", "2")
+    assert result.returncode == 0, result.stderr
+    for t in read_trials(out):
+        value = float(t["robot.accelerations[0]"])
+        scores = {}
+        for variant, factor in (("base", 1.0), ("robot.accelerations-0--minus", 0.9), ("robot.accelerations-0--plus", 1.1)):
+            run = os.path.join(out, "trials", f"{int(t['trial']):04d}", variant, "runs", "seed=1")
+            with open(os.path.join(run, "summary.json")) as f:
+                summary = json.load(f)
+            assert summary["configuration"]["robot"]["accelerations"][0] == pytest.approx(min(max(value * factor, 0.5), 2.5))
+            with open(os.path.join(run, "trajectories.csv")) as f:
+                speeds = [float(r["speed"]) for r in csv.DictReader(f)]
+            scores[variant] = abs(summary["results"]["mean_velocity"] - 6.0) / 0.5 + 0.5 * sum(speeds) / len(speeds)
+        assert float(t["score"]) == pytest.approx(scores["base"], rel=1e-12)
+        assert float(t["python:speed"]) == pytest.approx(2 * (scores["base"] - float(t["target:mean_velocity"])))
+        assert float(t["robust_score"]) == pytest.approx(max(scores.values()), rel=1e-12)
+    with open(os.path.join(out, "fit.md")) as f:
+        assert "Perturbed copies" in f.read()
