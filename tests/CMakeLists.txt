@@ -100,9 +100,11 @@ set_tests_properties(law_plugins_out_of_tree PROPERTIES LABELS "sumo;slow" ENVIR
 # `jamlab fit` (tests/fit, pytest through tests/fit/run-pytest): the study file, objective parts
 # worked out by hand, the result fields it knows against real runs, and whole fits of a small
 # ring (outputs, bad input, failed trials, resume after SIGINT and kill -9, a changed study).
-foreach(suite units fields cli)
+foreach(suite units fields cli studies)
   add_test(NAME fit_${suite} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fit/run-pytest ${CMAKE_CURRENT_SOURCE_DIR}/fit/test_${suite}.py)
   set_tests_properties(fit_${suite} PROPERTIES LABELS "fit;sumo" ENVIRONMENT
                        "SUMO_HOME=${SUMO_HOME};JAMLAB_BINARY=$<TARGET_FILE:jamlab>;PYTHONDONTWRITEBYTECODE=1")
 endforeach()
 set_tests_properties(fit_units PROPERTIES LABELS "fit;unit")
+# The shipped studies; the IDM recovery alone is 184 short runs (about 2 CPU-minutes).
+set_tests_properties(fit_studies PROPERTIES LABELS "fit;sumo;slow")

@@ -194,18 +194,18 @@ def evaluate(optuna, study, objective, runner, out, trials, stop):
             if robust:
                 scores = [score] + list(robust.values())
                 value = max(scores) if study.robust_score == "worst" else sum(scores) / len(scores)
-            b.trial.set_user_attr("parts", parts)
-            b.trial.set_user_attr("score", score)
-            b.trial.set_user_attr("seed_scores", {str(s): v for s, v in totals.items()})
-            b.trial.set_user_attr("seed_parts", {str(s): v for s, v in per_seed.items()})
-            b.trial.set_user_attr("seed_results", outputs.seed_results(study, b.base))
+            result = {"parts": parts, "score": score, "seed_scores": {str(s): v for s, v in totals.items()},
+                      "seed_parts": {str(s): v for s, v in per_seed.items()},
+                      "seed_results": outputs.seed_results(study, b.base),
+                      "directory": os.path.relpath(b.base.directory, out)}
             if robust:
-                b.trial.set_user_attr("robust", robust)
-            b.trial.set_user_attr("directory", os.path.relpath(b.base.directory, out))
+                result["robust"] = robust
+            # One attribute, one SQLite transaction: each is a commit (an fsync).
+            b.trial.set_user_attr("result", result)
             b.trial.study.tell(b.trial, value)
         except objective_module.TrialFailure as failure:
-            b.trial.set_user_attr("reason", str(failure))
-            b.trial.set_user_attr("directory", os.path.relpath(b.base.directory, out))
+            b.trial.set_user_attr("result", {"reason": str(failure),
+                                             "directory": os.path.relpath(b.base.directory, out)})
             b.trial.study.tell(b.trial, state=optuna.trial.TrialState.FAIL)
 
 
@@ -269,11 +269,30 @@ def fit(arguments, study, objective, budget, optuna, started):
             evaluate(optuna, study, objective, runner, out, asked, stop)
             outputs.write_trials(study, stored, out)
             print(outputs.progress_line(study, stored, budget), file=sys.stderr, flush=True)
+        holdout = check_holdout(optuna, study, objective, runner, out, stored, stop)
     except runs.Interrupted as interrupted:
         outputs.write_trials(study, stored, out)
         print(f"jamlab: fit interrupted by {interrupted}; {out} resumes where it stopped", file=sys.stderr)
         return 128 + interrupted.signal_number
-    return outputs.write_all(study, stored, out, budget, time.monotonic() - started, objective)
+    return outputs.write_all(study, stored, out, budget, time.monotonic() - started, holdout)
+
+
+def check_holdout(optuna, study, objective, runner, out, stored, stop):
+    """The best candidate on the study's holdout seeds: (score, per-seed scores, per-seed results), or a
+    failure's reason, or None without holdout seeds or a best trial."""
+    best = outputs.best_trial(stored)
+    if not study.holdout or best is None:
+        return None
+    directory = os.path.join(out, "trials", f"{best.number:04d}")
+    candidate = runs.Candidate(study, directory, "holdout", {p.name: best.params[p.name] for p in study.fitted},
+                               study.holdout)
+    runner.run([candidate], stop)
+    try:
+        score, _, totals, _ = score_candidate(objective, candidate)
+    except objective_module.TrialFailure as failure:
+        return {"trial": best.number, "reason": str(failure)}
+    return {"trial": best.number, "score": score, "seed_scores": totals,
+            "seed_results": outputs.seed_results(study, candidate)}
 
 
 def main(argv):

@@ -77,7 +77,7 @@ def write_trials(study, stored, out):
                     ["reason", "directory"])
     for t in finished(stored):
         status = "completed" if t.state.name == "COMPLETE" else "failed"
-        attrs = t.user_attrs
+        attrs = t.user_attrs.get("result", {})
         row = [t.number, status] + [_cell(t.params.get(n)) for n in names]
         row += [_cell(attrs.get("parts", {}).get(part)) for part in parts]
         row += [_cell(attrs.get("score"))]
@@ -105,7 +105,7 @@ def best_toml(study, trial, out):
     """An experiment file with the best values: the base experiment included, the values over it."""
     include = os.path.relpath(study.experiment, out)
     values = {p.name: trial.params[p.name] for p in study.fitted}
-    score = trial.user_attrs.get("score")
+    score = trial.user_attrs["result"]["score"]
     lines = [f"# The best trial of `jamlab fit {os.path.relpath(study.path, out)}`: trial {trial.number}, "
              f"objective {trial.value:.6g}" + (f" (robust; {score:.6g} unperturbed)" if study.robust_fraction else ""),
              f"# over seeds {', '.join(map(str, study.seeds))} ({study.aggregate}). These values were chosen by "
@@ -171,7 +171,7 @@ def importances(stored, study):
         return {}
 
 
-def fit_md(study, stored, out, budget, wall_time, drawn):
+def fit_md(study, stored, out, budget, wall_time, drawn, holdout):
     trials = finished(stored)
     failed = [t for t in trials if t.state.name == "FAIL"]
     best = best_trial(stored)
@@ -204,7 +204,7 @@ def fit_md(study, stored, out, budget, wall_time, drawn):
     if best is None:
         lines.append("No trial completed.")
     else:
-        attrs = best.user_attrs
+        attrs = best.user_attrs["result"]
         lines.append(f"Trial {best.number}: objective {best.value:.6g}"
                      + (f" (robust score; unperturbed {attrs['score']:.6g})" if study.robust_fraction else "")
                      + f", runs in `{attrs.get('directory')}`; `best.toml` runs it.")
@@ -228,6 +228,21 @@ def fit_md(study, stored, out, budget, wall_time, drawn):
             lines += ["", "Across seeds: " + "; ".join(spreads) + "."]
         if "robust" in attrs:
             lines += ["", "Perturbed copies: " + ", ".join(f"{k} {v:.6g}" for k, v in attrs["robust"].items()) + "."]
+    if holdout is not None:
+        lines += ["", "## Unseen seeds", ""]
+        if "reason" in holdout:
+            lines.append(f"Trial {holdout['trial']} on seeds {', '.join(map(str, study.holdout))}, never fitted on: "
+                         f"failed: {holdout['reason']}.")
+        else:
+            lines.append(f"Trial {holdout['trial']} on seeds {', '.join(map(str, study.holdout))}, never fitted on: "
+                         f"score {holdout['score']:.6g} ({study.aggregate}; {best.user_attrs['result']['score']:.6g} on the "
+                         f"fitted seeds).")
+            columns = ["seed", "score"] + [t.field for t in study.targets]
+            lines += ["", "| " + " | ".join(columns) + " |", "|---" * len(columns) + "|"]
+            for seed in study.holdout:
+                results = holdout["seed_results"][str(seed)]
+                lines.append("| " + " | ".join([str(seed), f"{holdout['seed_scores'][seed]:.6g}"]
+                                               + [_number(results.get(t.field)) for t in study.targets]) + " |")
     found = importances(stored, study)
     if found:
         lines += ["", "Parameter importance (Optuna's fANOVA over the completed trials): "
@@ -241,7 +256,7 @@ def fit_md(study, stored, out, budget, wall_time, drawn):
               + (" of the candidates and their robust copies" if study.robust_fraction else "")
               + f", {sum(run_times):.1f} s of simulation in all; this session's wall time {wall_time:.1f} s."]
     for t in failed[:10]:
-        lines.append(f"- trial {t.number} failed: {t.user_attrs.get('reason', '')}")
+        lines.append(f"- trial {t.number} failed: {t.user_attrs.get('result', {}).get('reason', '')}")
     if drawn:
         lines += ["", "## Plots", ""] + [f"![{os.path.basename(d)}]({d})" for d in drawn]
     _write(os.path.join(out, "fit.md"), "\n".join(lines) + "\n")
@@ -257,13 +272,13 @@ def _number(value):
     return f"{value:.6g}" if isinstance(value, float) else str(value)
 
 
-def write_all(study, stored, out, budget, wall_time, objective):
+def write_all(study, stored, out, budget, wall_time, holdout):
     write_trials(study, stored, out)
     best = best_trial(stored)
     if best is not None:
         best_toml(study, best, out)
     drawn = plots(study, stored, out) if best is not None else []
-    fit_md(study, stored, out, budget, wall_time, drawn)
+    fit_md(study, stored, out, budget, wall_time, drawn, holdout)
     print(progress_line(study, stored, budget).replace("jamlab fit", "jamlab fit done:", 1)
           + f" -> {out}")
     return 0 if best is not None else 1

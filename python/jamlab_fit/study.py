@@ -85,6 +85,7 @@ class Study:
     experiment: str  # absolute path of the base experiment
     out: str | None  # absolute, or None: runs/fit-<study name>
     seeds: list
+    holdout: list  # seeds the best candidate is run on after the fit, never fitted on
     trials: int
     batch: int
     parameters: list
@@ -277,6 +278,11 @@ def load(path):
         r.fail("seeds", f"must be a positive count or a list of integer seeds, got {r.table['seeds']!r}")
     if len(set(seeds)) != len(seeds):
         r.fail("seeds", f"lists a seed twice: {seeds}")
+    holdout = r.get("holdout_seeds", (list,), [])
+    if not all(isinstance(h, int) and not isinstance(h, bool) for h in holdout) or len(set(holdout)) != len(holdout):
+        r.fail("holdout_seeds", f"must be distinct integer seeds, got {holdout!r}")
+    if set(holdout) & set(seeds):
+        r.fail("holdout_seeds", f"seed {sorted(set(holdout) & set(seeds))[0]} is also a fitted seed")
     trials = int(r.positive("trials", 20))
     if trials != r.table.get("trials", 20):
         r.fail("trials", "must be a whole number")
@@ -372,7 +378,7 @@ def load(path):
         digests[t.reference] = sha256(t.reference)
     for f in functions:
         digests[f.script] = sha256(f.script)
-    return Study(path=path, experiment=experiment, out=out, seeds=seeds, trials=trials, batch=batch,
+    return Study(path=path, experiment=experiment, out=out, seeds=seeds, holdout=holdout, trials=trials, batch=batch,
                  parameters=parameters, targets=targets, trajectories=trajectories, functions=functions,
                  aggregate=aggregate, quantile=quantile, robust_fraction=robust_fraction, robust_score=robust_score,
                  sampler=sampler_name, sampler_seed=sampler_seed, grid_points=grid_points, startup=startup, content=content,
