@@ -12,7 +12,7 @@ The configuration (paths relative to it) names the preset whose figures and valu
 shows (`figures`), the literal reading (`literal`), the result directories to compare
 (`[[compare]]`: name, results = a directory with claims.json of scripts/score_claims.py and
 optionally plant-claim.json of scripts/score_plant.py), how each value was chosen (`[chosen]`)
-and the scores of the +-20 % moves (`[[sensitivity]]`). Nothing in the report is typed in but
+and the directory of the scored +-20 % moves (`sensitivity`, scripts/run_sensitivity.py's output). Nothing in the report is typed in but
 the paper's sentences: every number is read from the results.
 """
 
@@ -20,6 +20,7 @@ import argparse
 import csv
 import importlib.util
 import json
+import math
 import pathlib
 import shutil
 import sys
@@ -97,12 +98,7 @@ def load_config(path):
                         "about": entry.get("about", "")})
     if not compare:
         raise BadConfig(f"{path}: no [[compare]] entry")
-    sensitivity = []
-    for k, entry in enumerate(config.get("sensitivity", [])):
-        if not isinstance(entry, dict) or not {"key", "value", "scores"} <= set(entry):
-            raise BadConfig(f"{path}: [[sensitivity]] {k + 1} needs key, value and scores")
-        sensitivity.append({"key": entry["key"], "value": entry["value"],
-                            "scores": directory(entry["scores"], "sensitivity.scores")})
+    sensitivity = directory(config["sensitivity"], "sensitivity") if "sensitivity" in config else None
     chosen = config.get("chosen", {})
     for key, how in chosen.items():
         if not (isinstance(how, list) and len(how) == 2 and how[0] in ("argued", "searched")):
@@ -287,33 +283,43 @@ def values_section(w, config, preset, literal, centre):
       f"{' (' + config['sensitivity_centre'] + ')' if config['sensitivity_centre'] else ''}.\n")
     w("| value | literal | preset | how chosen | why | −20 % | +20 % |")
     w("|---|---|---|---|---|---|---|")
+    moved = moved_values(config)
     for key, was, now in differing:
         how, why = config["chosen"].get(key, ["not stated", ""])
-        low, high = sensitivity_cells(config, key, now, centre)
+        low, high = sensitivity_cells(moved, key, now, centre)
         w(f"| `{key}` | {cell(was)} | {cell(now)} | {how} | {cell(why)} | {low} | {high} |")
     w("")
 
 
-def sensitivity_cells(config, key, centre_value, centre):
+def moved_values(config):
+    """{key: {value: combination}} from every claims.json under the sensitivity directory (scripts/run_sensitivity.py
+    writes one per value moved, its sweep varying that key)."""
+    moved = {}
+    if config["sensitivity"] is None or not config["sensitivity"].is_dir():
+        return moved
+    for path in sorted(config["sensitivity"].glob("*/claims.json")):
+        for combination in read_json(path)["combinations"]:
+            for key, value in combination["axes"].items():
+                moved.setdefault(key, {})[float(value)] = combination
+    return moved
+
+
+def sensitivity_cells(moved, key, centre_value, centre):
     """The −20 % and +20 % cells of one value: the claims lost against the centre, or why there is none."""
-    cells = {}
-    for entry in config["sensitivity"]:
-        if entry["key"] != key:
+    if not isinstance(centre_value, (int, float)) or isinstance(centre_value, bool) or not math.isfinite(centre_value):
+        return "– (not a finite number)", "– (not a finite number)"
+    cells = []
+    for factor in (0.8, 1.2):
+        value = centre_value * factor
+        combination = next((c for v, c in moved.get(key, {}).items() if math.isclose(v, value, rel_tol=1e-6)), None)
+        if combination is None or centre is None:
+            cells.append(f"{value:g}: not run")
             continue
-        scores = read_json(entry["scores"])
-        if not scores or not centre:
-            cells[entry["value"]] = f"{entry['value']}: not run"
-            continue
-        moved = scores["combinations"][0]
-        lost = [c for c in centre["claims_met"] if majority(centre, c) and not majority(moved, c)]
-        gained = [c for c in centre["claims_met"] if majority(moved, c) and not majority(centre, c)]
-        cells[entry["value"]] = (f"{entry['value']}: loses {', '.join(lost) or 'none'}"
-                                 f"{'; gains ' + ', '.join(gained) if gained else ''}")
-    if not isinstance(centre_value, (int, float)) or isinstance(centre_value, bool):
-        return "– (a choice, not a number)", "– (a choice, not a number)"
-    below = [v for v in cells if isinstance(v, (int, float)) and v < centre_value]
-    above = [v for v in cells if isinstance(v, (int, float)) and v > centre_value]
-    return (cells[below[0]] if below else "not run"), (cells[above[0]] if above else "not run")
+        lost = [c for c in centre["claims_met"] if majority(centre, c) and not majority(combination, c)]
+        gained = [c for c in centre["claims_met"] if majority(combination, c) and not majority(centre, c)]
+        cells.append(f"{value:g}: loses {', '.join(lost) or 'none'}{'; gains ' + ', '.join(gained) if gained else ''}"
+                     f"{' (' + str(combination['collisions']) + ' collisions)' if combination['collisions'] else ''}")
+    return cells
 
 
 def figures_section(w, config, preset_figures, literal_figures):
@@ -360,8 +366,10 @@ def main():
     out = []
     w = out.append
     w("# Reproduction report\n")
+    named = args.config.resolve()
+    named = named.relative_to(root) if named.is_relative_to(root) else named
     w("Generated by `scripts/make-report` (`scripts/make_report.py` on the results named in "
-      f"`{args.config.name}`). Every number below is read from the results; the paper's figures did not survive its "
+      f"`{named}`). Every number below is read from the results; the paper's figures did not survive its "
       "text extraction, so each claim stands beside the paper's own sentence, and each of our figures beside what "
       "the paper's text says of it.\n")
     verdict_section(w, config, compared)

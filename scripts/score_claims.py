@@ -496,8 +496,8 @@ def score_seed(runs, robot_counts):
         if not formed:
             problems.append("no congestion after the start-up")
         last_end = max((j["end"] for j in a["congestions"]), default=None)
-        if last_end is None or not SOLVED_RANGE[0] <= last_end <= SOLVED_RANGE[1]:
-            problems.append("last congestion not gone in the window")
+        if last_end is not None and not SOLVED_RANGE[0] <= last_end <= SOLVED_RANGE[1]:
+            problems.append(f"last congestion ends outside {SOLVED_RANGE[0]:g}-{SOLVED_RANGE[1]:g} s")
         slowest, cv = a["slowest_after_no_stop"], a["spacing_cv"]
         if slowest is None or slowest < a["stopped_speed"]:
             problems.append(f"a robot stopped after {NO_STOP_AFTER:g} s")

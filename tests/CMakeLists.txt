@@ -80,6 +80,10 @@ set_tests_properties(score_plant_synthetic PROPERTIES LABELS unit)
 add_test(NAME score_plant COMMAND ${PROJECT_SOURCE_DIR}/tests/score_plant_test.sh $<TARGET_FILE:jamlab>)
 set_tests_properties(score_plant PROPERTIES LABELS sumo ENVIRONMENT "SUMO_HOME=${SUMO_HOME}")
 
+# The report (scripts/make_report.py) and the sensitivity runner's plan (scripts/run_sensitivity.py) on hand-made results.
+add_test(NAME make_report COMMAND ${PROJECT_SOURCE_DIR}/tests/test_make_report.py)
+set_tests_properties(make_report PROPERTIES LABELS unit)
+
 # The claim scorer (scripts/score_claims.py): on hand-made sweep outputs whose outcomes are
 # known by construction (jams found by the real `jamlab analyze`, no SUMO), and on a tiny real sweep.
 add_test(NAME score_claims_synthetic COMMAND ${PROJECT_SOURCE_DIR}/tests/test_score_claims.py $<TARGET_FILE:jamlab>)

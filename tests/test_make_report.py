@@ -1,0 +1,146 @@
+#!/usr/bin/python3
+"""scripts/make_report.py and scripts/run_sensitivity.py on hand-made results: two main jobs (a
+literal reading and a preset differing in two values), their strict scores, a scored +-20 % move,
+and a report configuration naming them.
+
+    tests/test_make_report.py
+"""
+
+import csv
+import json
+import pathlib
+import subprocess
+import tempfile
+import unittest
+
+ROOT = pathlib.Path(__file__).resolve().parent.parent
+CLAIMS = ("S1", "S2", "S3", "S4", "S5", "S6", "S7")
+
+
+def write_main_job(results, configuration, met, seeds=("1", "2", "3")):
+    """A main job's sweep (only its ACC (I) run at 20 robots, with the resolved configuration) and claims.json in
+    which claim c is met in met[c] of the seeds."""
+    sweep = results / "fig5-fig8-circuit"
+    run = sweep / "runs" / "control=acc1_robots=20_seed=1"
+    run.mkdir(parents=True)
+    (run / "summary.json").write_text(json.dumps({"jamlab_build": "0123456789abcdef", "configuration": configuration}))
+    with (sweep / "results.csv").open("w", newline="") as f:
+        out = csv.writer(f, lineterminator="\n")
+        out.writerow(["control", "circuit.robots", "seed", "status", "mean_velocity", "collisions", "run"])
+        out.writerow(["acc1", 20, 1, "completed", 0.8, 0, "runs/control=acc1_robots=20_seed=1"])
+    write_claims(results / "claims.json", met, seeds)
+
+
+def combination(axes, met, seeds):
+    per_seed = {s: {"claims": {c: {"met": k < met.get(c, 0), "reason": f"{c} in seed {s}"} for c in CLAIMS}}
+                for k, s in enumerate(seeds)}
+    return {"combination": "x", "axes": axes, "seeds": list(seeds), "collisions": 0,
+            "claims_met": {c: met.get(c, 0) for c in CLAIMS},
+            "claims_met_in_majority": sum(2 * met.get(c, 0) > len(seeds) for c in CLAIMS),
+            "mean_velocities": {c: {"20": v} for c, v in (("previous", 0.2), ("acc1", 0.9), ("acc2", 0.7))},
+            "per_seed": per_seed}
+
+
+def write_claims(path, met, seeds, axes=None):
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(json.dumps({"combinations": [combination(axes or {}, met, seeds)]}))
+
+
+LITERAL = {"control": "acc1", "seed": 1, "robot": {"restart_wait": 0.0, "length": 0.5},
+           "damper": {"trigger": "stopped_leader"}, "output": {"trajectory_until": 1000.0}}
+PRESET = {"control": "acc1", "seed": 1, "robot": {"restart_wait": 10.0, "length": 0.5},
+          "damper": {"trigger": "braking_leader"}, "output": {"trajectory_until": 500.0}}
+
+
+class Report(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.scratch = tempfile.TemporaryDirectory()
+        root = pathlib.Path(cls.scratch.name)
+        write_main_job(root / "results" / "literal", LITERAL, {"S1": 3, "S7": 3})
+        write_main_job(root / "results" / "preset", PRESET, {"S1": 3, "S5": 2, "S6": 2, "S7": 1})
+        # restart_wait 8 s loses S5 (1 of 3 seeds) and gains S7; 12 s is not run.
+        write_claims(root / "results" / "sensitivity" / "robot.restart_wait" / "claims.json",
+                     {"S1": 3, "S5": 1, "S6": 2, "S7": 3}, ("1", "2", "3"), {"robot.restart_wait": "8.0"})
+        (root / "experiments").mkdir()
+        cls.config = root / "experiments" / "report.toml"
+        cls.config.write_text('''preset_name = "the test preset"
+figures = "../results/preset"
+literal = "../results/literal"
+sensitivity = "../results/sensitivity"
+[[compare]]
+name = "literal"
+results = "../results/literal"
+[[compare]]
+name = "preset"
+results = "../results/preset"
+about = "A preset of two values."
+[chosen]
+"robot.restart_wait" = ["searched", "Against S5."]
+''')
+        (root / "docs").mkdir()
+        cls.done = subprocess.run([str(ROOT / "scripts" / "make_report.py"), "--config", str(cls.config), "--docs",
+                                   str(root / "docs")], capture_output=True, text=True)
+        cls.text = (root / "docs" / "reproduction.md").read_text() if cls.done.returncode == 0 else ""
+        cls.root = root
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.scratch.cleanup()
+
+    def test_what_is_reproduced(self):
+        self.assertEqual(self.done.returncode, 0, self.done.stderr)
+        self.assertIn("- **literal** (3 seeds): reproduces 2 of 7 strict circuit claims (S1, S7); does not reproduce "
+                      "S2, S3, S4, S5, S6; plant not scored.", self.text)
+        self.assertIn("- **preset** (3 seeds): reproduces 3 of 7 strict circuit claims (S1, S5, S6); does not "
+                      "reproduce S2, S3, S4, S7", self.text)
+
+    def test_scores_side_by_side_and_per_seed(self):
+        self.assertIn("| S5 | 0/3 | **2/3** |", self.text)
+        self.assertIn("| S7 | **3/3** | 1/3 |", self.text)
+        self.assertIn("| 3 | **yes**: S1 in seed 3 | no: S2 in seed 3 |", self.text)
+        self.assertIn("| jamlab build | `0123456789ab` | `0123456789ab` |", self.text)
+
+    def test_the_values_that_differ_with_their_sensitivity(self):
+        self.assertIn("differs from the literal reading in **2 values**", self.text)  # not output.*, seed, control
+        self.assertIn("| `robot.restart_wait` | 0.0 | 10.0 | searched | Against S5. | 8: loses S5; gains S7 | "
+                      "12: not run |", self.text)
+        self.assertIn("| `damper.trigger` | stopped_leader | braking_leader | not stated |  | – (not a finite number) |",
+                      self.text)
+
+    def test_the_claims_stand_beside_the_paper(self):
+        self.assertIn("| **S6** | IV-B: \"In Fig. 6(b), on the other hand, the proposed ACC (I) solved the congestion",
+                      self.text)
+        self.assertIn("| **P4** | IV-C: \"For the heavy tasks, except for the system with 12 robot", self.text)
+
+    def test_a_bad_configuration_is_one_line_and_exit_2(self):
+        bad = self.root / "experiments" / "bad.toml"
+        bad.write_text('[chosen]\n"robot.restart_wait" = "because"\n[[compare]]\nname = "x"\nresults = "."\n')
+        done = subprocess.run([str(ROOT / "scripts" / "make_report.py"), "--config", str(bad), "--docs",
+                               str(self.root / "nowhere")], capture_output=True, text=True)
+        self.assertEqual(done.returncode, 2)
+        self.assertEqual(len(done.stderr.splitlines()), 1)
+        self.assertIn("chosen.\"robot.restart_wait\" must be", done.stderr)
+
+    def test_the_sensitivity_plan(self):
+        preset = self.root / "preset"
+        preset.mkdir()
+        (preset / "fig5-fig8-circuit.toml").write_text(
+            'experiment = "circuit-acc1-20.toml"\n[set]\noutput.trajectory_until = 1000.0\n'
+            '[[vary]]\nkey = "control"\nvalues = ["previous", "acc1", "acc2"]\n')
+        done = subprocess.run([str(ROOT / "scripts" / "run_sensitivity.py"), str(preset), "--config", str(self.config),
+                               "--out", str(self.root / "plan"), "--plan"], capture_output=True, text=True)
+        self.assertEqual(done.returncode, 0, done.stderr)
+        self.assertEqual(done.stdout, f"robot.restart_wait = 10: 8, 12 -> {self.root / 'plan' / 'robot.restart_wait'}\n")
+        sweep = (self.root / "plan" / "robot.restart_wait" / "sweep.toml").read_text()
+        self.assertIn(f'experiment = "{(preset / "circuit-acc1-20.toml").resolve()}"', sweep)
+        self.assertIn('[set]\noutput.trajectory_until = 1000.0\n[[vary]]\nkey = "robot.restart_wait"\n'
+                      'values = [8.0, 12.0]\n[[vary]]\nkey = "control"\nvalues = ["previous", "acc1", "acc2"]\n', sweep)
+        done = subprocess.run([str(ROOT / "scripts" / "run_sensitivity.py"), str(preset), "--config", str(self.config),
+                               "--only", "damper.trigger", "--plan"], capture_output=True, text=True)
+        self.assertEqual(done.returncode, 2)
+        self.assertIn("damper.trigger: not a numeric value that differs", done.stderr)
+
+
+if __name__ == "__main__":
+    unittest.main()
