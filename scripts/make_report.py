@@ -327,9 +327,9 @@ def figures_section(w, config, preset_figures, literal_figures):
     for name in FIGURES:
         w(f"**Paper.** {PAPER_SAYS[name]}\n")
         w((f"**{config['preset_name'].capitalize()}.**\n\n" + f"![{name}](figures/{name}.png)\n")
-          if name in preset_figures else f"**{config['preset_name'].capitalize()}.** not generated yet.\n")
+          if name in preset_figures else f"**{config['preset_name'].capitalize()}.** not run yet.\n")
         w(("**Literal reading.**\n\n" + f"![{name} (literal)](figures/literal/{name}.png)\n") if name in literal_figures
-          else "**Literal reading.** not generated yet.\n")
+          else "**Literal reading.** not run yet.\n")
 
 
 def literal_section(w, literal_scores):
