@@ -49,7 +49,7 @@ def moved(value, factor):
     return round(value * factor) if isinstance(value, int) else float(f"{value * factor:.12g}")
 
 
-def sweep_text(preset, key, values):
+def sweep_text(report, preset, key, values):
     """PRESET_DIR's main-job sweep with KEY varied over `values` as its first axis."""
     path = preset / "fig5-fig8-circuit.toml"
     sweep = tomllib.loads(path.read_text())
@@ -57,20 +57,12 @@ def sweep_text(preset, key, values):
              f"experiment = {toml_value(str((preset / sweep['experiment']).resolve()))}"]
     if sweep.get("set"):
         lines.append("[set]")
-        lines += [f"{k} = {toml_value(v)}" for k, v in flatten(sweep["set"])]
+        lines += [f"{k} = {toml_value(v)}" for k, v in report.flatten(sweep["set"])]
     lines += ["[[vary]]", f"key = {toml_value(key)}", f"values = {toml_value(values)}"]
     for axis in sweep.get("vary", []):
         lines.append("[[vary]]")
         lines += [f"{k} = {toml_value(v)}" for k, v in axis.items()]
     return "\n".join(lines) + "\n"
-
-
-def flatten(table, prefix=""):
-    for key, value in table.items():
-        if isinstance(value, dict):
-            yield from flatten(value, f"{prefix}{key}.")
-        else:
-            yield f"{prefix}{key}", value
 
 
 def main():
@@ -112,7 +104,7 @@ def main():
         values = [moved(now, f) for f in FACTORS]
         directory = args.out / key
         directory.mkdir(parents=True, exist_ok=True)
-        (directory / "sweep.toml").write_text(sweep_text(args.preset.resolve(), key, values))
+        (directory / "sweep.toml").write_text(sweep_text(report, args.preset.resolve(), key, values))
         print(f"{key} = {now:g}: {', '.join(f'{v:g}' for v in values)} -> {directory}")
         if args.plan:
             continue
