@@ -112,3 +112,6 @@ endforeach()
 set_tests_properties(fit_units PROPERTIES LABELS "fit;unit")
 # The shipped studies; the IDM recovery alone is 184 short runs (about 2 CPU-minutes).
 set_tests_properties(fit_studies PROPERTIES LABELS "fit;sumo;slow")
+add_test(NAME fit_slurm COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fit/run-pytest ${CMAKE_CURRENT_SOURCE_DIR}/fit/test_slurm.py)
+set_tests_properties(fit_slurm PROPERTIES LABELS "fit;slurm" FIXTURES_REQUIRED slurm_cluster ENVIRONMENT
+                     "SUMO_HOME=${SUMO_HOME};JAMLAB_BINARY=$<TARGET_FILE:jamlab>;PYTHONDONTWRITEBYTECODE=1;SLURM_CONF=${JAMLAB_SLURM_CLUSTER}/slurm.conf")
