@@ -193,7 +193,8 @@ def fit_md(study, stored, out, budget, wall_time, drawn, holdout):
         lines.append(f"- `{t.field}` = {t.value} ± {t.tolerance} (weight {t.weight}; |x − value| / tolerance, "
                      f"{t.missing} when the run has no value)")
     for r in study.trajectories:
-        lines.append(f"- RMSE of {r.quantity} against `{r.reference}` over {r.time_from}–{r.time_until} s, / {r.scale} "
+        window = f" over {r.time_from}–{r.time_until} s" if r.time_from or math.isfinite(r.time_until) else ""
+        lines.append(f"- RMSE of {r.quantity} against `{r.reference}`{window}, divided by {r.scale} "
                      f"(weight {r.weight})")
     for f in study.functions:
         lines.append(f"- `{f.script}:{f.function}` (weight {f.weight})")

@@ -220,3 +220,20 @@ def test_robust_mode_scores_the_worst_of_the_candidate_and_its_copies(jamlab, tm
         assert float(t["robust_score"]) == pytest.approx(max(scores.values()), rel=1e-12)
     with open(os.path.join(out, "fit.md")) as f:
         assert "Perturbed copies" in f.read()
+
+
+def test_help_needs_no_python_and_a_missing_optuna_names_the_debian_package(jamlab, tmp_path):
+    shown = subprocess.run([jamlab, "fit", "--help"], capture_output=True, text=True)
+    assert shown.returncode == 0 and "--trials" in shown.stdout and "--slurm" in shown.stdout
+    # The driver as `jamlab fit` runs it, in a Python where `import optuna` fails.
+    driver = os.path.join(os.path.dirname(os.path.realpath(jamlab)), "..", "share", "jamlab", "python", "fit_driver.py")
+    study = write_study(tmp_path, STUDY)
+    out = tmp_path / "fit"
+    code = ("import runpy, sys; sys.modules['optuna'] = None; "
+            f"sys.argv = [{driver!r}, '--jamlab', {jamlab!r}, {study!r}, '--out', {str(out)!r}]; "
+            f"sys.path.insert(0, {os.path.dirname(driver)!r}); runpy.run_path({driver!r}, run_name='__main__')")
+    missing = subprocess.run(["/usr/bin/python3", "-c", code], capture_output=True, text=True)
+    assert missing.returncode == 2, missing.stderr
+    assert missing.stderr.strip().splitlines() == [
+        "jamlab: error: jamlab fit needs Optuna: install Debian's python3-optuna (and python3-cmaes for the cmaes sampler)"]
+    assert not out.exists()
