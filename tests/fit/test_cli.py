@@ -237,3 +237,16 @@ def test_help_needs_no_python_and_a_missing_optuna_names_the_debian_package(jaml
     assert missing.stderr.strip().splitlines() == [
         "jamlab: error: jamlab fit needs Optuna: install Debian's python3-optuna (and python3-cmaes for the cmaes sampler)"]
     assert not out.exists()
+
+
+def test_sweep_check_checks_every_run_and_writes_nothing(jamlab, tmp_path):
+    from conftest import RING
+    sweep = tmp_path / "sweep.toml"
+    sweep.write_text(f'experiment = "{RING}"\n[[vary]]\nkey = "robot.response_time"\nvalues = [1.0, 1.5, 2.0]\n')
+    out = tmp_path / "out"
+    checked = subprocess.run([jamlab, "sweep", str(sweep), "--check", "--out", str(out)], capture_output=True, text=True)
+    assert checked.returncode == 0, checked.stderr
+    assert "3 runs, every configuration valid" in checked.stdout and not out.exists()
+    sweep.write_text(f'experiment = "{RING}"\n[[vary]]\nkey = "robot.response_time"\nvalues = [1.0, -1.0]\n')
+    refused = subprocess.run([jamlab, "sweep", str(sweep), "--check", "--out", str(out)], capture_output=True, text=True)
+    assert refused.returncode == 2 and "response_time=-1.0" in refused.stderr and not out.exists()
