@@ -27,10 +27,14 @@ def main():
     for run in args.runs:
         summary = json.loads((run / "summary.json").read_text())
         config, results = summary["configuration"], summary["results"]
-        control, robots = config["control"], config["circuit"]["robots"]
+        # A fleet run: what drove each group (its configuration has no top-level control).
+        control = config.get("control") or ", ".join(f"{f['name']} {f['control']}" for f in config["fleet"])
+        robots = config["circuit"]["robots"]
         paper = PAPER_MEAN_VELOCITY_20.get(control) if robots == 20 else None
+        # None where the run's duration cut it short of its laps: no circulating time to show
+        hours = "" if results["circulating_time"] is None else f"{results['circulating_time'] / 3600:.2f}"
         lines.append(
-            f"| {control} | {robots} | {config['circuit']['laps']} | {results['circulating_time'] / 3600:.2f} | "
+            f"| {control} | {robots} | {config['circuit']['laps']} | {hours} | "
             f"{results['mean_velocity']:.3f} | {'' if paper is None else f'{paper:.2f}'} | "
             f"{results['stopped_fraction']:.3f} | {results['collisions']} |")
     table = "\n".join(lines) + "\n"

@@ -170,8 +170,14 @@ def circuit(rows, columns, path, out, args):
     loop = f"{perimeter:g} m loop" if perimeter else "loop"
     counts = {int(number(r, "circuit.robots", path)) for r in rows}
 
+    def circulating_hours(r):
+        if r["circulating_time"] == "":  # null in summary.json: its duration cut the run short of its laps
+            fail(f"{path}: run {r.get('run', '?')}: no circulating time (its duration cut it at {r.get('cut_at', '?')} s, "
+                 "short of its laps); Fig. 5 needs runs that drove every lap")
+        return number(r, "circulating_time", path) / 3600.0
+
     fig, axis = plt.subplots(figsize=(7, 4))
-    curve(axis, rows, "circuit.robots", lambda r: number(r, "circulating_time", path) / 3600.0, path)
+    curve(axis, rows, "circuit.robots", circulating_hours, path)
     axis.set_xlabel("Number of Robots")
     axis.set_ylabel("Circulating time [h]")
     counts_ticks(axis, counts)

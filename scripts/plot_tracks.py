@@ -102,15 +102,29 @@ def segments(rows, perimeter):
     return pieces, speeds
 
 
+def control_label(control):
+    if control.startswith("sumo:"):
+        return f"SUMO's {control[5:]}"
+    return LABELS.get(control, control)
+
+
 def title_of(summary, path):
     if summary is None:
         return str(path)
     config = summary["configuration"]
-    control = config.get("control", "?")
-    if control.startswith("sumo:"):
-        control = f"SUMO's {control[5:]}"
     robots = config.get("circuit", {}).get("robots", "?")
-    title = f"{LABELS.get(control, control)}: {robots} robots"
+    fleets = config.get("fleet")
+    if fleets:
+        # Mixed traffic: what drove each group, as the configuration records it.
+        groups = []
+        for f in fleets:
+            driver = control_label(f.get("control", "?"))
+            if "human_until" in f:
+                driver = f"{control_label(f.get('human_model', '?'))}, {driver} from {f['human_until']:g} s"
+            groups.append(f"{f.get('name', '?')} {f.get('count', '?')} × {driver}")
+        title = f"{'; '.join(groups)}: {robots} vehicles"
+    else:
+        title = f"{control_label(config.get('control', '?'))}: {robots} robots"
     velocity = summary.get("results", {}).get("mean_velocity")
     if isinstance(velocity, (int, float)):
         title += f", mean velocity {velocity:.2f} m/s"

@@ -42,7 +42,10 @@ target_compile_definitions(jamlab_sumo_tests PRIVATE
   JAMLAB_BINARY="$<TARGET_FILE:jamlab>"
   JAMLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   SUMO_BINARY="${SUMO_BINARY}")
-add_dependencies(jamlab_sumo_tests jamlab follower_stopper)
+# A C++ law that throws out through the C ABI (tests/laws/throwing_law.cpp, test_faults.cpp).
+jamlab_add_law(throwing_law laws/throwing_law.cpp)
+target_compile_definitions(jamlab_sumo_tests PRIVATE JAMLAB_THROWING_LAW="$<TARGET_FILE:throwing_law>")
+add_dependencies(jamlab_sumo_tests jamlab follower_stopper throwing_law)
 # The one-AV ring's FollowerStopper run (test_fleet_sumo.cpp).
 target_compile_definitions(jamlab_sumo_tests PRIVATE JAMLAB_FOLLOWER_STOPPER="$<TARGET_FILE:follower_stopper>")
 gtest_discover_tests(jamlab_sumo_tests PROPERTIES LABELS sumo ENVIRONMENT "SUMO_HOME=${SUMO_HOME}" DISCOVERY_TIMEOUT 60)

@@ -67,6 +67,10 @@ TEST(AnalyzeCli, TheRunsJamDefinitionHoldsUnlessTheCommandLineSaysOtherwise) {
   ASSERT_EQ(jamlab(dir, "analyze " + trajectory + " --json --min-duration 20 --slow-speed 0.3"), 0);
   EXPECT_GT(nlohmann::json::parse(readFile(dir / "stdout"))["jammed_fraction"].get<double>(),
             by_default["jammed_fraction"].get<double>());
+  // A braking event is a deceleration of at least jam.braking (0.1 m/s² here); --braking sets it.
+  EXPECT_GT(by_default["braking_events"].get<long long>(), 0);
+  ASSERT_EQ(jamlab(dir, "analyze " + trajectory + " --json --braking 100"), 0);
+  EXPECT_EQ(nlohmann::json::parse(readFile(dir / "stdout"))["braking_events"], 0);
 }
 
 // SUMO checks the net against its schema, which it finds through SUMO_HOME; a user's shell

@@ -107,7 +107,7 @@ const BadInput kCases[] = {
     {"empty_edge_list", "[circuit]\nedges = []\n", "", "{file}: circuit.edges: must list at least one edge"},
     // inconsistent combinations
     {"accelerations_do_not_match_bands", "[robot]\naccelerations = [0.05, 0.08]\n", "", "{file}: robot.accelerations: needs one more entry than robot.acceleration_band_speeds (2), got 2"},
-    {"band_above_speed_limit", "", "--set robot.speed_limit=1.0", "{file}: robot.acceleration_band_speeds: must all lie below robot.speed_limit"},
+    {"band_above_speed_limit", "", "--set robot.speed_limit=1.0", "{file} (--set robot.speed_limit=1.0): robot.acceleration_band_speeds: must all lie below robot.speed_limit"},
     {"too_many_robots_for_d_min", "", "--set circuit.robots=40", "{file} (--set circuit.robots=40): circuit.robots: 40 robots of 0.5 m do not fit on the 120 m loop at d_min = 3 m (at most 34)"},
     {"queue_gap_below_d_min", "[circuit]\nplacement = \"queue\"\nqueue_gap = 2.0\n", "", "{file}: circuit.queue_gap: must be at least d_min = 3 m, got 2"},
     {"queue_wraps_onto_its_head", "[circuit]\nplacement = \"queue\"\nqueue_gap = 10.0\n", "", "{file}: circuit.queue_gap: a queue of 20 robots at 10 m gaps leaves -80 m from its tail round to its head, less than d_min = 3 m"},
@@ -128,6 +128,9 @@ const BadInput kCases[] = {
     {"net_is_not_a_sumo_network", "", "--set circuit.net={src}/additional/plant.add.xml", "{file} (--set circuit.net={src}/additional/plant.add.xml): circuit.net: {src}/additional/plant.add.xml is not a SUMO network (no <net> element)"},
     {"edge_not_in_net", "", "--set 'circuit.edges=[\"top\",\"right\",\"bottom\",\"middle\"]'", "{file} (--set circuit.edges=[\"top\",\"right\",\"bottom\",\"middle\"]): circuit.edges: no edge 'middle' in {net}"},
     {"perimeter_differs_from_net", "[circuit]\nperimeter = 100.0\nrobots = 2\n", "", "{file}: circuit.perimeter: is 100 m, but the loop of {net} is 120 m long (4 edges)"},
+    // a check across keys names the --set that decided it, not the file that set the other key
+    {"cross_key_names_the_set", "[output]\ntrajectory_until = 50.0\n", "--set output.trajectory_from=60",
+     "{file} (--set output.trajectory_from=60): output.trajectory_until: must not come before output.trajectory_from"},
     // includes
     {"include_missing", "include = \"ring.toml\"\n", "", "{file}: include: no such file {dir}/ring.toml"},
     {"include_itself", "include = [\"exp.toml\"]\n", "", "{file}: include: {dir}/exp.toml includes itself"},
@@ -136,7 +139,7 @@ const BadInput kCases[] = {
     {"unknown_sumo_output", "[output]\nsumo = [\"summary\", \"tripinfos\"]\n", "", "{file}: output.sumo: unknown SUMO output 'tripinfos' (known: summary, tripinfo, vehroute, emission, netstate, full, queue, amitran, lanechange, collision, statistic, link, edgedata, lanedata, battery)"},
     {"fcd_in_sumo_outputs", "[output]\nsumo = [\"fcd\"]\n", "", "{file}: output.sumo: fcd has its own key: set output.fcd = true"},
     {"sumo_output_twice", "[output]\nsumo = [\"summary\", \"summary\"]\n", "", "{file}: output.sumo: lists 'summary' twice"},
-    {"lane_slower_than_speed_limit", "", "--set robot.speed_limit=6.0", "{file}: circuit.net: edge 'top' of {net} allows 5 m/s, less than robot.speed_limit = 6 m/s: SUMO's models would keep to the lane and jamlab's laws would not; give the lanes at least robot.speed_limit (scripts/make-ring --speed)"},
+    {"lane_slower_than_speed_limit", "", "--set robot.speed_limit=6.0", "{file} (--set robot.speed_limit=6.0): circuit.net: edge 'top' of {net} allows 5 m/s, less than robot.speed_limit = 6 m/s: SUMO's models would keep to the lane and jamlab's laws would not; give the lanes at least robot.speed_limit (scripts/make-ring --speed)"},
     {"edges_do_not_close_a_loop", "[circuit]\nedges = [\"top\", \"right\"]\nrobots = 2\n", "", "{file}: circuit.edges: edge 'right' does not lead on to 'top' in {net}, so the edges do not close a loop"},
     {"edges_out_of_driving_order", "", "--set 'circuit.edges=[\"top\",\"left\",\"bottom\",\"right\"]'", "{file} (--set circuit.edges=[\"top\",\"left\",\"bottom\",\"right\"]): circuit.edges: edge 'top' does not lead on to 'left' in {net}, so the edges do not close a loop"},
 };

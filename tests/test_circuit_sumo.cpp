@@ -102,12 +102,12 @@ TEST_P(CircuitPerControl, TwentyRobotsSafeAndConsistentWithSumo) {
     ++checked;
   }
   EXPECT_GT(checked, 0u);
-  EXPECT_DOUBLE_EQ(rows.back().time, results.circulating_time);
+  EXPECT_DOUBLE_EQ(rows.back().time, results.circulating_time.value());
 
   // The summary's mean velocity follows from the final odometers in the trajectory.
   double total = 0.0;
   for (std::size_t k = rows.size() - 20; k < rows.size(); ++k) total += rows[k].distance;
-  EXPECT_NEAR(results.mean_velocity, total / (20.0 * results.circulating_time), 1e-5);
+  EXPECT_NEAR(results.mean_velocity, total / (20.0 * results.circulating_time.value()), 1e-5);
 
   std::map<int, int> modes;
   std::map<std::string, int> dampers;
@@ -285,7 +285,8 @@ TEST(CircuitDuration, StopsAtTheDurationShortOfTheLaps) {
   run.run();
   run.finish();
   EXPECT_EQ(run.results().steps, 50);
-  EXPECT_EQ(run.results().circulating_time, 50.0);
+  EXPECT_FALSE(run.results().circulating_time.has_value()) << "cut short of its laps: no circulating time";
+  EXPECT_EQ(run.results().cut_at, 50.0);
   EXPECT_LT(run.results().max_laps, 200);
   EXPECT_EQ(readTrajectory(dir / "trajectories.csv").size(), 20u * 51u);
 }

@@ -1,6 +1,7 @@
 // `jamlab run` as a user meets it: a good run writes its files, the same seed gives the
 // same bytes. The table of bad input is in test_bad_input.cpp, faults in test_faults.cpp.
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -23,6 +24,17 @@ TEST(Cli, UnknownOptionIsAnInputError) {
   EXPECT_EQ(o.status, 2);
   EXPECT_EQ(o.stderr_text.rfind("jamlab: error: ", 0), 0u);
   EXPECT_EQ(std::count(o.stderr_text.begin(), o.stderr_text.end(), '\n'), 1);
+}
+
+// `jamlab --version` needs no subcommand: it prints jamlab's version and build and SUMO's.
+TEST(Cli, VersionNeedsNoSubcommand) {
+  ScratchDirectory dir;
+  const Outcome o = runJamlab(dir, "--version");
+  EXPECT_EQ(o.status, 0) << o.stderr_text;
+  EXPECT_EQ(o.stdout_text.rfind("jamlab ", 0), 0u) << o.stdout_text;
+  EXPECT_NE(o.stdout_text.find(" (build "), std::string::npos) << o.stdout_text;
+  EXPECT_NE(o.stdout_text.find(", SUMO 1."), std::string::npos) << o.stdout_text;
+  EXPECT_EQ(o.stderr_text, "");
 }
 
 // A rerun at the same --out replaces the earlier run whole (swapped in one rename); a file
@@ -69,6 +81,34 @@ TEST(Cli, RunWritesTrajectorySummaryAndSumoFiles) {
   const std::string sumo = std::string(SUMO_BINARY) + " -c " + (out / "circuit.sumocfg").string() +
                            " --end 50 --no-step-log > " + (dir / "sumo.out").string() + " 2>&1";
   EXPECT_EQ(std::system(sumo.c_str()), 0) << readFile(dir / "sumo.out");
+}
+
+// A run cut by its duration has no circulating time: summary.json says null with the laps
+// done, the result line says so, and a sweep's results.csv leaves the cell empty.
+TEST(Cli, ARunCutByItsDurationHasNoCirculatingTime) {
+  ScratchDirectory dir;
+  writeFile(dir / "exp.toml", "duration = 120.0\n[circuit]\nrobots = 5\nlaps = 100\n[output]\ntrajectory = false\n");
+  const auto out = dir / "run";
+  const Outcome o = runJamlab(dir, "run " + (dir / "exp.toml").string() + " --out " + out.string());
+  ASSERT_EQ(o.status, 0) << o.stderr_text;
+  const auto results = nlohmann::json::parse(readFile(out / "summary.json"))["results"];
+  EXPECT_TRUE(results["circulating_time"].is_null()) << results.dump();
+  EXPECT_EQ(results["cut_at"], 120.0);
+  const int min_laps = results["laps"]["min"].get<int>();
+  const int max_laps = results["laps"]["max"].get<int>();
+  EXPECT_GE(min_laps, 1);  // 120 s at up to 2.1 m/s on the 120 m circuit: at most 2 laps
+  EXPECT_LE(max_laps, 2);
+  EXPECT_NE(o.stdout_text.find(fmt::format("cut by its duration at 120 s with {} to {} of 100 laps done, mean velocity",
+                                           min_laps, max_laps)),
+            std::string::npos)
+      << o.stdout_text;
+
+  writeFile(dir / "sweep.toml", "experiment = \"exp.toml\"\n[[vary]]\nkey = \"circuit.robots\"\nvalues = [5]\n");
+  const Outcome sweep = runJamlab(dir, "sweep " + (dir / "sweep.toml").string() + " --out " + (dir / "sweep").string());
+  ASSERT_EQ(sweep.status, 0) << sweep.stderr_text;
+  const std::string csv = readFile(dir / "sweep" / "results.csv");
+  EXPECT_EQ(csv.substr(0, csv.find('\n')).rfind("circuit.robots,status,circulating_time,", 0), 0u) << csv;
+  EXPECT_EQ(csv.substr(csv.find('\n') + 1).rfind("5,completed,,", 0), 0u) << csv;
 }
 
 }  // namespace

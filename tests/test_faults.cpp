@@ -62,6 +62,29 @@ TEST(Faults, MaxTimeFailsTheRunButKeepsItsDirectory) {
   EXPECT_EQ(lastLine(readFile(out / "trajectories.csv")).rfind("50.00,19,", 0), 0u);
 }
 
+// A plugin that throws a C++ exception out through the C ABI fails the run as any law error
+// does: the message names the library and the time, and the run directory replaces an
+// earlier completed run at --out with summary.json saying failed.
+TEST(Faults, AnExceptionThrownAcrossThePluginAbiIsAFailedRun) {
+  ScratchDirectory dir;
+  const std::string law = JAMLAB_THROWING_LAW;
+  writeFile(dir / "exp.toml", "control = \"plugin:" + law + "\"\n[circuit]\nrobots = 4\nlaps = 1\n");
+  const auto out = dir / "run";
+  const std::string run = "run " + (dir / "exp.toml").string() + " --out " + out.string();
+  ASSERT_EQ(runJamlab(dir, run + " --set law.throw_at=1e9").status, 0);
+  ASSERT_EQ(summaryResults(out)["status"], "completed");
+
+  const Outcome o = runJamlab(dir, run);
+  EXPECT_EQ(o.status, 1);
+  const std::string error = "plugin " + law +
+                            ": decide threw a C++ exception at t = 3 s (a law must return JAMLAB_LAW_ERROR with a "
+                            "message instead; docs/laws.md): deliberate exception";
+  EXPECT_EQ(o.stderr_text, "jamlab: run failed: " + error + " (see " + (out / "summary.json").string() + ")\n");
+  const auto results = summaryResults(out);
+  EXPECT_EQ(results["status"], "failed");
+  EXPECT_EQ(results["error"], error);
+}
+
 // At 5 s steps the law's stopping distance is judged too late: robots run into each other.
 TEST(Faults, CollisionsFailTheRunUnlessAllowed) {
   ScratchDirectory dir;

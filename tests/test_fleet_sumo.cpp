@@ -182,6 +182,44 @@ TEST(FleetSumo, ALawGroupApartOnTheRingDrivesOnlyItsVehicles) {
   EXPECT_EQ(summary["configuration"]["fleet"][1]["indices"], nlohmann::json::array({0, 11}));
 }
 
+// summary.json's configuration says what drove each group, and no top-level control (which
+// drives nothing in a fleet run); the time-space plot's title names the groups from it.
+TEST(FleetSumo, TheConfigurationAndThePlotSayWhatDroveEachGroup) {
+  ScratchDirectory dir;
+  const auto run = dir / "run";
+  const auto outcome = runJamlab(dir, "run " + kPreset + " --set duration=20 --out " + run.string());
+  ASSERT_EQ(outcome.status, 0) << outcome.stderr_text;
+  const auto configuration = nlohmann::json::parse(readFile(run / "summary.json"))["configuration"];
+  EXPECT_FALSE(configuration.contains("control")) << configuration.dump();
+  EXPECT_FALSE(configuration.contains("law"));
+  EXPECT_EQ(configuration["fleet"][0]["control"], "sumo:EIDM");
+  EXPECT_EQ(configuration["fleet"][1]["control"], "acc1");
+  EXPECT_EQ(configuration["fleet"][1]["human_model"], "sumo:IDM");
+
+  const std::string plot = std::string(JAMLAB_SOURCE_DIR) + "/scripts/plot_tracks.py " + run.string() + " -o " +
+                           (dir / "tracks").string() + " > " + (dir / "plot.out").string() + " 2>&1";
+  ASSERT_EQ(std::system(plot.c_str()), 0) << readFile(dir / "plot.out");
+  const std::string svg = readFile(dir / "tracks.svg");
+  EXPECT_NE(svg.find("human 21 × SUMO's EIDM; av 1 × SUMO's IDM, Proposed ACC (I) from 300 s: 22 vehicles"),
+            std::string::npos)
+      << svg.substr(0, 3000);
+  EXPECT_EQ(svg.find("Proposed ACC (I): 22 robots"), std::string::npos);
+}
+
+// A top-level sumo.sigma is every fleet's default: no warning while a fleet taking it is
+// Krauss-driven (the law-driven AV ignores it), one when none is.
+TEST(FleetSumo, ATopLevelSumoSigmaWarnsOnlyWhenNoFleetUsesIt) {
+  ScratchDirectory dir;
+  const std::string run = "run " + kPreset + " --set duration=2 --set sumo.sigma=0.5 --out " + (dir / "run").string();
+  const auto krauss = runJamlab(dir, run + " --set fleet.human.control=sumo:Krauss");
+  ASSERT_EQ(krauss.status, 0) << krauss.stderr_text;
+  EXPECT_EQ(krauss.stderr_text, "");
+  const auto eidm = runJamlab(dir, run);
+  ASSERT_EQ(eidm.status, 0) << eidm.stderr_text;
+  EXPECT_EQ(eidm.stderr_text, "jamlab: warning: sumo.sigma = 0.5 does nothing: no fleet that takes it is driven by "
+                              "SUMO's Krauss (only Krauss uses sigma)\n");
+}
+
 TEST(FleetSumo, ABadFleetIsAnInputErrorAndNothingIsWritten) {
   ScratchDirectory dir;
   const auto run = dir / "run";

@@ -108,9 +108,11 @@ constexpr LiteralRun kLiteralRuns[] = {
     // model driving every robot, as jamlab gave them before the redesign of issue 21 (commit
     // e2a7133 of main, which also gave every summary hash here; since then the summaries'
 // configuration records two more keys, robot.protective_stop_dwell and robot.sensing_range,
-// and nothing else in them changed).
+// and nothing else in them changed). Issue 22 changed the fleet run's summary on purpose: its
+// configuration has no top-level control (the fleets' own say what drove them), and, cut at
+// 60 s by its duration short of its laps, circulating_time is null with cut_at = 60.
     {"fleet-stern-ring", "stern-ring/ring.toml --set duration=60 --set fleet.av.human_until=30",
-     "f7e7fb2ad9bc88566ede6bec1281ea56fe94dbffbc5365d0423bda1d65ef151d", nullptr, "890e354cbca743805ea9376a9562e795812de562ef5d91e262b25d1f58feace2"},
+     "f7e7fb2ad9bc88566ede6bec1281ea56fe94dbffbc5365d0423bda1d65ef151d", nullptr, "635b35a557788bdca1a40afbea10567e5c4e57d9d8adc190b9c6c238b136f2f9"},
     {"sumo-idm-20", "circuit-acc1-20.toml --set circuit.laps=5 --set control=sumo:IDM", "fc1bec3f66c3646287d173016da005f6bc17eeed86ee12aed4f622a8254fba77", nullptr,
      "5d99d8b1f582426e45ec69c96014a2b0d0e0578d259ebe06d0d64e701f23731d"},
 };
@@ -140,15 +142,17 @@ struct GoldenSweep {
 
 // Small sweeps of the literal reading and the paper preset, the circuit and the plant, a few
 // laps or products each, as jamlab gave them before the redesign of issue 21 (commit e2a7133).
+// Issue 22 changed the two circuit hashes on purpose: a null result (jam_front_speed where no
+// jam has a front) is an empty cell in results.csv, no longer the text "null".
 constexpr GoldenSweep kGoldenSweeps[] = {
     {"literal-circuit", "circuit-acc1-20.toml",
      "[set]\ncircuit.laps = 3\n[[vary]]\nkey = \"control\"\nvalues = [\"previous\", \"acc1\", \"acc2\"]\n"
      "[[vary]]\nkey = \"circuit.robots\"\nvalues = [3, 12]\n",
-     "82d41905fde446fea6d3849ddea84b80ed60c21d1c42c22860a50dd10fa46ca5"},
+     "31b2e5fced93f61bf49c1fc4b43a3b6c8eab5b5ab17a0266610d566d7375807d"},
     {"paper-circuit", "paper/circuit-acc1-20.toml",
      "[set]\ncircuit.laps = 3\n[[vary]]\nkey = \"control\"\nvalues = [\"previous\", \"acc1\", \"acc2\"]\n"
      "[[vary]]\nkey = \"circuit.robots\"\nvalues = [12, 20]\n",
-     "8d059dda0227a4e4e37bcf2aba456fa53ce2cc2886eedacba31762a4ceccd171"},
+     "042d7d6aea5893e7e1f11fd6a94a29f543d2ff775932364dacad22c4dd027644"},
     {"literal-plant", "plant-acc1-10.toml",
      "[set]\nplant.products = 6\noutput.trajectory = false\n"
      "[[vary]]\nkey = \"control\"\nvalues = [\"previous\", \"acc1\", \"acc2\"]\n",

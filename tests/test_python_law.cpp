@@ -281,7 +281,7 @@ class Law:
   EXPECT_EQ(decideError(law, observations({1, 2}, {3, 4}, {2, 1}, 2.0)),
             at + "2 s: its result has shape (2, 2), expected (2,) for the 2 vehicles it drives");
   EXPECT_EQ(decideError(law, observations({1, 2}, {3, 4}, {2, 1}, 3.0)),
-            "law " + law.name() + " commanded nan m/s to its vehicle 0 at t = 3.000000 s (a command must be a finite speed >= 0)");
+            "law " + law.name() + " commanded nan m/s to robot 0 at t = 3 s (a command must be a finite speed >= 0)");
   EXPECT_EQ(decideError(law, observations({1, 2}, {3, 4}, {2, 1}, 4.0)),
             at + "4 s: it kept the `speed` array (or a slice of it) past the call; the arrays are views of jamlab's "
                  "memory, valid during the call only: keep a copy (speed.copy())");

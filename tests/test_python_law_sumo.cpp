@@ -121,4 +121,31 @@ TEST(PythonLawRun, ADecisionThatRaisesMidRunFailsTheRunWithThePythonError) {
   EXPECT_EQ(summary["results"]["error"], error);
 }
 
+// A law's bad command in a fleet names the robot as the trajectory numbers it (the law's own
+// vehicle index beside it), at a time written as the step's time (0.1 s steps: "5.1").
+TEST(PythonLawRun, ABadCommandInAFleetNamesTheTrajectorysRobot) {
+  ScratchDirectory dir;
+  writeFile(dir / "law.py", R"(import math
+class Law:
+    def __init__(self, parameters, run):
+        pass
+    def decide(self, time, step_length, speed, gap, leader_speed, leader, destination):
+        out = speed + 0.1
+        if time > 5.05:
+            out[1] = math.nan
+        return out
+)");
+  writeFile(dir / "mixed.toml", "include = \"" + std::string(JAMLAB_SOURCE_DIR) +
+                                    "/experiments/stern-ring/ring.toml\"\nduration = 10.0\n"
+                                    "[[fleet]]\nname = \"human\"\ncount = 20\ncontrol = \"sumo:Krauss\"\n"
+                                    "[[fleet]]\nname = \"av\"\ncount = 2\ncontrol = \"python:" +
+                                    (dir / "law.py").string() + ":Law\"\nindices = [3, 14]\n");
+  const auto run = runJamlab(dir, "run " + (dir / "mixed.toml").string() + " --out " + (dir / "run").string());
+  EXPECT_EQ(run.status, 1);
+  EXPECT_NE(run.stderr_text.find(":Law commanded nan m/s to robot 14 (its vehicle 1) at t = 5.1 s (a command must be "
+                                 "a finite speed >= 0)"),
+            std::string::npos)
+      << run.stderr_text;
+}
+
 }  // namespace

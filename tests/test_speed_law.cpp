@@ -61,7 +61,7 @@ TEST(SpeedLaw, ACommandLeftUnsetIsAnErrorNamingTheLawAndVehicle) {
     decideWith(law, twoVehicles(), d);
     FAIL() << "expected a SimulationError";
   } catch (const SimulationError& error) {
-    EXPECT_NE(std::string(error.what()).find("law lambda commanded nan m/s to its vehicle 1 at t = 12"),
+    EXPECT_NE(std::string(error.what()).find("law lambda commanded nan m/s to robot 1 at t = 12"),
               std::string::npos)
         << error.what();
   }

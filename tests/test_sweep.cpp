@@ -122,7 +122,8 @@ TEST(Sweep, ResultsCarryTheJamMetricsAndWallTime) {
     const auto results =
         nlohmann::json::parse(readFile(dir / "out" / "runs" / ("control=" + control) / "summary.json"))["results"];
     for (const std::string key : {"jam_present", "jam_front_speed", "jammed_fraction", "speed_stddev", "stop_events"}) {
-      EXPECT_EQ(cell("jam_metrics." + key), results["jam_metrics"][key].dump()) << control << " " << key;
+      const auto& value = results["jam_metrics"][key];
+      EXPECT_EQ(cell("jam_metrics." + key), value.is_null() ? "" : value.dump()) << control << " " << key;  // null: empty
     }
     EXPECT_EQ(cell("wall_time"), results["wall_time"].dump());
     EXPECT_GT(std::stod(cell("wall_time")), 0.0);
@@ -271,6 +272,50 @@ TEST(Sweep, RedoesExactlyTheRunsThatChangedAndMatchesAFreshSweep) {
   EXPECT_NE(readFile(dir / "out.err").find("2 skipped as finished, 2 redone"), std::string::npos);
   EXPECT_EQ(withoutWallTime(readFile(dir / "out" / "results.csv")), withoutWallTime(reference));
   EXPECT_EQ(readFile(runs / "control=previous_robots=10" / "summary.json").find("0123abcd"), std::string::npos);
+}
+
+// `--collect` applies the sweep's reuse rule: after circuit.laps changed, the runs made
+// under the old value are missing (with the reason), never rows marked completed.
+TEST(Sweep, CollectCountsStaleRunsAsMissing) {
+  ScratchDirectory dir;
+  writeFile(dir / "base.toml", "scenario = \"circuit\"\n");
+  writeFile(dir / "sweep.toml", smallSweep(20));
+  ASSERT_EQ(runSweep(dir, "out"), 0);
+  writeFile(dir / "sweep.toml", smallSweep(10));
+  const std::string collect = std::string(JAMLAB_BINARY) + " sweep " + (dir / "sweep.toml").string() + " --out " +
+                              (dir / "out").string() + " --collect 2> " + (dir / "collect.err").string();
+  const int raw = std::system(collect.c_str());
+  ASSERT_TRUE(WIFEXITED(raw));
+  EXPECT_EQ(WEXITSTATUS(raw), 1);
+  const std::string err = readFile(dir / "collect.err");
+  EXPECT_NE(err.find("4 runs missing: stale (configuration changed: circuit.laps); running the sweep redoes it\n"), std::string::npos) << err;
+  EXPECT_NE(err.find("4 runs, 0 completed, 0 failed, 4 missing"), std::string::npos) << err;
+  const std::string results = readFile(dir / "out" / "results.csv");
+  std::size_t rows = 0;
+  for (std::size_t at = results.find('\n'); at + 1 < results.size(); at = results.find('\n', at + 1)) {
+    const std::string row = results.substr(at + 1, results.find('\n', at + 1) - at - 1);
+    EXPECT_EQ(cells(row)[2], "missing") << results;
+    ++rows;
+  }
+  EXPECT_EQ(rows, 4u) << results;
+  EXPECT_TRUE(std::filesystem::exists(dir / "out" / "runs" / "control=acc2_robots=5" / "summary.json"))
+      << "collecting removes nothing";
+}
+
+// `--slurm --dry-run` names the sweep directory the user gave in its hints to collect it.
+TEST(Sweep, SlurmDryRunHintsCollectTheGivenOut) {
+  ScratchDirectory dir;
+  writeFile(dir / "base.toml", "scenario = \"circuit\"\n");
+  writeFile(dir / "sweep.toml", smallSweep(2));
+  const auto out = dir / "elsewhere";
+  const std::string command = std::string(JAMLAB_BINARY) + " sweep " + (dir / "sweep.toml").string() + " --out " +
+                              out.string() + " --slurm --dry-run 2> " + (dir / "dry.err").string();
+  ASSERT_EQ(std::system(command.c_str()), 0) << readFile(dir / "dry.err");
+  const std::string collect =
+      "`jamlab sweep " + (dir / "sweep.toml").string() + " --out " + out.string() + " --collect`";
+  EXPECT_NE(readFile(dir / "dry.err").find(collect), std::string::npos) << readFile(dir / "dry.err");
+  EXPECT_NE(readFile(out / "slurm" / "sweep.sbatch").find(collect + " then writes results.csv"), std::string::npos)
+      << readFile(out / "slurm" / "sweep.sbatch");
 }
 
 TEST(Sweep, VaryThatIsNotATableOfAxesIsBadInput) {

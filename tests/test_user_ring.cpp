@@ -138,6 +138,36 @@ TEST(UserRingPlacement, RobotsStartOnEdgesOnly) {
   EXPECT_FALSE(std::filesystem::exists(dir / "list"));
 }
 
+// One speed rule covers every lane of the loop, junction-internal ones included: netconvert's
+// default turning speed gives this ring's junction lanes 3.90-4.20 m/s, which SUMO's models
+// keep to and jamlab's laws would not. A faster robot.speed_limit is refused naming the lane
+// and how to build the net; built with --junctions.limit-turn-speed -1, the same run goes.
+TEST(UserRingSpeedRule, JunctionLanesSlowerThanTheSpeedLimitAreRefused) {
+  ScratchDirectory dir;
+  buildRing(dir);
+  writeFile(dir / "fast.toml",
+            "control = \"sumo:Krauss\"\n[robot]\nspeed_limit = 5\n[circuit]\nnet = \"ring.net.xml\"\nrobots = 10\n"
+            "laps = 1\n");
+  const Outcome refused = runJamlab(dir, "run " + (dir / "fast.toml").string() + " --out " + (dir / "fast").string());
+  EXPECT_EQ(refused.status, 2);
+  EXPECT_EQ(refused.stderr_text,
+            "jamlab: error: " + (dir / "fast.toml").string() + ": circuit.net: junction lane ':b_0_0' of " +
+                (dir / "ring.net.xml").string() +
+                " allows 3.9 m/s, less than robot.speed_limit = 5 m/s: SUMO's models would keep to the lane and "
+                "jamlab's laws would not; build the net with netconvert --junctions.limit-turn-speed -1 (or give its "
+                "lanes at least robot.speed_limit)\n");
+  EXPECT_FALSE(std::filesystem::exists(dir / "fast"));
+
+  const std::string source = std::string(JAMLAB_SOURCE_DIR) + "/experiments/user-ring/";
+  const std::string unlimited = "netconvert -n " + source + "ring.nod.xml -e " + source +
+                                "ring.edg.xml --junctions.limit-turn-speed -1 -o " + (dir / "ring.net.xml").string() +
+                                " > " + (dir / "netconvert.out").string() + " 2>&1";
+  ASSERT_EQ(std::system(unlimited.c_str()), 0) << readFile(dir / "netconvert.out");
+  const Outcome runs = runJamlab(dir, "run " + (dir / "fast.toml").string() + " --out " + (dir / "fast").string());
+  ASSERT_EQ(runs.status, 0) << runs.stderr_text;
+  EXPECT_EQ(nlohmann::json::parse(readFile(dir / "fast" / "summary.json"))["results"]["laps"]["min"], 1);
+}
+
 // SUMO's own fcd output places every robot on the lane and position that jamlab's loop
 // position says, internal lanes included.
 TEST(UserRingAgainstSumo, LoopPositionsMatchSumosFcdOutput) {

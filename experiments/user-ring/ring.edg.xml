@@ -1,6 +1,7 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<!-- A user's ring: five unequal one-lane edges (100, 60, 67.08, 56.57, 50 m) built by plain
-     netconvert, internal links on (its default): netconvert -n ring.nod.xml -e ring.edg.xml -o ring.net.xml -->
+<!-- A user's ring: five unequal one-lane edges (100, 60, 67.08, 56.57, 50 m) built by
+     netconvert, internal links on (its default), junction lanes at the edges' speed:
+     netconvert -c ring.netccfg (scripts/make-networks) -->
 <edges>
   <edge id="ab" from="a" to="b" numLanes="1" speed="13.9"/>
   <edge id="bc" from="b" to="c" numLanes="1" speed="13.9"/>

@@ -1,6 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
 
-<!-- generated on 2026-12-16 08:55:44 by Eclipse SUMO netconvert Version 1.15.0
+<!-- generated on 2026-12-17 21:50:38 by Eclipse SUMO netconvert Version 1.15.0
 <configuration xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance" xsi:noNamespaceSchemaLocation="http://sumo.dlr.de/xsd/netconvertConfiguration.xsd">
 
     <input>
@@ -12,27 +12,31 @@
         <output-file value="ring.net.xml"/>
     </output>
 
+    <junctions>
+        <junctions.limit-turn-speed value="-1"/>
+    </junctions>
+
 </configuration>
 -->
 
-<net version="1.9" junctionCornerDetail="5" limitTurnSpeed="5.50" xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance" xsi:noNamespaceSchemaLocation="http://sumo.dlr.de/xsd/net_file.xsd">
+<net version="1.9" junctionCornerDetail="5" xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance" xsi:noNamespaceSchemaLocation="http://sumo.dlr.de/xsd/net_file.xsd">
 
     <location netOffset="0.00,0.00" convBoundary="0.00,0.00,100.00,90.00" origBoundary="0.00,0.00,100.00,90.00" projParameter="!"/>
 
     <edge id=":a_0" function="internal">
-        <lane id=":a_0_0" index="0" speed="3.90" length="2.58" shape="-1.60,0.00 -1.50,-0.70 -1.20,-1.20 -0.70,-1.50 0.00,-1.60"/>
+        <lane id=":a_0_0" index="0" speed="13.90" length="2.58" shape="-1.60,0.00 -1.50,-0.70 -1.20,-1.20 -0.70,-1.50 0.00,-1.60"/>
     </edge>
     <edge id=":b_0" function="internal">
-        <lane id=":b_0_0" index="0" speed="3.90" length="2.58" shape="100.00,-1.60 100.70,-1.50 101.20,-1.20 101.50,-0.70 101.60,0.00"/>
+        <lane id=":b_0_0" index="0" speed="13.90" length="2.58" shape="100.00,-1.60 100.70,-1.50 101.20,-1.20 101.50,-0.70 101.60,0.00"/>
     </edge>
     <edge id=":c_0" function="internal">
-        <lane id=":c_0_0" index="0" speed="4.00" length="1.78" shape="101.60,60.00 101.54,60.46 101.38,60.85 101.10,61.18 100.72,61.43"/>
+        <lane id=":c_0_0" index="0" speed="13.90" length="1.78" shape="101.60,60.00 101.54,60.46 101.38,60.85 101.10,61.18 100.72,61.43"/>
     </edge>
     <edge id=":d_0" function="internal">
-        <lane id=":d_0_0" index="0" speed="3.95" length="2.01" shape="40.72,91.43 40.21,91.61 39.74,91.61 39.29,91.46 38.87,91.13"/>
+        <lane id=":d_0_0" index="0" speed="13.90" length="2.01" shape="40.72,91.43 40.21,91.61 39.74,91.61 39.29,91.46 38.87,91.13"/>
     </edge>
     <edge id=":e_0" function="internal">
-        <lane id=":e_0_0" index="0" speed="4.20" length="1.26" shape="-1.13,51.13 -1.34,50.88 -1.48,50.61 -1.57,50.32 -1.60,50.00"/>
+        <lane id=":e_0_0" index="0" speed="13.90" length="1.26" shape="-1.13,51.13 -1.34,50.88 -1.48,50.61 -1.57,50.32 -1.60,50.00"/>
     </edge>
 
     <edge id="ab" from="a" to="b" priority="-1">

@@ -4,7 +4,8 @@
 //   jamlab sweep experiments/<sweep>.toml [-j N] [--out DIR] [--check]
 //   jamlab fit experiments/fit/<study>.toml [--trials N] [-j N] [--out DIR] [--slurm ...]
 //   jamlab analyze trajectories.csv [--perimeter M] [--slow-speed V] [--cluster-gap G] [--min-duration T]
-//                  [--min-size N] [--from T0] [--until T1] [--json]
+//                  [--min-size N] [--braking B] [--from T0] [--until T1] [--json]
+//   jamlab --version
 //
 // Exit status: 0 done; 2 bad input (nothing written); 1 the run failed (its directory
 // says why); 128 + the signal's number when SIGINT or SIGTERM stopped it (nothing written).
@@ -31,6 +32,7 @@
 #include "common/errors.hpp"
 #include "common/parse_number.hpp"
 #include "config/experiment.hpp"
+#include "output/summary.hpp"
 #include "sumo/session.hpp"
 #include "sweep/slurm.hpp"
 #include "sweep/sweep.hpp"
@@ -130,11 +132,16 @@ int runCommand(const RunRequest& request) {
                              f.human_until > 0.0 ? fmt::format("{} then ", f.human_model.name()) : "", f.control.name());
     }
   }
-  fmt::print("{}: {} {} robots, {}: {} {:.0f} s, mean velocity {:.3f} m/s, {} collisions, {} teleports "
+  // A circuit run its duration cut short of its laps has no circulating time: it says how far it got.
+  const std::string ended =
+      r[time_key].is_null()
+          ? fmt::format("cut by its duration at {:.0f} s with {} to {} of {} laps done", r["cut_at"].get<double>(),
+                        r["laps"]["min"].get<int>(), r["laps"]["max"].get<int>(), experiment.circuit.laps)
+          : fmt::format("{} {:.0f} s", time_key, r[time_key].get<double>());
+  fmt::print("{}: {} {} robots, {}: {}, mean velocity {:.3f} m/s, {} collisions, {} teleports "
              "({:.1f} s wall) -> {}\n",
              experiment.name, experiment.run.scenario, plant ? experiment.plant.robots : experiment.circuit.robots,
-             control, time_key, r[time_key].get<double>(),
-             r["mean_velocity"].get<double>(), r["collisions"].get<long long>(), r["teleports"].get<long long>(),
+             control, ended, r["mean_velocity"].get<double>(), r["collisions"].get<long long>(), r["teleports"].get<long long>(),
              outcome.wall_time, destination.string());
   return 0;
 }
@@ -149,6 +156,7 @@ struct AnalyzeRequest {
   std::optional<int> min_size;
   std::optional<double> from;   // s, the window's first time
   std::optional<double> until;  // s, its last
+  std::optional<double> braking;
   bool as_json = false;
 };
 
@@ -215,6 +223,7 @@ int analyzeTrajectory(const AnalyzeRequest& request) {
   parameters.cluster_gap = request.cluster_gap.value_or(parameters.cluster_gap);
   parameters.min_duration = request.min_duration.value_or(parameters.min_duration);
   parameters.min_size = request.min_size.value_or(parameters.min_size);
+  parameters.braking = request.braking.value_or(parameters.braking);
   if (request.from && request.until && *request.from > *request.until) {
     throw InputError(fmt::format("--from {} s is after --until {} s", *request.from, *request.until));
   }
@@ -266,6 +275,9 @@ int analyzeTrajectory(const AnalyzeRequest& request) {
 int main(int argc, char** argv) {
   CLI::App app{"jamlab: congestion experiments with circulating robots in SUMO"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", [] {
+    return fmt::format("jamlab {} (build {}), {}", output::jamlabVersion(), output::jamlabBuild(), sumo::version());
+  });
 
   RunRequest request;
   CLI::App* run = app.add_subcommand("run", "Run one experiment file");
@@ -363,6 +375,10 @@ int main(int argc, char** argv) {
   analyze->add_option("--min-size", analysis_request.min_size,
                       "robots a jam needs at least (default: the run's jam.min_size, else 2)")
       ->check(CLI::PositiveNumber);
+  analyze->add_option("--braking", analysis_request.braking,
+                      "m/s²; a deceleration of at least this is a braking event (default: the run's jam.braking, "
+                      "else 0.1)")
+      ->check(positive("m/s²"));
   analyze->add_option("--from", analysis_request.from, "s; analyze the rows from this time on (default: the first)");
   analyze->add_option("--until", analysis_request.until, "s; analyze the rows up to this time (default: the last)");
   analyze->add_flag("--json", analysis_request.as_json, "Print the metrics as JSON");

@@ -8,6 +8,7 @@
 
 #include "circuit/scenario_files.hpp"
 #include "common/errors.hpp"
+#include "common/format_time.hpp"
 #include "laws/make_law.hpp"
 
 namespace jamlab::circuit {
@@ -81,7 +82,7 @@ void scatter(const control::Decisions& part, const std::vector<Eigen::Index>& me
 }  // namespace
 
 nlohmann::ordered_json CircuitResults::toJson() const {
-  nlohmann::ordered_json json = {{"circulating_time", circulating_time},
+  nlohmann::ordered_json json = {{"circulating_time", circulating_time ? nlohmann::ordered_json(*circulating_time) : nullptr},
           {"mean_velocity", mean_velocity},
           {"stopped_fraction", stopped_fraction},
           {"stop_events", stop_events},
@@ -92,6 +93,7 @@ nlohmann::ordered_json CircuitResults::toJson() const {
           {"step_oscillation", {{"robot_steps", oscillating_robot_steps}, {"fraction", oscillating_fraction}}},
           {"units",
            {{"circulating_time", "s"}, {"mean_velocity", "m/s"}, {"stopped_fraction", "1"}, {"wall_time", "s"}}}};
+  if (!circulating_time) json["cut_at"] = cut_at;
   if (groups.empty()) return json;
   nlohmann::ordered_json by_group;
   for (const Group& g : groups) {
@@ -219,7 +221,7 @@ bool CircuitRun::advance() {
   }
   if (static_cast<double>(standstill_steps_) * experiment_.run.step_length >= experiment_.run.stall_time) {
     throw SimulationError(fmt::format("every robot has stood still for stall_time = {} s (a deadlock) at t = {} s",
-                                      experiment_.run.stall_time, time()));
+                                      experiment_.run.stall_time, formatNumber(time())));
   }
   actuate();
   sense();
@@ -368,7 +370,7 @@ void CircuitRun::decideGroups() {
       control::decideWith(*g.law, observations_, decisions_);
     } else {
       gather(observations_, g.members, g.observations);
-      control::decideWith(*g.law, g.observations, g.decisions);
+      control::decideWith(*g.law, g.observations, g.decisions, g.members);
       scatter(g.decisions, g.members, decisions_);
     }
   }
@@ -441,8 +443,13 @@ CircuitResults CircuitRun::results() const {
   CircuitResults r;
   const auto robots = static_cast<double>(ring_->size());
   r.steps = steps_;
-  r.circulating_time = time();
-  r.mean_velocity = r.circulating_time > 0.0 ? ring_->distance().sum() / (robots * r.circulating_time) : 0.0;
+  const double elapsed = time();  // s
+  if (!finished() && elapsed >= experiment_.run.duration) {
+    r.cut_at = elapsed;  // short of its laps: no circulating time
+  } else {
+    r.circulating_time = elapsed;  // a failed run's: when it failed
+  }
+  r.mean_velocity = elapsed > 0.0 ? ring_->distance().sum() / (robots * elapsed) : 0.0;
   r.stopped_fraction = steps_ > 0 ? static_cast<double>(stopped_robot_steps_) / (robots * static_cast<double>(steps_)) : 0.0;
   r.stop_events = stop_events_;
   r.collisions = collisions_;
@@ -466,7 +473,7 @@ CircuitResults CircuitRun::results() const {
       g.max_laps = std::max(g.max_laps, ring_->laps(i));
     }
     const double vehicles = static_cast<double>(fleet.count);
-    g.mean_velocity = r.circulating_time > 0.0 ? distance / (vehicles * r.circulating_time) : 0.0;
+    g.mean_velocity = elapsed > 0.0 ? distance / (vehicles * elapsed) : 0.0;
     g.stopped_fraction = steps_ > 0 ? static_cast<double>(stopped) / (vehicles * static_cast<double>(steps_)) : 0.0;
     r.groups.push_back(std::move(g));
   }

@@ -27,8 +27,11 @@ constexpr double kOscillationStep = 0.05;     // of robot.speed_limit
 constexpr double kOscillationWarning = 0.05;  // of robot-steps
 
 struct CircuitResults {
-  double circulating_time = 0.0;  // s, when the last robot completed its laps
-  double mean_velocity = 0.0;     // m/s, all robots' distance / (robots × circulating time)
+  // s, when the last robot completed its laps (a failed run: when it failed); none for a
+  // run its duration cut short of its laps
+  std::optional<double> circulating_time;
+  double cut_at = 0.0;            // s, the duration that cut the run short of its laps (else 0)
+  double mean_velocity = 0.0;     // m/s, all robots' distance / (robots × simulated time)
   double stopped_fraction = 0.0;  // of robot-steps driven below damper.stopped_speed
   long long stop_events = 0;      // a robot coming to a stop
   long long collisions = 0;       // as SUMO reports them, summed over steps
@@ -45,7 +48,7 @@ struct CircuitResults {
   struct Group {
     std::string name;
     int vehicles = 0;
-    double mean_velocity = 0.0;     // m/s, its vehicles' distance / (vehicles × circulating time)
+    double mean_velocity = 0.0;     // m/s, its vehicles' distance / (vehicles × simulated time)
     double stopped_fraction = 0.0;  // of its vehicle-steps
     long long stop_events = 0;
     int min_laps = 0;

@@ -864,23 +864,31 @@ void resolveLoop(Experiment& e, const Origins& origins, Fail fail) {
                      c.loop.internal_lanes ? fmt::format(" and {} junction lanes", c.loop.segments.size() - c.edges.size())
                                            : ""));
   }
-  // One speed rule for jamlab's laws and SUMO's models: robot.speed_limit, which SUMO's
-  // models would not reach on a slower edge while jamlab's laws ignore lanes.
-  for (const network::Segment& segment : c.loop.segments) {
-    if (!segment.internal && segment.speed < e.control.speed_limit) {
-      fail("circuit.net", fmt::format("edge '{}' of {} allows {} m/s, less than robot.speed_limit = {} m/s: SUMO's "
-                                      "models would keep to the lane and jamlab's laws would not; give the lanes at "
-                                      "least robot.speed_limit (scripts/make-ring --speed)",
-                                      segment.id, c.net.string(), segment.speed, e.control.speed_limit));
-    }
-    for (std::size_t k = 0; k < e.fleets.size(); ++k) {
-      const double limit = e.fleets[k].parameters.speed_limit;
-      if (!segment.internal && segment.speed < limit) {
-        fail("circuit.net", fmt::format("edge '{}' of {} allows {} m/s, less than fleet[{}].robot.speed_limit = {} m/s "
+  // One speed rule for jamlab's laws and SUMO's models, on every lane of the loop (junction-
+  // internal ones included): robot.speed_limit, which SUMO's models would not reach on a
+  // slower lane while jamlab's laws ignore lanes. netconvert's default turning speed makes
+  // junction lanes slow (3.9-4.2 m/s on a ring of 60-100 m edges).
+  auto refuseSlowLanes = [&](double limit, const std::string& key) {
+    const std::initializer_list<std::string_view> deciding = {"robot.speed_limit"};
+    for (const network::Segment& segment : c.loop.segments) {
+      if (segment.speed >= limit) continue;
+      if (!segment.internal) {
+        fail("circuit.net", fmt::format("edge '{}' of {} allows {} m/s, less than {} = {} m/s: SUMO's models would "
+                                        "keep to the lane and jamlab's laws would not; give the lanes at least {} "
                                         "(scripts/make-ring --speed)",
-                                        segment.id, c.net.string(), segment.speed, k, limit));
+                                        segment.id, c.net.string(), segment.speed, key, limit, key),
+             deciding);
       }
+      fail("circuit.net", fmt::format("junction lane '{}' of {} allows {} m/s, less than {} = {} m/s: SUMO's models "
+                                      "would keep to the lane and jamlab's laws would not; build the net with "
+                                      "netconvert --junctions.limit-turn-speed -1 (or give its lanes at least {})",
+                                      segment.lane, c.net.string(), segment.speed, key, limit, key),
+           deciding);
     }
+  };
+  refuseSlowLanes(e.control.speed_limit, "robot.speed_limit");
+  for (std::size_t k = 0; k < e.fleets.size(); ++k) {
+    refuseSlowLanes(e.fleets[k].parameters.speed_limit, fmt::format("fleet[{}].robot.speed_limit", k));
   }
 }
 
@@ -1074,9 +1082,20 @@ void validatePlant(const Experiment& e, Fail fail) {
 }
 
 void validate(Experiment& e, const Origins& origins) {
-  auto fail = [&](std::string_view key, const std::string& problem) {
+  // A check across keys names where the deciding one was set: a `--set` of `key` or of a
+  // `related` key (the last word, so the likelier cause) before the file that set `key`.
+  auto fail = [&](std::string_view key, const std::string& problem,
+                  std::initializer_list<std::string_view> related = {}) {
     const auto set_at = origins.find(key);
-    throw InputError(fmt::format("{}: {}: {}", set_at != origins.end() ? set_at->second : e.source.string(), key, problem));
+    std::string where = set_at != origins.end() ? set_at->second : e.source.string();
+    for (std::string_view other : related) {
+      const auto other_at = origins.find(other);
+      if (where.find(" (--set ") == std::string::npos && other_at != origins.end() &&
+          other_at->second.find(" (--set ") != std::string::npos) {
+        where = other_at->second;
+      }
+    }
+    throw InputError(fmt::format("{}: {}: {}", where, key, problem));
   };
   if (e.control.acceleration.accelerations.size() != e.control.acceleration.band_speeds.size() + 1) {
     fail("robot.accelerations", fmt::format("needs one more entry than robot.acceleration_band_speeds ({}), got {}",
@@ -1084,14 +1103,15 @@ void validate(Experiment& e, const Origins& origins) {
                                             e.control.acceleration.accelerations.size()));
   }
   if (!e.control.acceleration.band_speeds.empty() && e.control.acceleration.band_speeds.back() >= e.control.speed_limit) {
-    fail("robot.acceleration_band_speeds", "must all lie below robot.speed_limit");
+    fail("robot.acceleration_band_speeds", "must all lie below robot.speed_limit", {"robot.speed_limit"});
   }
   if (e.output.trajectory_until < e.output.trajectory_from) {
-    fail("output.trajectory_until", "must not come before output.trajectory_from");
+    fail("output.trajectory_until", "must not come before output.trajectory_from", {"output.trajectory_from"});
   }
   if (e.output.trajectory && e.output.trajectory_from > e.run.max_time) {
     fail("output.trajectory_from",
-         fmt::format("{} s lies after max_time = {} s, so no row would be written", e.output.trajectory_from, e.run.max_time));
+         fmt::format("{} s lies after max_time = {} s, so no row would be written", e.output.trajectory_from, e.run.max_time),
+         {"max_time"});
   }
   const std::pair<std::string_view, double> durations_in_steps[] = {{"robot.sensing_delay", e.robot.sensing_delay},
                                                                      {"robot.restart_wait", e.behaviour.restart_wait},
@@ -1102,7 +1122,8 @@ void validate(Experiment& e, const Origins& origins) {
   for (const auto& [key, seconds] : durations_in_steps) {
     const double steps = seconds / e.run.step_length;
     if (std::abs(steps - std::round(steps)) > 1e-9) {
-      fail(key, fmt::format("must be a whole number of steps of {} s, got {}", e.run.step_length, seconds));
+      fail(key, fmt::format("must be a whole number of steps of {} s, got {}", e.run.step_length, seconds),
+           {"step_length"});
     }
   }
   if (e.control.inter_robot_distance == control::InterRobotDistance::centre &&
@@ -1110,7 +1131,8 @@ void validate(Experiment& e, const Origins& origins) {
     fail("robot.inter_robot_distance",
          fmt::format("centre needs robot.length ({} m) below robot.min_safety_distance ({} m), or robots could touch "
                      "before mode 1 brakes",
-                     e.robot.length, e.control.min_safety_distance));
+                     e.robot.length, e.control.min_safety_distance),
+         {"robot.length", "robot.min_safety_distance"});
   }
   if (!std::isinf(e.control.sensing_range)) {
     if (e.control.sensing_range < e.control.min_safety_distance) {
@@ -1223,14 +1245,27 @@ std::string controlName(const RunSettings& run) {
 
 std::vector<std::string> ineffectiveSettings(const Experiment& e) {
   std::vector<std::string> warnings;
+  // A top-level sumo.sigma is every fleet's default: it does nothing only if no fleet that
+  // takes it is driven by Krauss. A fleet's own sumo.sigma is its alone.
+  bool top_level_sigma_used = false;
   for (const FleetSettings& f : e.fleets) {
     const LawChoice* model = f.sumoModelAtStart();
-    if (f.sumo_sigma > 0.0 && !(model && model->sumo_model == "Krauss")) {
+    const bool krauss = model && model->sumo_model == "Krauss";
+    if (f.sumo_sigma == e.run.sumo_sigma) {
+      top_level_sigma_used = top_level_sigma_used || krauss;
+    } else if (f.sumo_sigma > 0.0 && !krauss) {
       warnings.push_back(fmt::format("fleet {}: sumo.sigma = {} does nothing: {} (only SUMO's Krauss uses sigma)", f.name,
                                      f.sumo_sigma, model ? "its SUMO model is " + model->sumo_model : "a jamlab law drives it"));
     }
   }
-  if (!e.fleets.empty()) return warnings;
+  if (!e.fleets.empty()) {
+    if (e.run.sumo_sigma > 0.0 && !top_level_sigma_used) {
+      warnings.push_back(fmt::format("sumo.sigma = {} does nothing: no fleet that takes it is driven by SUMO's Krauss "
+                                     "(only Krauss uses sigma)",
+                                     e.run.sumo_sigma));
+    }
+    return warnings;
+  }
   // Of the models jamlab offers, only Krauss has SUMO's driver imperfection.
   if (e.run.sumo_sigma > 0.0 && e.run.control.sumo_model != "Krauss") {
     warnings.push_back(!e.run.control.drivenBySumo()
@@ -1256,8 +1291,13 @@ nlohmann::ordered_json resolvedConfiguration(const Experiment& experiment) {
     (*target)[std::string(rest)] = b.write(experiment);
   }
   json["sumo"]["parameters"] = experiment.run.sumo_parameters;
-  for (const auto& [name, value] : experiment.run.control.parameters) json["law"][name] = toJson(value);  // inf as "inf"
-  recordUserLaw(experiment.run.control, json);
+  if (!experiment.fleets.empty()) {
+    // What drove each group is its fleet's control; the top-level one drives nothing.
+    json.erase("control");
+  } else {
+    for (const auto& [name, value] : experiment.run.control.parameters) json["law"][name] = toJson(value);  // inf as "inf"
+    recordUserLaw(experiment.run.control, json);
+  }
   for (const FleetSettings& f : experiment.fleets) {
     nlohmann::ordered_json fleet;
     fleet["name"] = f.name;

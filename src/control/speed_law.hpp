@@ -4,6 +4,7 @@
 // it drives and takes back their commanded speeds; the run loop never knows which law it drives.
 
 #include <memory>
+#include <span>
 #include <string>
 
 #include "control/control_law.hpp"
@@ -39,7 +40,9 @@ class BuiltinLaw final : public SpeedLaw {
 
 // Prepares `decisions` as SpeedLaw::decide promises, lets `law` decide, and checks that every
 // command is a finite speed of at least 0; throws SimulationError naming the law, the
-// vehicle (its index among the law's vehicles) and the value otherwise.
-void decideWith(SpeedLaw& law, const Observations& observations, Decisions& decisions);
+// robot (as the trajectory numbers it: `robots[k]` for the law's vehicle k, or k itself
+// when `robots` is empty, the law driving every robot) and the value otherwise.
+void decideWith(SpeedLaw& law, const Observations& observations, Decisions& decisions,
+                std::span<const Eigen::Index> robots = {});
 
 }  // namespace jamlab::control

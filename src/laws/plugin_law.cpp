@@ -13,6 +13,7 @@
 #include <type_traits>
 
 #include "common/errors.hpp"
+#include "common/format_time.hpp"
 #include "config/file_digest.hpp"
 
 namespace jamlab::laws {
@@ -134,9 +135,24 @@ void PluginLaw::decide(const control::Observations& o, control::Decisions& d) {
                              o.destination.data()};
   jamlab_law_decisions out{d.command.data(), d.mode.data(), d.damper.data(), d.stickiness.data()};
   std::array<char, JAMLAB_LAW_MESSAGE_SIZE> message{};
-  if (decide_(instance_, &step, &out, message.data(), message.size()) != JAMLAB_LAW_OK) {
-    throw SimulationError(fmt::format("plugin {}: decide failed at t = {} s: {}", library_.string(), o.time,
-                                      messageOf(message)));
+  int status = JAMLAB_LAW_ERROR;
+  // A C++ law that lets an exception out through the C ABI breaks its contract; it fails the
+  // run like a returned error rather than escaping the run loop.
+  const auto thrown = [&](const std::string& what) {
+    return SimulationError(fmt::format("plugin {}: decide threw a C++ exception at t = {} s (a law must return "
+                                       "JAMLAB_LAW_ERROR with a message instead; docs/laws.md): {}",
+                                       library_.string(), formatNumber(o.time), what));
+  };
+  try {
+    status = decide_(instance_, &step, &out, message.data(), message.size());
+  } catch (const std::exception& error) {
+    throw thrown(error.what());
+  } catch (...) {
+    throw thrown("not a std::exception");
+  }
+  if (status != JAMLAB_LAW_OK) {
+    throw SimulationError(fmt::format("plugin {}: decide failed at t = {} s: {}", library_.string(),
+                                      formatNumber(o.time), messageOf(message)));
   }
 }
 

@@ -10,6 +10,7 @@
 #include <set>
 
 #include "common/errors.hpp"
+#include "common/format_time.hpp"
 
 namespace jamlab::laws {
 namespace {
@@ -187,7 +188,8 @@ std::string PythonLaw::name() const { return name_; }
 void PythonLaw::decide(const control::Observations& observations, control::Decisions& decisions) {
   const Eigen::Index n = observations.speed.size();
   const auto fail = [&](const std::string& problem) {
-    return SimulationError(fmt::format("python law {}: decide() at t = {} s: {}", name_, observations.time, problem));
+    return SimulationError(
+        fmt::format("python law {}: decide() at t = {} s: {}", name_, formatNumber(observations.time), problem));
   };
   const py::handle owner = instance_->owner;
   const py::array views[] = {view(observations.speed, owner), view(observations.gap, owner),

@@ -183,15 +183,15 @@ Loop readLoop(const fs::path& net, const std::vector<std::string>& edges) {
     if (edge->first_lane.empty()) throw NetworkError(fmt::format("{}: edge '{}' has no lane 0", net.string(), id));
   }
   double around = 0.0;
-  auto append = [&](const std::string& id, double length, double speed, bool internal, int edge) {
-    loop.segments.push_back({id, length, around, internal, edge, speed});
-    around += length;
+  auto append = [&](const std::string& id, const std::string& lane_id, const Lane& lane, bool internal, int edge) {
+    loop.segments.push_back({id, lane.length, around, internal, edge, lane.speed, lane_id});
+    around += lane.length;
   };
   for (std::size_t k = 0; k < loop.edges.size(); ++k) {
     const std::string& id = loop.edges[k];
     const std::string& next = loop.edges[(k + 1) % loop.edges.size()];
-    const Lane& lane = network.lanes.at(findEdge(network, id)->first_lane);
-    append(id, lane.length, lane.speed, false, static_cast<int>(k));
+    const std::string& first_lane = findEdge(network, id)->first_lane;
+    append(id, first_lane, network.lanes.at(first_lane), false, static_cast<int>(k));
     // From the edge's lane over any internal lanes (several with internal junctions) to the next edge.
     const Connection* link = findConnection(network, id, next, "0");
     if (!link) {
@@ -204,7 +204,7 @@ Loop readLoop(const fs::path& net, const std::vector<std::string>& edges) {
         throw NetworkError(fmt::format("{}: the link from '{}' to '{}' runs via '{}', which is no lane of it",
                                        net.string(), id, next, link->via));
       }
-      append(via->second.edge, via->second.length, via->second.speed, true, -1);
+      append(via->second.edge, via->first, via->second, true, -1);
       loop.internal_lanes = true;
       const std::string lane_index = link->via.substr(link->via.rfind('_') + 1);
       link = findConnection(network, via->second.edge, next, lane_index);

@@ -32,6 +32,7 @@ struct Segment {
   bool internal = false;  // a junction-internal edge between two of the loop's edges
   int edge = -1;          // index into Loop::edges, or -1 for an internal segment
   double speed = 0.0;     // m/s, its first lane's speed limit (+inf where the net gives none)
+  std::string lane;       // the id of that lane (the `via` lane for an internal segment)
 };
 
 struct Where {

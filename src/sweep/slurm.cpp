@@ -21,6 +21,7 @@
 
 #include "common/errors.hpp"
 #include "common/last_line.hpp"
+#include "sweep/run_reuse.hpp"
 #include "sweep/sweep_lock.hpp"
 
 namespace jamlab::sweep::slurm {
@@ -133,6 +134,12 @@ fs::path slurmDirectory(const SweepPlan& plan) { return plan.out / "slurm"; }
 fs::path jobFile(const SweepPlan& plan) { return slurmDirectory(plan) / "job.json"; }
 fs::path scriptFile(const SweepPlan& plan) { return slurmDirectory(plan) / "sweep.sbatch"; }
 std::string sweepName(const SweepPlan& plan) { return plan.source.stem().string(); }
+
+// The command that collects this sweep, its directory named (it need not be the default one).
+std::string collectCommand(const SweepPlan& plan) {
+  return fmt::format("jamlab sweep {} --out {} --collect", fs::absolute(plan.source).lexically_normal().string(),
+                     fs::absolute(plan.out).lexically_normal().string());
+}
 
 // Written whole under a name of its own, then renamed: readers see the old file or the new one.
 void writeAtomically(const fs::path& file, const std::string& text) {
@@ -272,6 +279,13 @@ Tally tally(const SweepPlan& plan, const std::optional<JobRecord>& job, const Ar
       }
       continue;
     }
+    const fs::path directory = plan.out / "runs" / plan.runs[k].name;
+    if (fs::exists(directory / "summary.json")) {
+      // Finished under another configuration, build or SUMO: missing, as the sweep would redo it.
+      t.missing[k] = fmt::format("stale ({}); running the sweep redoes it",
+                                 mayReuse(directory, plan.runs[k].identity).reason);
+      continue;
+    }
     if (!job) {
       t.missing[k] = "not submitted to Slurm";
       continue;
@@ -347,8 +361,8 @@ int waitFor(const SweepPlan& plan, const JobRecord& job, double poll_seconds) {
     if (stop_waiting) {
       fmt::print(stderr,
                  "sweep {}: stopped waiting; Slurm job {} keeps running (squeue --jobs={}); "
-                 "`jamlab sweep {} --collect` writes results.csv from what has finished\n",
-                 name, job.job_id, job.job_id, plan.source.string());
+                 "`{}` writes results.csv from what has finished\n",
+                 name, job.job_id, job.job_id, collectCommand(plan));
       return 130;
     }
     const bool query = !last_query || std::chrono::duration<double>(Clock::now() - *last_query).count() >= poll_seconds;
@@ -418,8 +432,8 @@ void refuseIfActive(const SweepPlan& plan, const JobRecord& job, const ArrayStat
   if (active > 0) {
     throw InputError(fmt::format(
         "{}: Slurm job {} of this sweep still has {} tasks queued or running; wait for it "
-        "(`jamlab sweep {} --collect` shows what is done) or cancel it (scancel {})",
-        plan.out.string(), job.job_id, active, plan.source.string(), job.job_id));
+        "(`{}` shows what is done) or cancel it (scancel {})",
+        plan.out.string(), job.job_id, active, collectCommand(plan), job.job_id));
   }
 }
 
@@ -443,9 +457,9 @@ std::string batchScript(const SweepPlan& plan, const SlurmOptions& options, cons
       "# jamlab sweep {} as one Slurm job array, written by `jamlab sweep --slurm`.\n"
       "# Array task i runs the sweep's {} (in results.csv's order) unless finished already,\n"
       "# {} at once, each into {}/runs/<run> with its log in logs/<run>.log, as a local sweep does.\n"
-      "# Submit it by hand with `sbatch {}`; `jamlab sweep {} --collect` then writes results.csv.\n",
+      "# Submit it by hand with `sbatch {}`; `{}` then writes results.csv.\n",
       source.string(), slice, options.cpus_per_task, out.string(), (out / "slurm" / "sweep.sbatch").string(),
-      source.string());
+      collectCommand(plan));
   script += fmt::format("#SBATCH --job-name={}\n", job_name);
   script += fmt::format("#SBATCH --array={}{}\n", arrayRanges(tasks),
                         options.max_running > 0 ? fmt::format("%{}", options.max_running) : "");
@@ -486,8 +500,8 @@ int submit(const SweepPlan& plan, const SlurmOptions& options, const fs::path& j
     const std::string script = batchScript(plan, options, tasks, jamlab_binary);
     fs::create_directories(slurmDirectory(plan));
     writeAtomically(scriptFile(plan), script);
-    fmt::print(stderr, "sweep {}: batch script for {} array tasks written to {}; submit it with `sbatch {}`\n", name,
-               tasks.size(), scriptFile(plan).string(), scriptFile(plan).string());
+    fmt::print(stderr, "sweep {}: batch script for {} array tasks written to {}; submit it with `sbatch {}`, then `{}`\n",
+               name, tasks.size(), scriptFile(plan).string(), scriptFile(plan).string(), collectCommand(plan));
     return 0;
   }
   const fs::path sbatch = requireProgram("sbatch");
@@ -530,8 +544,8 @@ int submit(const SweepPlan& plan, const SlurmOptions& options, const fs::path& j
   fmt::print(stderr, "sweep {}: {} runs submitted as Slurm job {} ({} array tasks, batch script {})\n", name, runs,
              job->job_id, tasks.size(), scriptFile(plan).string());
   if (!options.wait) {
-    fmt::print(stderr, "sweep {}: follow it with `squeue --jobs={}`; `jamlab sweep {} --collect` writes results.csv\n",
-               name, job->job_id, plan.source.string());
+    fmt::print(stderr, "sweep {}: follow it with `squeue --jobs={}`; `{}` writes results.csv\n", name, job->job_id,
+               collectCommand(plan));
     return 0;
   }
   return waitFor(plan, *job, options.poll_seconds);

@@ -141,8 +141,9 @@ void writeResults(const SweepPlan& plan, const std::map<std::size_t, std::string
   std::vector<std::string> columns;
   std::vector<nlohmann::ordered_json> results(plan.runs.size());
   for (std::size_t k = 0; k < plan.runs.size(); ++k) {
+    // Only runs the sweep would reuse: a stale one (sweep --collect after an edit) is missing.
+    if (!runFinished(plan, k)) continue;
     const fs::path summary = plan.out / "runs" / plan.runs[k].name / "summary.json";
-    if (!fs::exists(summary)) continue;
     std::ifstream in(summary);
     results[k] = nlohmann::ordered_json::parse(in)["results"];
     // The circuit's jam metrics as columns of their own, "jam_metrics.<name>"; wall time last.
@@ -187,7 +188,7 @@ void writeResults(const SweepPlan& plan, const std::map<std::size_t, std::string
         row += results[k].value("status", "completed");
         for (const auto& c : columns) {
           row += ',';
-          if (results[k].contains(c)) row += results[k][c].dump();
+          if (results[k].contains(c) && !results[k][c].is_null()) row += results[k][c].dump();  // null: no value
         }
         row += ',';
         row += csvCell(results[k].value("error", ""));  // a failed run's summary says why
