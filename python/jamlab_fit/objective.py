@@ -23,7 +23,7 @@ import numpy
 RESULTS = {
     "circuit": ["circulating_time", "mean_velocity", "stopped_fraction", "stop_events", "collisions", "teleports",
                 "steps", "laps.min", "laps.max", "step_oscillation.robot_steps", "step_oscillation.fraction",
-                "wall_time"],
+                "cut_at", "wall_time"],  # cut_at: a run its duration cut short of its laps (circulating_time null)
     "plant": ["operation_time", "mean_velocity", "products", "products_per_hour", "stop_events",
               "congestion_stop_events", "collisions", "teleports", "steps", "wall_time"],
 }
