@@ -1,4 +1,4 @@
-// One controlled step of the real circuit in SUMO (decide, actuate, SUMO's step, sense),
+// One step of the stepping kernel on the real circuit in SUMO (observe, decide, actuate, SUMO's step, sense),
 // reported per robot. Trajectory output is off: this is the cost of the coupling itself.
 
 #include <benchmark/benchmark.h>
@@ -7,8 +7,9 @@
 #include <filesystem>
 #include <fstream>
 
-#include "circuit/circuit_run.hpp"
 #include "config/experiment.hpp"
+#include "sim/circuit_scenario.hpp"
+#include "sim/run.hpp"
 
 namespace {
 
@@ -24,7 +25,8 @@ void BM_CircuitStep(benchmark::State& state, control::Law law) {
       state.range(0));
   const config::Experiment experiment = config::loadExperiment(dir / "bench.toml");
   {
-    circuit::CircuitRun run(experiment, dir);
+    sim::CircuitScenario circuit(experiment);
+    sim::Run run(experiment, circuit, dir);
     for (auto _ : state) {
       if (!run.advance()) state.SkipWithError("run finished early");
     }

@@ -11,9 +11,10 @@
 #include <cstdlib>
 #include <filesystem>
 
-#include "circuit/circuit_run.hpp"
 #include "circuit/loop_tracker.hpp"
 #include "config/experiment.hpp"
+#include "sim/circuit_scenario.hpp"
+#include "sim/run.hpp"
 
 #ifndef JAMLAB_SOURCE_DIR
 #error "JAMLAB_SOURCE_DIR must name the checkout holding scripts/make-ring"
@@ -40,8 +41,9 @@ void BM_Sensing(benchmark::State& state) {
   const config::Experiment experiment = config::loadExperiment(
       dir / "ring.toml", {fmt::format("circuit.robots={}", robots), "circuit.laps=1", "output.trajectory=false"});
   {
-    circuit::CircuitRun run(experiment, dir);  // SUMO started, the robots inserted at rest
-    const sumo::Session& session = run.session();
+    sim::CircuitScenario circuit(experiment);
+    sim::Run run(experiment, circuit, dir);  // SUMO started, the robots inserted at rest
+    const sumo::Session& session = circuit.session();
     const std::vector<double> lengths(static_cast<std::size_t>(edges), perimeter / edges);
     std::vector<std::size_t> start_edges;
     std::vector<double> start_lane_positions;
@@ -51,7 +53,7 @@ void BM_Sensing(benchmark::State& state) {
       start_lane_positions.push_back(place.lane_position);
     }
     circuit::LoopTracker loop(lengths, start_edges, start_lane_positions);
-    circuit::Ring ring = run.ring();
+    circuit::Ring ring = circuit.ring();
     std::vector<double> lane_positions;
     std::vector<double> speeds;
     Eigen::ArrayXd positions;

@@ -49,13 +49,17 @@ target_include_directories(jamlab_sumo PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(jamlab_sumo PRIVATE SUMO::libsumo SUMO::libtraci fmt::fmt jamlab_settings)
 target_compile_definitions(jamlab_sumo PRIVATE JAMLAB_SUMO_HOME="${SUMO_HOME}" JAMLAB_SUMO_GUI="${SUMO_GUI_BINARY}")
 
-# Outputs and the circuit scenario on top of the adapter.
+# Outputs, the stepping kernel and its two scenarios on top of the adapter.
 add_library(jamlab_core
   circuit/ring.cpp
   circuit/loop_tracker.cpp
   circuit/scenario_files.cpp
-  circuit/circuit_run.cpp
-  plant/plant_run.cpp
+  sim/law_groups.cpp
+  sim/drivers.cpp
+  sim/run.cpp
+  sim/circuit_scenario.cpp
+  sim/plant_scenario.cpp
+  sim/scenarios.cpp
   scenario/sumo_files.cpp
   sweep/sweep.cpp
   sweep/run_reuse.cpp

@@ -4,7 +4,8 @@ include(GoogleTest)
 # Unit tests: the pure control library (laws, their readings, the robot's behaviour), the ring geometry, the loop tracker, the experiment
 # loader, the plant's logic, the jam metrics and when a finished run counts as failed.
 add_executable(jamlab_unit_tests test_control_law.cpp test_speed_law.cpp test_law_readings.cpp test_robot_behaviour.cpp test_ring.cpp test_loop_tracker.cpp test_experiment.cpp
-               test_plant_logic.cpp test_analysis.cpp test_run_outcome.cpp test_fleet.cpp test_python_law.cpp)
+               test_plant_logic.cpp test_analysis.cpp test_run_outcome.cpp test_fleet.cpp test_python_law.cpp
+               test_sim_drivers.cpp)
 target_link_libraries(jamlab_unit_tests PRIVATE jamlab_runner GTest::gtest_main jamlab_settings)
 target_compile_definitions(jamlab_unit_tests PRIVATE JAMLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

@@ -9,9 +9,10 @@
 #include <map>
 #include <sstream>
 
-#include "circuit/circuit_run.hpp"
 #include "common/errors.hpp"
 #include "config/experiment.hpp"
+#include "sim/circuit_scenario.hpp"
+#include "sim/run.hpp"
 #include "test_support.hpp"
 
 namespace jamlab::circuit {
@@ -20,6 +21,22 @@ namespace {
 using jamlab::testing::readFile;
 using jamlab::testing::ScratchDirectory;
 using jamlab::testing::writeFile;
+
+using sim::CircuitResults;
+
+// The stepping kernel on the circuit, as jamlab runs one: the scenario and the run over it.
+struct CircuitRun {
+  CircuitRun(const config::Experiment& e, const std::filesystem::path& directory) : scenario(e), steps(e, scenario, directory) {}
+  bool advance() { return steps.advance(); }
+  void run() { steps.run(); }
+  void finish() { steps.finish(); }
+  const Ring& ring() const { return scenario.ring(); }
+  const sumo::Session& session() const { return scenario.session(); }
+  CircuitResults results() const { return scenario.circuitResults(steps.step()); }
+
+  sim::CircuitScenario scenario;
+  sim::Run steps;
+};
 
 config::Experiment experiment(const ScratchDirectory& dir, const std::vector<std::string>& overrides) {
   writeFile(dir / "circuit.toml", "scenario = \"circuit\"\n");

@@ -280,6 +280,15 @@ TEST(ExperimentErrors, LawReadingsAndRobotBehaviourNameTheKey) {
             file + ": damper.trigger: stopped_ahead is for the circuit only (the plant senses no path to the first "
                    "stopped robot ahead)");
   EXPECT_EQ(loadError(dir, "scenario = \"plant\"\n[damper]\ntrigger = \"congested_leader\"\n"), "");
+  // The step features of the kernel reach the plant; SUMO's models do not fit it.
+  EXPECT_EQ(loadError(dir, "scenario = \"plant\"\n[robot]\nsensing_delay = 2\n[noise]\nsigma = 0.05\n"
+                           "[perturbation]\nrobot = 9\nstart = 10\nduration = 5\n"),
+            "");
+  EXPECT_EQ(loadError(dir, "scenario = \"plant\"\n[perturbation]\nrobot = 10\nduration = 5\n"),
+            file + ": perturbation.robot: there is no robot 10 among 10 (robots count from 0)");
+  EXPECT_EQ(loadError(dir, "scenario = \"plant\"\ncontrol = \"sumo:IDM\"\n"),
+            file + ": control: the plant's merges are jamlab's own (its net has no junction logic), so SUMO's models "
+                   "would drive through them, and its stations need a law that brakes to stop on them");
   EXPECT_EQ(loadError(dir, "control = \"sumo:IDM\"\n[robot]\nrestart_wait = 5\n"),
             file + ": robot.restart_wait: applies to jamlab's controls only");
 }

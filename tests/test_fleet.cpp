@@ -130,7 +130,7 @@ TEST(Fleet, BadFleetsAreOneLineErrorsNamingTheKey) {
       {ring(human + "[[fleet]]\nname = \"av\"\ncount = 2\nindices = [5]\n"), "fleet[1].indices: lists 1 vehicles for count = 2"},
       {ring(human + "[[fleet]]\nname = \"av\"\ncount = 1\n[fleet.robot]\nspeed_limit = 60.0\n"),
        "fleet[1].robot.speed_limit = 60 m/s"},
-      {"scenario = \"plant\"\n" + human, "fleet: mixed traffic ([[fleet]]) runs on the circuit only, not on the plant"},
+      {"scenario = \"plant\"\n" + human, "fleet: the plant holds one type of robot"},
       {ring("[fleet]\nname = \"av\"\n"), "fleet: expected [[fleet]] tables"},
   };
   for (const auto& [text, expected] : cases) {

@@ -103,7 +103,10 @@ constexpr LiteralRun kLiteralRuns[] = {
      "7b5f3589d7f0741f4774d01f23235053d2cae9e6df8c701c2c39d72c050a3774", nullptr, "82b2da4b4b6c714ff8d1152aa09ba392d19629cd73870556b5dc0fa93cffc96c"},
     {"paper-plant-acc1-10", "paper/plant-acc1-10.toml --set plant.products=20",
      "be8a704c0a99c065cc36c949d2d5ebae034eaddbf6eed378f8355ebfc283d4ec",
-     "466f6515a3c89d101f2b9e838e2d4ae9b416a7559def461e8efbde5f8913fbc5", "79e55e853daf05c5f6d9a05ba629fba3540674e8c749b5a53437999d70377d1f"},
+     "466f6515a3c89d101f2b9e838e2d4ae9b416a7559def461e8efbde5f8913fbc5",
+     // Its summary since the preset's plant file dropped noise.sigma, which the plant ignored
+     // until the kernel (the same bytes from e2a7133 on that file).
+     "8ce9432570f4e29d05d51854b19bf6504a9c1bbc20fc820523f4081b60c79c6a"},
     // Mixed traffic (two fleets, one switching from SUMO's model to a law) and SUMO's own
     // model driving every robot, as jamlab gave them before the redesign of issue 21 (commit
     // e2a7133 of main, which also gave every summary hash here).

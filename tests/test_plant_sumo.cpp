@@ -6,7 +6,9 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <map>
+#include <optional>
 #include <regex>
 #include <sstream>
 
@@ -185,6 +187,101 @@ TEST(PlantDiverge, ARobotWhoseBackOverhangsTheDivergeIsSeenFromTheOtherBranch) {
     EXPECT_EQ(summary["results"]["collisions"], 0) << control << " seed " << seed;
     EXPECT_EQ(summary["results"]["products"], 200) << control << " seed " << seed;
   }
+}
+
+// One row of the plant's trajectory, the columns the kernel's checks need.
+struct PlantRow {
+  double time, s, speed, gap, command;
+  int robot, mode, leader;
+  std::string edge;
+};
+
+std::vector<PlantRow> readPlantTrajectory(const std::filesystem::path& path) {
+  std::vector<PlantRow> rows;
+  std::istringstream in(readFile(path));
+  std::string line;
+  std::getline(in, line);
+  while (std::getline(in, line)) {
+    const auto c = jamlab::testing::csvCells(line);
+    rows.push_back({std::stod(c[0]), std::stod(c[3]), std::stod(c[8]), c[13].empty() ? std::nan("") : std::stod(c[13]),
+                    std::stod(c[16]), std::stoi(c[1]), c[10].empty() ? 0 : std::stoi(c[10]),
+                    c[14].empty() ? -1 : std::stoi(c[14]), c[7]});
+  }
+  return rows;
+}
+
+// A small plant run with `overrides`; asserts it completed safely with every product.
+std::filesystem::path runSmallPlant(const ScratchDirectory& dir, const std::string& name, const std::string& overrides) {
+  const auto file = dir / "plant.toml";
+  writeFile(file, "scenario = \"plant\"\n[plant]\nrobots = 4\nproducts = 6\n");
+  const auto out = dir / name;
+  const auto run = runJamlab(dir, "run " + file.string() + " " + overrides + " --out " + out.string());
+  EXPECT_EQ(run.status, 0) << run.stderr_text;
+  const auto summary = nlohmann::json::parse(readFile(out / "summary.json"));
+  EXPECT_EQ(summary["results"]["collisions"], 0) << overrides;
+  EXPECT_EQ(summary["results"]["products"], 6) << overrides;
+  return out;
+}
+
+// The stepping kernel's step features reach the plant as they reach the circuit. The
+// perturbation brakes its robot at b = 0.2 m/s² in mode 1 for its duration, whatever the law says.
+TEST(PlantKernel, ThePerturbationBrakesItsRobotAtB) {
+  ScratchDirectory dir;
+  const auto out = runSmallPlant(dir, "run", "--set perturbation.robot=1 --set perturbation.start=40 "
+                                             "--set perturbation.duration=20");
+  int braked = 0;
+  for (const PlantRow& r : readPlantTrajectory(out / "trajectories.csv")) {
+    if (r.robot != 1 || r.time < 40.0 || r.time >= 60.0) continue;
+    EXPECT_EQ(r.mode, 1) << r.time;
+    EXPECT_NEAR(r.command, std::max(0.0, r.speed - 0.2), 1e-6) << r.time;
+    ++braked;
+  }
+  EXPECT_EQ(braked, 20);
+}
+
+// Speed noise moves the plant's free-driving commands, and the same seed gives the same bytes.
+TEST(PlantKernel, SpeedNoiseChangesTheRunAndFollowsTheSeed) {
+  ScratchDirectory dir;
+  const auto quiet = runSmallPlant(dir, "quiet", "");
+  const auto noisy = runSmallPlant(dir, "noisy", "--set noise.sigma=0.05");
+  const auto again = runSmallPlant(dir, "again", "--set noise.sigma=0.05");
+  const auto reseeded = runSmallPlant(dir, "reseeded", "--set noise.sigma=0.05 --set seed=2");
+  EXPECT_NE(readFile(noisy / "trajectories.csv"), readFile(quiet / "trajectories.csv"));
+  EXPECT_EQ(readFile(noisy / "trajectories.csv"), readFile(again / "trajectories.csv"));
+  EXPECT_NE(readFile(noisy / "trajectories.csv"), readFile(reseeded / "trajectories.csv"));
+}
+
+// With robot.sensing_delay = 3 s (three steps) the law sees, and the trajectory records, the
+// gap of three steps ago: where a robot and its leader then drove on one main-lane side (s
+// runs along it), that gap is the leader's s less the robot's less a robot length.
+TEST(PlantKernel, TheLawSeesTheGapOfThreeStepsAgo) {
+  ScratchDirectory dir;
+  const auto out = runSmallPlant(dir, "run", "--set robot.sensing_delay=3");
+  std::map<double, std::map<int, PlantRow>> at;
+  const auto rows = readPlantTrajectory(out / "trajectories.csv");
+  for (const PlantRow& r : rows) at[r.time][r.robot] = r;
+  // The gap between a robot and its leader on one main-lane side, from their rows at one time.
+  const auto sideGap = [](const std::map<int, PlantRow>& rows_then, const PlantRow& robot) -> std::optional<double> {
+    const bool main_side = robot.edge == "top" || robot.edge == "right" || robot.edge == "bottom" || robot.edge == "left";
+    const auto leader = rows_then.find(robot.leader);
+    if (!main_side || leader == rows_then.end() || leader->second.edge != robot.edge || leader->second.s < robot.s) {
+      return std::nullopt;
+    }
+    return leader->second.s - robot.s - 0.5;
+  };
+  int checked = 0, told_apart = 0;  // told apart: the gap of now would differ
+  for (const PlantRow& r : rows) {
+    const auto before = at.find(r.time - 3.0);
+    if (before == at.end() || before->second.count(r.robot) == 0) continue;
+    const std::optional<double> then = sideGap(before->second, before->second.at(r.robot));
+    if (!then) continue;
+    EXPECT_NEAR(r.gap, *then, 2e-4) << "robot " << r.robot << " at " << r.time;
+    ++checked;
+    const std::optional<double> now = sideGap(at[r.time], r);
+    told_apart += now && std::abs(*now - *then) > 1e-3 ? 1 : 0;
+  }
+  EXPECT_GT(checked, 20);
+  EXPECT_GT(told_apart, 5);
 }
 
 struct BadPlantInput {

@@ -116,7 +116,7 @@ int runCommand(const RunRequest& request) {
       return kExitSimulationError;
     case app::RunStatus::completed: break;
   }
-  const bool plant = experiment.run.scenario == "plant";
+  const bool plant = experiment.run.scenario == config::ScenarioKind::plant;
   const char* time_key = plant ? "operation_time" : "circulating_time";
   const auto& r = outcome.results;
   std::string control = "control " + config::controlName(experiment.run);
@@ -129,7 +129,7 @@ int runCommand(const RunRequest& request) {
   }
   fmt::print("{}: {} {} robots, {}: {} {:.0f} s, mean velocity {:.3f} m/s, {} collisions, {} teleports "
              "({:.1f} s wall) -> {}\n",
-             experiment.name, experiment.run.scenario, plant ? experiment.plant.robots : experiment.circuit.robots,
+             experiment.name, config::scenarioName(experiment.run.scenario), plant ? experiment.plant.robots : experiment.circuit.robots,
              control, time_key, r[time_key].get<double>(),
              r["mean_velocity"].get<double>(), r["collisions"].get<long long>(), r["teleports"].get<long long>(),
              outcome.wall_time, destination.string());

@@ -1,5 +1,5 @@
 #pragma once
-// One experiment run (circuit or plant) into its run directory, with every way it can end
+// One experiment run (any scenario) into its run directory, with every way it can end
 // decided here:
 //   completed    summary.json says "completed"; the directory is committed.
 //   failed       SUMO failed mid-run, max_time passed, or a collision or teleport
@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "config/experiment.hpp"
+#include "sim/scenario.hpp"
 #include "sumo/session.hpp"
 
 namespace jamlab::app {
@@ -36,13 +37,8 @@ struct RunOutcome {
 // Asked after every step; true stops the run as interrupted.
 using StopRequest = std::function<bool()>;
 
-// How far a run has got, for a progress line on a terminal.
-struct Progress {
-  double time = 0.0;       // s simulated
-  double fraction = 0.0;   // of the run done, in [0, 1] (laps driven or products discharged)
-  std::string done;        // e.g. "laps 12 of 200", "products 40 of 200"
-  double wall_time = 0.0;  // s since the run started
-};
+// How far a run has got, for a progress line on a terminal (each scenario says how far it is).
+using Progress = sim::Progress;
 
 // Called after the first step and then at most every kProgressInterval of wall time.
 using ProgressReport = std::function<void(const Progress&)>;

@@ -209,6 +209,7 @@ std::string_view placementName(Placement p) {
   return "?";
 }
 nlohmann::ordered_json toJson(Placement p) { return std::string(placementName(p)); }
+nlohmann::ordered_json toJson(ScenarioKind kind) { return std::string(scenarioName(kind)); }
 nlohmann::ordered_json toJson(const plant::DwellRange& r) { return {r.min, r.max}; }
 std::string_view assignmentName(plant::AssignmentRule rule) {
   return rule == plant::AssignmentRule::even ? "even" : "fifo";
@@ -303,9 +304,11 @@ const std::vector<Binding>& bindings() {
   static const std::vector<Binding> table = {
       bind("scenario", JAMLAB_FIELD(run.scenario),
            [](const Value& v) {
-             std::string s = v.text();
-             if (s != "circuit" && s != "plant") v.fail(fmt::format("unknown scenario '{}' (known: circuit, plant)", s));
-             return s;
+             const std::string s = v.text();
+             for (auto kind : {ScenarioKind::circuit, ScenarioKind::plant}) {
+               if (s == scenarioName(kind)) return kind;
+             }
+             v.fail(fmt::format("unknown scenario '{}' (known: circuit, plant)", s));
            }),
       Binding{"control",
               [](const Value& v, Experiment& e) {
@@ -882,7 +885,10 @@ void resolveLoop(Experiment& e, const Origins& origins, Fail fail) {
 template <class Fail>
 void validateFleets(Experiment& e, const Origins& origins, Fail fail) {
   if (e.fleets.empty()) return;
-  if (e.run.scenario == "plant") fail("fleet", "mixed traffic ([[fleet]]) runs on the circuit only, not on the plant");
+  if (e.run.scenario == ScenarioKind::plant) {
+    fail("fleet", "the plant holds one type of robot: where a robot stands at a station, where the queue at the initial "
+                  "station starts and how far apart robots merge all follow robot.length and d_min of the experiment");
+  }
   int total = 0;
   for (const FleetSettings& f : e.fleets) total += f.count;
   if (origins.count("circuit.robots") > 0 && e.circuit.robots != total) {
@@ -963,6 +969,21 @@ void checkFleetsFit(const Experiment& e, Fail fail) {
   }
 }
 
+// The perturbation brakes one of the scenario's `robots`, within the run.
+template <class Fail>
+void validatePerturbation(const Experiment& e, int robots, Fail fail) {
+  if (e.perturbation.duration > 0.0 && e.perturbation.robot >= robots) {
+    fail("perturbation.robot", fmt::format("there is no robot {} among {} (robots count from 0)", e.perturbation.robot, robots));
+  }
+  if (e.perturbation.duration >= e.run.stall_time) {
+    fail("stall_time", fmt::format("must be longer than perturbation.duration = {} s, or the braking reads as a deadlock",
+                                   e.perturbation.duration));
+  }
+  if (e.perturbation.duration > 0.0 && e.perturbation.start >= e.run.max_time) {
+    fail("perturbation.start", fmt::format("{} s is not before max_time = {} s", e.perturbation.start, e.run.max_time));
+  }
+}
+
 template <class Fail>
 void validateCircuit(Experiment& e, const Origins& origins, Fail fail) {
   const auto& c = e.circuit;
@@ -1020,16 +1041,7 @@ void validateCircuit(Experiment& e, const Origins& origins, Fail fail) {
     }
   }
   if (!e.fleets.empty()) checkFleetsFit(e, fail);
-  if (e.perturbation.duration > 0.0 && e.perturbation.robot >= c.robots) {
-    fail("perturbation.robot", fmt::format("there is no robot {} among {} (robots count from 0)", e.perturbation.robot, c.robots));
-  }
-  if (e.perturbation.duration >= e.run.stall_time) {
-    fail("stall_time", fmt::format("must be longer than perturbation.duration = {} s, or the braking reads as a deadlock",
-                                   e.perturbation.duration));
-  }
-  if (e.perturbation.duration > 0.0 && e.perturbation.start >= e.run.max_time) {
-    fail("perturbation.start", fmt::format("{} s is not before max_time = {} s", e.perturbation.start, e.run.max_time));
-  }
+  validatePerturbation(e, c.robots, fail);
 }
 
 // SUMO's models drive by themselves; the perturbation takes a robot over through libsumo
@@ -1037,7 +1049,10 @@ void validateCircuit(Experiment& e, const Origins& origins, Fail fail) {
 // which SUMO's models do not have.
 template <class Fail>
 void validateSumoModel(const Experiment& e, Fail fail) {
-  if (e.run.scenario == "plant") fail("control", "SUMO's models run on the circuit only");
+  if (e.run.scenario == ScenarioKind::plant) {
+    fail("control", "the plant's merges are jamlab's own (its net has no junction logic), so SUMO's models would drive "
+                    "through them, and its stations need a law that brakes to stop on them");
+  }
   if (e.noise.sigma > 0.0) {
     fail("noise.sigma", "applies to jamlab's controls only (their free-driving mode 3); for SUMO's Krauss model use "
                         "sumo.sigma, or seed a jam in any model with [perturbation]");
@@ -1056,8 +1071,7 @@ void validateSumoModel(const Experiment& e, Fail fail) {
 template <class Fail>
 void validatePlant(const Experiment& e, Fail fail) {
   requireRobotsFit(e, fail, "plant.robots", e.plant.robots, kPlantMainLoop);
-  if (e.perturbation.duration > 0.0) fail("perturbation.duration", "perturbations are for the circuit only");
-  if (e.robot.sensing_delay > 0.0) fail("robot.sensing_delay", "a sensing delay is for the circuit only");
+  validatePerturbation(e, e.plant.robots, fail);
   if (e.control.trigger == control::DamperTrigger::stopped_ahead) {
     fail("damper.trigger", "stopped_ahead is for the circuit only (the plant senses no path to the first stopped robot ahead)");
   }
@@ -1113,7 +1127,7 @@ void validate(Experiment& e, const Origins& origins) {
                                            : std::any_of(e.fleets.begin(), e.fleets.end(),
                                                          [](const FleetSettings& f) { return f.lawDriven(); });
   if (!law_driven) validateSumoModel(e, fail);
-  if (e.run.scenario == "plant") {
+  if (e.run.scenario == ScenarioKind::plant) {
     validatePlant(e, fail);
   } else {
     validateCircuit(e, origins, fail);
@@ -1191,6 +1205,8 @@ std::vector<std::string_view> sumoOutputNames() {
   for (const SumoOutput& output : kSumoOutputs) names.push_back(output.name);
   return names;
 }
+
+std::string_view scenarioName(ScenarioKind kind) { return kind == ScenarioKind::plant ? "plant" : "circuit"; }
 
 std::string controlName(const RunSettings& run) {
   return run.control.name();

@@ -29,8 +29,15 @@ enum class Placement {
   list,   // circuit.positions, one front-bumper position per robot
 };
 
+// What the vehicles do (sim/scenarios.hpp makes the class that runs it).
+enum class ScenarioKind {
+  circuit,  // circulate a closed one-lane loop (IV-B)
+  plant,    // the manufacturing-transportation plant (IV-A, IV-C)
+};
+std::string_view scenarioName(ScenarioKind kind);
+
 struct RunSettings {
-  std::string scenario = "circuit";
+  ScenarioKind scenario = ScenarioKind::circuit;
   // What drives the robots: a built-in law (default acc1), `sumo:<model>` (SUMO's own
   // car-following model, no speed override) or a user law; law_choice.hpp.
   LawChoice control;

@@ -1,12 +1,11 @@
 #pragma once
-// A run of the manufacturing-transportation plant (IV-A, IV-C): robots queue at the
-// initial station, take tasks, visit their stations in order on the main lane (bypassing
-// sides without stations on the passing lane), discharge and come back, until every
-// product is discharged. SUMO holds each robot at its stops (busStops with the dwell as
-// duration); the control law drives everywhere else, braking to stop on each station.
-//
-// A step: decide (sense-derived observations → the law), record, actuate, sense, then the
-// stop events (arrivals, departures, assignments) that the new state brings.
+// The manufacturing-transportation plant (IV-A, IV-C) as a scenario of the stepping kernel
+// (sim/run.hpp): robots queue at the initial station, take tasks, visit their stations in
+// order on the main lane (bypassing sides without stations on the passing lane), discharge
+// and come back, until every product is discharged. SUMO holds each robot at its stops
+// (busStops with the dwell as duration); the law drives everywhere else, braking to stop on
+// each station. After each step the stop events (arrivals, departures, assignments) that the
+// new state brings are handled.
 
 #include <nlohmann/json.hpp>
 
@@ -14,20 +13,15 @@
 #include <filesystem>
 #include <map>
 #include <memory>
-#include <optional>
 #include <string>
 #include <vector>
 
 #include "config/experiment.hpp"
-#include "control/control_law.hpp"
-#include "control/robot_behaviour.hpp"
-#include "control/speed_law.hpp"
-#include "output/trajectory.hpp"
 #include "plant/layout.hpp"
 #include "plant/tasks.hpp"
-#include "sumo/session.hpp"
+#include "sim/scenario.hpp"
 
-namespace jamlab::plant {
+namespace jamlab::sim {
 
 struct StationStatistics {
   int visits = 0;
@@ -50,19 +44,25 @@ struct PlantResults {
   nlohmann::ordered_json toJson() const;
 };
 
-class PlantRun {
+class PlantScenario final : public Scenario {
  public:
-  PlantRun(const config::Experiment& experiment, const std::filesystem::path& directory,
-           const sumo::LiveView& live_view = {});
+  explicit PlantScenario(const config::Experiment& experiment);
 
-  // One step; false once the last product is discharged. Throws SimulationError past
-  // run.max_time.
-  bool advance();
-  void run();
-  void finish();  // flushes outputs, closes SUMO
+  Eigen::Index vehicles() const override { return experiment_.plant.robots; }
+  void open(const std::filesystem::path& directory, const sumo::LiveView& live_view, bool take_control) override;
+  sumo::Session& session() override { return *session_; }
+  void sense(const StepContext& step) override;
+  void afterStep(const StepContext& step) override;
+  void observe(StepContext& step) override;
+  bool heldOnPurpose(std::size_t vehicle) const override { return !robots_[vehicle].standing_at.empty(); }
+  Whereabouts whereabouts(std::size_t vehicle) const override;
+  bool finished(const StepContext& step) const override;
+  std::string shortOfGoal() const override;
+  Progress progress(const StepContext& step) const override;
+  void finish(const StepContext& step) override;
+  nlohmann::ordered_json results(const StepContext& step) const override { return plantResults(step).toJson(); }
 
-  double time() const;
-  PlantResults results() const;
+  PlantResults plantResults(const StepContext& step) const;
   int productsDone() const { return products_done_; }  // discharged so far
 
  private:
@@ -92,13 +92,9 @@ class PlantRun {
   void setRoute(std::size_t robot, const std::vector<std::string>& edges);
   void adoptRoute(std::size_t robot);  // our copy of the route SUMO holds
   void setNextStop(std::size_t robot);
-  void sense();
-  void handleStopEvents();
-  void decide();
-  void record();
-  void actuate();
-  void arrive(std::size_t robot);
-  void depart(std::size_t robot);
+  void readState();
+  void arrive(std::size_t robot, double time);
+  void depart(std::size_t robot, double time);
 
   int currentEdge(std::size_t robot) const;
   double positionOnRoute(std::size_t robot) const;
@@ -108,7 +104,6 @@ class PlantRun {
   void senseLeader(std::size_t robot, double range, int& leader, double& gap) const;
 
   const config::Experiment& experiment_;
-  std::unique_ptr<control::SpeedLaw> law_;
   std::unique_ptr<sumo::Session> session_;
   std::map<std::string, Place> places_;
   std::vector<double> edge_length_;  // m, per plant edge
@@ -116,26 +111,20 @@ class PlantRun {
   std::vector<double> lane_positions_;  // m from the start of the current edge
   std::vector<double> speeds_;          // m/s
   std::vector<sumo::RouteState> route_states_;
-  control::Observations observations_;
-  control::Decisions decisions_;
-  control::RobotBehaviour behaviour_;
-  std::vector<int> leaders_;
-  std::optional<output::TrajectoryWriter> trajectory_;
   std::filesystem::path directory_;
-  TaskPool pool_;
+  plant::TaskPool pool_;
   struct TaskRecord {
-    Task task;
+    plant::Task task;
     std::size_t robot = 0;
     double assigned_at = 0.0;    // s
     double discharged_at = -1.0; // s; negative until discharged
   };
   std::vector<TaskRecord> task_records_;  // by task id
 
-  long long steps_ = 0;
   int products_done_ = 0;
   double operation_time_ = 0.0;
   double robot_time_ = 0.0;  // s summed over robots present
   PlantResults totals_;
 };
 
-}  // namespace jamlab::plant
+}  // namespace jamlab::sim

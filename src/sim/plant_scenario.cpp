@@ -1,4 +1,4 @@
-#include "plant/plant_run.hpp"
+#include "sim/plant_scenario.hpp"
 
 #include <fmt/format.h>
 #include <fmt/os.h>
@@ -8,10 +8,12 @@
 #include <limits>
 
 #include "common/errors.hpp"
-#include "laws/make_law.hpp"
 #include "scenario/sumo_files.hpp"
 
-namespace jamlab::plant {
+namespace jamlab::sim {
+
+using plant::EdgeInfo;
+using plant::plantEdges;
 namespace {
 
 namespace fs = std::filesystem;
@@ -120,13 +122,13 @@ nlohmann::ordered_json PlantResults::toJson() const {
             {"wall_time", "s"}}}};
 }
 
-PlantRun::PlantRun(const config::Experiment& experiment, const fs::path& directory, const sumo::LiveView& live_view)
+PlantScenario::PlantScenario(const config::Experiment& experiment)
     : experiment_(experiment),
-      law_(laws::makeLaw(experiment.run.control, experiment)),
-      behaviour_(experiment.behaviour, experiment.control, experiment.run.step_length, experiment.run.seed,
-                 experiment.plant.robots),
-      directory_(directory),
-      pool_(generateTasks(experiment.plant.tasks, experiment.run.seed), experiment.plant.assignment) {
+      pool_(plant::generateTasks(experiment.plant.tasks, experiment.run.seed), experiment.plant.assignment) {}
+
+void PlantScenario::open(const fs::path& directory, const sumo::LiveView& live_view, bool take_control) {
+  const config::Experiment& experiment = experiment_;
+  directory_ = directory;
   // The initial station's target is needed to place the robots before SUMO runs; the
   // stations file is read back through SUMO below and checked against it.
   const double initial_target_guess = 22.5 + experiment.robot.length / 2.0;
@@ -135,12 +137,12 @@ PlantRun::PlantRun(const config::Experiment& experiment, const fs::path& directo
   // junction-blocking check, which only runs with internal links; merges are jamlab's own.
   scenario::writeSumoConfiguration(directory / "plant.sumocfg", experiment,
                                    {"plant.net.xml", "plant.rou.xml", "plant.add.xml", "stops.xml", false});
-  session_ = sumo::openSession(
-      {directory / "plant.sumocfg", directory / "sumo.log", robotIds(experiment.plant.robots), allEdgeIds(), true, live_view});
+  session_ = sumo::openSession({directory / "plant.sumocfg", directory / "sumo.log", robotIds(experiment.plant.robots),
+                                allEdgeIds(), take_control, live_view});
 
   for (const auto& e : plantEdges()) edge_length_.push_back(session_->laneLength(std::string(e.id)));
   std::vector<std::string> names{"initial", "discharge"};
-  for (int k = 1; k <= kStations; ++k) names.push_back(placeOfStation(k));
+  for (int k = 1; k <= plant::kStations; ++k) names.push_back(placeOfStation(k));
   for (const auto& name : names) {
     const sumo::StoppingPlace place = session_->stoppingPlace(name);
     places_[name] = {edgeIndex(place.edge), (place.start + place.end) / 2.0 + experiment.robot.length / 2.0};
@@ -151,18 +153,14 @@ PlantRun::PlantRun(const config::Experiment& experiment, const fs::path& directo
   }
   for (const auto& [name, st] : places_) totals_.stations[name];
 
-  const auto n = static_cast<std::size_t>(experiment.plant.robots);
-  robots_.resize(n);
-  observations_.resize(static_cast<Eigen::Index>(n));
-  leaders_.assign(n, -1);
+  robots_.resize(static_cast<std::size_t>(experiment.plant.robots));
   task_records_.resize(static_cast<std::size_t>(experiment.plant.tasks.products));
-  if (experiment.output.trajectory) trajectory_.emplace(directory / "trajectories.csv");
-  sense();
+  readState();
   startRobots();
 }
 
 // Each robot's first route, from the route file, ends at the initial station.
-void PlantRun::startRobots() {
+void PlantScenario::startRobots() {
   for (std::size_t i = 0; i < robots_.size(); ++i) {
     adoptRoute(i);
     robots_[i].plan.push_back({"initial", kHeldUntilResumed});
@@ -170,14 +168,14 @@ void PlantRun::startRobots() {
   }
 }
 
-void PlantRun::setRoute(std::size_t robot, const std::vector<std::string>& edges) {
+void PlantScenario::setRoute(std::size_t robot, const std::vector<std::string>& edges) {
   session_->setRoute(robot, edges);
   adoptRoute(robot);
 }
 
 // SUMO keeps the edges already driven in front of a replaced route, so the route and the
 // index into it are read back rather than assumed.
-void PlantRun::adoptRoute(std::size_t robot) {
+void PlantScenario::adoptRoute(std::size_t robot) {
   Robot& r = robots_[robot];
   r.route.clear();
   r.route_offset.clear();
@@ -191,7 +189,7 @@ void PlantRun::adoptRoute(std::size_t robot) {
 }
 
 // Hands SUMO the robot's next planned stop, on the first occurrence of its edge ahead.
-void PlantRun::setNextStop(std::size_t robot) {
+void PlantScenario::setNextStop(std::size_t robot) {
   Robot& r = robots_[robot];
   r.next_place.clear();
   r.next_route_index = -1;
@@ -214,50 +212,32 @@ void PlantRun::setNextStop(std::size_t robot) {
   session_->addStop(robot, stop.place, stop.duration);
 }
 
-double PlantRun::time() const { return static_cast<double>(steps_) * experiment_.run.step_length; }
-
-bool PlantRun::advance() {
-  decide();
-  record();
-  if (products_done_ == experiment_.plant.tasks.products) return false;
-  if (time() >= experiment_.run.max_time) {
-    throw SimulationError(fmt::format("run.max_time = {} s reached with {} of {} products discharged",
-                                      experiment_.run.max_time, products_done_, experiment_.plant.tasks.products));
-  }
-  actuate();
-  sense();
-  handleStopEvents();
-  return true;
-}
-
-void PlantRun::run() {
-  while (advance()) {
-  }
-}
-
-void PlantRun::sense() {
+void PlantScenario::readState() {
   session_->readMotion(lane_positions_, speeds_);
   session_->readRouteStates(route_states_);
 }
 
+void PlantScenario::sense(const StepContext&) { readState(); }
+
 // The edge a robot is on, from its place in the route: no road-id look-up needed.
-int PlantRun::currentEdge(std::size_t robot) const {
+int PlantScenario::currentEdge(std::size_t robot) const {
   return robots_[robot].route.at(static_cast<std::size_t>(route_states_[robot].route_index));
 }
 
-void PlantRun::handleStopEvents() {
+void PlantScenario::afterStep(const StepContext& step) {
+  const double time = step.time();
   const double stopped_speed = experiment_.control.stopped_speed;
   for (std::size_t i = 0; i < robots_.size(); ++i) {
     if (!session_->active(i)) continue;
     Robot& r = robots_[i];
     const bool standing_at_stop = route_states_[i].stopped;
     if (standing_at_stop && r.standing_at.empty()) {
-      arrive(i);
+      arrive(i, time);
     } else if (!standing_at_stop && !r.standing_at.empty()) {
-      depart(i);
+      depart(i, time);
     }
     if (!session_->active(i)) continue;
-    if (r.standing_at == "initial" && r.task >= 0 && r.next_place.empty() && time() >= r.resume_at - kEps) {
+    if (r.standing_at == "initial" && r.task >= 0 && r.next_place.empty() && time >= r.resume_at - kEps) {
       session_->resume(i);
       setNextStop(i);
     }
@@ -275,25 +255,25 @@ void PlantRun::handleStopEvents() {
   }
 }
 
-void PlantRun::arrive(std::size_t robot) {
+void PlantScenario::arrive(std::size_t robot, double time) {
   Robot& r = robots_[robot];
   r.standing_at = r.next_place;
-  r.arrived_at = time();
+  r.arrived_at = time;
   ++totals_.stations[r.standing_at].visits;
   r.next_place.clear();
   if (r.standing_at != "initial") {
     setNextStop(robot);  // SUMO holds the current stop for its dwell, then drives on to this one
     return;
   }
-  std::optional<Task> task = pool_.take();
+  std::optional<plant::Task> task = pool_.take();
   if (!task) {
     session_->remove(robot);  // nothing left to carry: the robot leaves the plant
     return;
   }
   r.task = task->id;
-  r.resume_at = time() + task->initial_dwell;
-  task_records_[static_cast<std::size_t>(task->id)] = {*task, robot, time(), -1.0};
-  setRoute(robot, taskRoute(task->stations, experiment_.plant.passing_lanes));
+  r.resume_at = time + task->initial_dwell;
+  task_records_[static_cast<std::size_t>(task->id)] = {*task, robot, time, -1.0};
+  setRoute(robot, plant::taskRoute(task->stations, experiment_.plant.passing_lanes));
   for (std::size_t k = 0; k < task->stations.size(); ++k) {
     r.plan.push_back({placeOfStation(task->stations[k]), task->station_dwell[k]});
   }
@@ -301,26 +281,26 @@ void PlantRun::arrive(std::size_t robot) {
   r.plan.push_back({"initial", kHeldUntilResumed});
 }
 
-void PlantRun::depart(std::size_t robot) {
+void PlantScenario::depart(std::size_t robot, double time) {
   Robot& r = robots_[robot];
-  totals_.stations[r.standing_at].busy_time += time() - r.arrived_at;
+  totals_.stations[r.standing_at].busy_time += time - r.arrived_at;
   if (r.standing_at == "discharge") {
-    task_records_[static_cast<std::size_t>(r.task)].discharged_at = time();
+    task_records_[static_cast<std::size_t>(r.task)].discharged_at = time;
     r.task = -1;
     ++r.products;
     ++products_done_;
-    operation_time_ = time();
+    operation_time_ = time;
   }
   r.standing_at.clear();
 }
 
-double PlantRun::positionOnRoute(std::size_t robot) const {
+double PlantScenario::positionOnRoute(std::size_t robot) const {
   const Robot& r = robots_[robot];
   const auto k = static_cast<std::size_t>(route_states_[robot].route_index);
   return r.route_offset.at(k) + lane_positions_[robot];
 }
 
-double PlantRun::distanceToNextStop(std::size_t robot) const {
+double PlantScenario::distanceToNextStop(std::size_t robot) const {
   const Robot& r = robots_[robot];
   if (!r.standing_at.empty()) return 0.0;
   if (r.next_place.empty()) return kInfinity;
@@ -328,7 +308,7 @@ double PlantRun::distanceToNextStop(std::size_t robot) const {
   return r.route_offset[static_cast<std::size_t>(r.next_route_index)] + place.target - positionOnRoute(robot);
 }
 
-void PlantRun::senseLeader(std::size_t robot, double range, int& leader, double& gap) const {
+void PlantScenario::senseLeader(std::size_t robot, double range, int& leader, double& gap) const {
   const Robot& me = robots_[robot];
   const int my_index = route_states_[robot].route_index;
   const double me_at = positionOnRoute(robot);
@@ -381,7 +361,7 @@ void PlantRun::senseLeader(std::size_t robot, double range, int& leader, double&
                                                               lane_positions_[j]);
         // Ties go to the robot on the main or passing lane; intermediate lanes yield.
         const bool i_yield = plantEdges()[static_cast<std::size_t>(me.route[static_cast<std::size_t>(k - 1)])].kind ==
-                             LaneKind::intermediate;
+                             plant::LaneKind::intermediate;
         if (!same_branch && other_distance <= kMergeHorizon &&
             (other_distance < my_distance || (other_distance == my_distance && i_yield))) {
           consider(j, my_distance - other_distance - length);
@@ -392,87 +372,45 @@ void PlantRun::senseLeader(std::size_t robot, double range, int& leader, double&
   }
 }
 
-void PlantRun::decide() {
+void PlantScenario::observe(StepContext& step) {
+  control::Observations& o = step.observations;
   for (std::size_t i = 0; i < robots_.size(); ++i) {
+    if (!session_->active(i)) continue;
     const auto k = static_cast<Eigen::Index>(i);
-    if (!session_->active(i)) {
-      observations_.speed[k] = 0.0;
-      observations_.gap[k] = control::kNoLeader;
-      observations_.leader_speed[k] = 0.0;
-      observations_.destination[k] = 0.0;
-      observations_.leader_mode[k] = 0;
-      observations_.leader_speed_drop[k] = 0.0;
-      observations_.leader[k] = -1;
-      leaders_[i] = -1;
-      continue;
-    }
     const double destination = distanceToNextStop(i);
     int leader = -1;
     double gap = control::kNoLeader;
     senseLeader(i, destination, leader, gap);
-    observations_.speed[k] = speeds_[i];
-    observations_.gap[k] = gap;
-    const double leader_speed = leader >= 0 ? speeds_[static_cast<std::size_t>(leader)] : 0.0;
-    // What the robot sees its leader's speed do over the last step: only for the same leader.
-    observations_.leader_speed_drop[k] = leader >= 0 && leader == leaders_[i] ? observations_.leader_speed[k] - leader_speed : 0.0;
-    observations_.leader_speed[k] = leader_speed;
-    observations_.destination[k] = destination;
-    // The modes still held are those of the last step's decisions.
-    const bool congested_trigger = experiment_.control.trigger == control::DamperTrigger::congested_leader;
-    observations_.leader_mode[k] = congested_trigger && leader >= 0 && decisions_.mode.size() > 0 ? decisions_.mode[leader] : 0;
-    observations_.leader[k] = leader;
-    leaders_[i] = leader;
-  }
-  observations_.time = time();
-  observations_.step_length = experiment_.run.step_length;
-  control::decideWith(*law_, observations_, decisions_);
-  behaviour_.apply(time(), observations_, decisions_);
-}
-
-void PlantRun::record() {
-  if (!trajectory_) return;
-  const double t = time();
-  const auto& window = experiment_.output;
-  if (t < window.trajectory_from - kEps || t > window.trajectory_until + kEps) return;
-  for (std::size_t i = 0; i < robots_.size(); ++i) {
-    if (!session_->active(i)) continue;
-    const auto k = static_cast<Eigen::Index>(i);
-    const int edge_index = currentEdge(i);
-    const EdgeInfo& edge = plantEdges()[static_cast<std::size_t>(edge_index)];
-    const double length = edge_length_[static_cast<std::size_t>(edge_index)];
-    const sumo::RobotDetail detail = session_->detail(i);
-    output::TrajectoryRow row;
-    row.time = t;
-    row.robot = static_cast<int>(i);
-    row.lap = robots_[i].products;
-    row.s = std::fmod(edge.loop_start + (edge.loop_end - edge.loop_start) * lane_positions_[i] / length, 120.0);
-    row.distance = route_states_[i].odometer;
-    row.x = detail.x;
-    row.y = detail.y;
-    row.edge = edge.id;
-    row.speed = speeds_[i];
-    row.accel = detail.acceleration;
-    row.mode = decisions_.mode[k];
-    row.damper = control::damperName(static_cast<control::Damper>(decisions_.damper[k]));
-    row.stickiness = decisions_.stickiness[k];
-    row.gap = observations_.gap[k];
-    row.leader = leaders_[i];
-    row.leader_speed = observations_.leader_speed[k];
-    row.command = decisions_.command[k];
-    trajectory_->write(row);
+    o.speed[k] = speeds_[i];
+    o.gap[k] = gap;
+    o.leader_speed[k] = leader >= 0 ? speeds_[static_cast<std::size_t>(leader)] : 0.0;
+    o.destination[k] = destination;
+    o.leader[k] = leader;
   }
 }
 
-void PlantRun::actuate() {
-  session_->command(decisions_.command.data());
-  session_->step();
-  ++steps_;
-  totals_.collisions += session_->collisions();
-  totals_.teleports += session_->teleports();
+Whereabouts PlantScenario::whereabouts(std::size_t i) const {
+  const int edge_index = currentEdge(i);
+  const EdgeInfo& edge = plantEdges()[static_cast<std::size_t>(edge_index)];
+  const double length = edge_length_[static_cast<std::size_t>(edge_index)];
+  return {robots_[i].products,
+          std::fmod(edge.loop_start + (edge.loop_end - edge.loop_start) * lane_positions_[i] / length, 120.0),
+          route_states_[i].odometer, edge.id};
 }
 
-void PlantRun::finish() {
-  if (trajectory_) trajectory_->close();
+bool PlantScenario::finished(const StepContext&) const { return products_done_ == experiment_.plant.tasks.products; }
+
+std::string PlantScenario::shortOfGoal() const {
+  return fmt::format("{} of {} products discharged", products_done_, experiment_.plant.tasks.products);
+}
+
+Progress PlantScenario::progress(const StepContext& step) const {
+  const int products = experiment_.plant.tasks.products;
+  return {step.time(), static_cast<double>(products_done_) / products,
+          fmt::format("products {} of {}", products_done_, products), 0.0};
+}
+
+void PlantScenario::finish(const StepContext&) {
   auto out = fmt::output_file((directory_ / "tasks.csv").string());
   out.print("task,robot,stations,station_dwells,discharge_dwell,initial_dwell,assigned_at,discharged_at\n");
   for (const TaskRecord& record : task_records_) {
@@ -488,9 +426,11 @@ void PlantRun::finish() {
   session_->close();
 }
 
-PlantResults PlantRun::results() const {
+PlantResults PlantScenario::plantResults(const StepContext& step) const {
   PlantResults r = totals_;
-  r.steps = steps_;
+  r.steps = step.steps;
+  r.collisions = step.collisions;
+  r.teleports = step.teleports;
   r.products = products_done_;
   r.operation_time = operation_time_;
   r.products_per_hour = operation_time_ > 0.0 ? products_done_ / (operation_time_ / 3600.0) : 0.0;
@@ -500,4 +440,4 @@ PlantResults PlantRun::results() const {
   return r;
 }
 
-}  // namespace jamlab::plant
+}  // namespace jamlab::sim

@@ -1,0 +1,268 @@
+#include "sim/circuit_scenario.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <utility>
+
+#include "circuit/scenario_files.hpp"
+#include "common/errors.hpp"
+
+namespace jamlab::sim {
+namespace {
+
+// How far SUMO may put a robot from where the placement asked before we call it a mismatch [m].
+constexpr double kPlacementTolerance = 1e-6;
+
+std::vector<std::string> vehicleIds(int robots) {
+  std::vector<std::string> ids;
+  for (int i = 0; i < robots; ++i) {
+    ids.push_back(circuit::vehicleId(static_cast<std::size_t>(i), static_cast<std::size_t>(robots)));
+  }
+  return ids;
+}
+
+// For each robot, the bumper distance along the loop to the back of the first robot ahead
+// slower than `stopped` [m/s] (its gap if its leader is one; a lone stopped robot finds
+// itself a lap ahead), +inf if none is that slow. Walks the loop backwards once from a
+// stopped robot: O(N).
+void distanceToStoppedAhead(const circuit::Ring& ring, const std::vector<double>& speeds, double stopped,
+                            const Eigen::ArrayXd& lengths, Eigen::ArrayXd& out) {
+  const Eigen::Index n = ring.size();
+  out.setConstant(n, control::kNoLeader);
+  Eigen::Index first_stopped = -1;
+  for (Eigen::Index i = 0; i < n && first_stopped < 0; ++i) {
+    if (speeds[static_cast<std::size_t>(i)] < stopped) first_stopped = i;
+  }
+  if (first_stopped < 0 || n == 1) return;
+  std::vector<Eigen::Index> follower(static_cast<std::size_t>(n));
+  for (Eigen::Index i = 0; i < n; ++i) follower[static_cast<std::size_t>(ring.leader(i))] = i;
+  double distance = control::kNoLeader;
+  Eigen::Index front = first_stopped;
+  for (Eigen::Index step = 0; step < n; ++step) {
+    const Eigen::Index self = follower[static_cast<std::size_t>(front)];
+    const double gap = ring.gap()[self];
+    distance = speeds[static_cast<std::size_t>(front)] < stopped ? gap : distance + lengths[front] + gap;
+    out[self] = distance;
+    front = self;
+  }
+}
+
+}  // namespace
+
+nlohmann::ordered_json CircuitResults::toJson() const {
+  nlohmann::ordered_json json = {{"circulating_time", circulating_time},
+          {"mean_velocity", mean_velocity},
+          {"stopped_fraction", stopped_fraction},
+          {"stop_events", stop_events},
+          {"collisions", collisions},
+          {"teleports", teleports},
+          {"steps", steps},
+          {"laps", {{"min", min_laps}, {"max", max_laps}}},
+          {"step_oscillation", {{"robot_steps", oscillating_robot_steps}, {"fraction", oscillating_fraction}}},
+          {"units",
+           {{"circulating_time", "s"}, {"mean_velocity", "m/s"}, {"stopped_fraction", "1"}, {"wall_time", "s"}}}};
+  if (groups.empty()) return json;
+  nlohmann::ordered_json by_group;
+  for (const Group& g : groups) {
+    by_group[g.name] = {{"vehicles", g.vehicles},         {"mean_velocity", g.mean_velocity},
+                        {"stopped_fraction", g.stopped_fraction}, {"stop_events", g.stop_events},
+                        {"laps", {{"min", g.min_laps}, {"max", g.max_laps}}}};
+  }
+  json["groups"] = std::move(by_group);
+  return json;
+}
+
+std::vector<std::string> CircuitResults::warnings(double step_length) const {
+  if (oscillating_fraction <= kOscillationWarning) return {};
+  return {fmt::format("speeds oscillate from step to step in {:.0f} % of robot-steps: Δt = {} s is too coarse for "
+                      "this law and these parameters (docs/experiments.md, run.step_length)",
+                      100.0 * oscillating_fraction, step_length)};
+}
+
+CircuitScenario::CircuitScenario(const config::Experiment& experiment)
+    : experiment_(experiment), types_(vehicleTypes(experiment, experiment.circuit.robots)) {
+  const auto n = static_cast<std::size_t>(experiment.circuit.robots);
+  stopped_steps_of_.assign(n, 0);
+  stop_events_of_.assign(n, 0);
+  sensed_speed_.setZero(experiment.circuit.robots);
+  speed_change_.setZero(experiment.circuit.robots);
+}
+
+void CircuitScenario::open(const std::filesystem::path& directory, const sumo::LiveView& live_view, bool take_control) {
+  const config::Experiment& e = experiment_;
+  const auto intended = circuit::initialPositions(e);
+  const auto configuration = circuit::writeScenarioFiles(e, intended, directory);
+  try {
+    std::vector<std::string> segments;  // edges and internal lanes, so that a place on either resolves
+    for (const network::Segment& segment : e.circuit.loop.segments) segments.push_back(segment.id);
+    session_ = sumo::openSession(
+        {configuration, directory / "sumo.log", vehicleIds(e.circuit.robots), segments, take_control, live_view});
+  } catch (const sumo::LoadError& error) {
+    // jamlab writes the rest of the scenario from checked input; the routes file carries the
+    // free vType attributes (checked against SUMO's schema), the net is the user's own.
+    if (error.file().filename() == "circuit.rou.xml") {
+      throw InputError(fmt::format("{}: sumo.parameters: SUMO refuses the robots' vehicle type: {}", e.source.string(),
+                                   error.what()));
+    }
+    throw InputError(fmt::format("{}: circuit.net: SUMO cannot load {} ({}; SUMO's messages above say why)",
+                                 e.source.string(), e.circuit.net.string(), error.what()));
+  }
+  checkLoopMatchesNet(intended);
+}
+
+void CircuitScenario::checkLoopMatchesNet(const std::vector<double>& intended) {
+  const auto& c = experiment_.circuit;
+  const auto& segments = c.loop.segments;
+  std::vector<double> lengths;
+  for (std::size_t k = 0; k < segments.size(); ++k) {
+    // SUMO takes a lane's length from the file, as the loader did: a difference means a net
+    // SUMO reads otherwise than jamlab, and every loop position would be off.
+    const double length = session_->edgeLength(static_cast<int>(k));
+    if (std::abs(length - segments[k].length) > kPlacementTolerance) {
+      throw InputError(fmt::format("{}: circuit.net: SUMO loads '{}' of {} as {} m long, its file says {} m",
+                                   experiment_.source.string(), segments[k].id, c.net.string(), length,
+                                   segments[k].length));
+    }
+    lengths.push_back(segments[k].length);
+  }
+  std::vector<std::size_t> start_segments;
+  std::vector<double> start_lane_positions;
+  for (std::size_t i = 0; i < intended.size(); ++i) {
+    const sumo::RobotPlace r = session_->place(i);
+    const double s = r.edge < 0 ? -1.0 : segments[static_cast<std::size_t>(r.edge)].offset + r.lane_position;
+    if (std::abs(s - intended[i]) > kPlacementTolerance) {
+      throw SimulationError(fmt::format("SUMO placed robot {} at {} m instead of {} m", i, s, intended[i]));
+    }
+    start_segments.push_back(static_cast<std::size_t>(r.edge));
+    start_lane_positions.push_back(r.lane_position);
+  }
+  loop_.emplace(std::move(lengths), std::move(start_segments), std::move(start_lane_positions));
+}
+
+void CircuitScenario::sense(const StepContext& step) {
+  session_->readMotion(lane_positions_, speeds_);
+  loop_->update(lane_positions_, speeds_, step.step_length, positions_);
+  if (ring_) {
+    ring_->update(positions_);
+  } else {
+    ring_.emplace(experiment_.circuit.perimeter, types_.lengths, positions_);
+  }
+  // Stop events and step-to-step oscillations, from the speeds of this sense and the last.
+  const double stopped = experiment_.control.stopped_speed;
+  for (Eigen::Index i = 0; i < ring_->size(); ++i) {
+    const auto robot = static_cast<std::size_t>(i);
+    const double previous_speed = sensed_speed_[i];
+    const double speed = speeds_[robot];
+    const double change = step.steps > 0 ? speed - previous_speed : 0.0;
+    const double oscillation_step = kOscillationStep * types_.speed_limits[i];
+    if (std::abs(speed_change_[i]) >= oscillation_step && std::abs(change + speed_change_[i]) <= 0.1 * std::abs(speed_change_[i])) {
+      ++oscillating_robot_steps_;
+    }
+    speed_change_[i] = change;
+    sensed_speed_[i] = speed;
+    if (step.steps > 0 && speed < stopped) {
+      ++stopped_robot_steps_;
+      ++stopped_steps_of_[robot];
+      if (previous_speed >= stopped) {
+        ++stop_events_;
+        ++stop_events_of_[robot];
+      }
+    }
+  }
+}
+
+void CircuitScenario::observe(StepContext& step) {
+  control::Observations& o = step.observations;
+  for (Eigen::Index i = 0; i < ring_->size(); ++i) {
+    const int leader = ring_->leader(i);
+    o.speed[i] = speeds_[static_cast<std::size_t>(i)];
+    o.leader[i] = leader;
+    o.leader_speed[i] = leader >= 0 ? speeds_[static_cast<std::size_t>(leader)] : 0.0;
+  }
+  o.gap = ring_->gap();
+  o.destination.setConstant(control::kNoDestination);  // robots never stop on the circuit
+  if (experiment_.control.trigger == control::DamperTrigger::stopped_ahead) {
+    distanceToStoppedAhead(*ring_, speeds_, experiment_.control.stopped_speed, types_.lengths, o.stopped_ahead);
+  }
+}
+
+Whereabouts CircuitScenario::whereabouts(std::size_t vehicle) const {
+  const auto i = static_cast<Eigen::Index>(vehicle);
+  // SUMO's edge: the tracker follows every change it makes.
+  return {ring_->laps(i), ring_->position()[i], ring_->distance()[i],
+          experiment_.circuit.loop.segments[loop_->segment(vehicle)].id};
+}
+
+bool CircuitScenario::finished(const StepContext&) const {
+  for (Eigen::Index i = 0; i < ring_->size(); ++i) {
+    if (ring_->laps(i) < experiment_.circuit.laps) return false;
+  }
+  return true;
+}
+
+std::string CircuitScenario::shortOfGoal() const {
+  return fmt::format("a robot still short of its {} laps", experiment_.circuit.laps);
+}
+
+// Done when its slowest robot has driven every lap (or the duration is up).
+Progress CircuitScenario::progress(const StepContext& step) const {
+  const auto& c = experiment_.circuit;
+  const double lap_fraction = ring_->distance().minCoeff() / (c.perimeter * c.laps);
+  const double time_fraction = std::isfinite(experiment_.run.duration) ? step.time() / experiment_.run.duration : 0.0;
+  int laps = c.laps;
+  for (Eigen::Index i = 0; i < ring_->size(); ++i) laps = std::min(laps, ring_->laps(i));
+  return {step.time(), std::clamp(std::max(lap_fraction, time_fraction), 0.0, 1.0),
+          fmt::format("laps {} of {}", laps, c.laps), 0.0};
+}
+
+void CircuitScenario::finish(const StepContext&) { session_->close(); }
+
+std::vector<std::string> CircuitScenario::warnings(const StepContext& step) const {
+  return circuitResults(step).warnings(step.step_length);
+}
+
+CircuitResults CircuitScenario::circuitResults(const StepContext& step) const {
+  CircuitResults r;
+  const auto robots = static_cast<double>(ring_->size());
+  const auto steps = static_cast<double>(step.steps);
+  r.steps = step.steps;
+  r.circulating_time = step.time();
+  r.mean_velocity = r.circulating_time > 0.0 ? ring_->distance().sum() / (robots * r.circulating_time) : 0.0;
+  r.stopped_fraction = step.steps > 0 ? static_cast<double>(stopped_robot_steps_) / (robots * steps) : 0.0;
+  r.stop_events = stop_events_;
+  r.collisions = step.collisions;
+  r.teleports = step.teleports;
+  r.oscillating_robot_steps = oscillating_robot_steps_;
+  r.oscillating_fraction = step.steps > 0 ? static_cast<double>(oscillating_robot_steps_) / (robots * steps) : 0.0;
+  for (const config::FleetSettings& fleet : experiment_.fleets) {
+    CircuitResults::Group g;
+    g.name = fleet.name;
+    g.vehicles = fleet.count;
+    double distance = 0.0;
+    long long stopped = 0;
+    g.min_laps = ring_->laps(fleet.members.front());
+    g.max_laps = g.min_laps;
+    for (int i : fleet.members) {
+      distance += ring_->distance()[i];
+      stopped += stopped_steps_of_[static_cast<std::size_t>(i)];
+      g.stop_events += stop_events_of_[static_cast<std::size_t>(i)];
+      g.min_laps = std::min(g.min_laps, ring_->laps(i));
+      g.max_laps = std::max(g.max_laps, ring_->laps(i));
+    }
+    const double vehicles = static_cast<double>(fleet.count);
+    g.mean_velocity = r.circulating_time > 0.0 ? distance / (vehicles * r.circulating_time) : 0.0;
+    g.stopped_fraction = step.steps > 0 ? static_cast<double>(stopped) / (vehicles * steps) : 0.0;
+    r.groups.push_back(std::move(g));
+  }
+  r.min_laps = ring_->laps(0);
+  r.max_laps = r.min_laps;
+  for (Eigen::Index i = 1; i < ring_->size(); ++i) {
+    r.min_laps = std::min(r.min_laps, ring_->laps(i));
+    r.max_laps = std::max(r.max_laps, ring_->laps(i));
+  }
+  return r;
+}
+
+}  // namespace jamlab::sim

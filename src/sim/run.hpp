@@ -1,0 +1,61 @@
+#pragma once
+// The stepping kernel: the one run loop every scenario runs in. Each step reads like a table of
+// contents: observe (the scenario's sensing as the law sees it: delayed, with the readings of
+// the leader), decide (the law groups, then speed noise, perturbation and the robots' own
+// behaviour), record (a trajectory row per present vehicle), actuate (command every speed,
+// let SUMO advance one step), sense (the scenario reads the new state), after-step (the
+// scenario's own events). A vehicle not present in SUMO (not inserted yet, or gone) is
+// skipped: neutral observations, its command held, no row.
+
+#include <filesystem>
+#include <optional>
+#include <vector>
+
+#include "config/experiment.hpp"
+#include "output/trajectory.hpp"
+#include "sim/drivers.hpp"
+#include "sim/law_groups.hpp"
+#include "sim/scenario.hpp"
+#include "sim/step.hpp"
+
+namespace jamlab::sim {
+
+class Run {
+ public:
+  // Makes the laws, then has the scenario write its files into `directory` and open SUMO (in
+  // sumo-gui with a live view); the vehicles are then inserted at rest and sensed.
+  Run(const config::Experiment& experiment, Scenario& scenario, const std::filesystem::path& directory,
+      const sumo::LiveView& live_view = {});
+
+  // One step. Returns false, after recording the final state, once the scenario's goal is
+  // reached or run.duration is; throws SimulationError past run.max_time, or once every
+  // vehicle has stood still for run.stall_time (a deadlock).
+  bool advance();
+  void run();
+  // Flushes the trajectory; the scenario writes its own files and closes SUMO.
+  void finish();
+
+  const StepContext& step() const { return step_; }
+  double time() const { return step_.time(); }
+
+ private:
+  void observe();
+  void decide();
+  void record();
+  void actuate();
+
+  const config::Experiment& experiment_;
+  Scenario& scenario_;
+  StepContext step_;
+  LawGroups groups_;
+  SensingDelay sensing_delay_;
+  LeaderReadings leader_readings_;
+  SpeedNoise noise_;
+  Perturbation perturbation_;
+  Behaviour behaviour_;
+  std::vector<bool> present_;  // per vehicle, this step
+  std::optional<output::TrajectoryWriter> trajectory_;
+  long long standstill_steps_ = 0;  // consecutive steps with every present vehicle standing still
+};
+
+}  // namespace jamlab::sim
