@@ -306,6 +306,31 @@ TEST(ExperimentErrors, LawReadingsAndRobotBehaviourNameTheKey) {
             file + ": robot.sensing_range: applies to jamlab's built-in laws (previous, acc1, acc2) only");
 }
 
+TEST(ExperimentErrors, InsertPlacement) {
+  ScratchDirectory dir;
+  const std::string file = (dir / "x.toml").string();
+  const std::string insert = "[circuit]\nplacement = \"insert\"\n";
+  EXPECT_EQ(loadError(dir, insert), "");
+  EXPECT_EQ(loadError(dir, insert + "insert_interval = -1\n"),
+            file + ": circuit.insert_interval: must not be negative, got -1");
+  EXPECT_EQ(loadError(dir, insert + "insert_gap = 2\n"), file + ": circuit.insert_gap: must be at least d_min = 3 m, got 2");
+  // 20 robots of 0.5 m at 6 m gaps need 130 m of the 120 m loop; 5.5 m fit (120 m).
+  EXPECT_EQ(loadError(dir, insert + "insert_gap = 6\n"),
+            file + ": circuit.insert_gap: 20 robots of 0.5 m entering 6 m apart need 130 m, more than the 120 m loop");
+  EXPECT_EQ(loadError(dir, insert + "insert_gap = 5.5\n"), "");
+  EXPECT_EQ(loadError(dir, insert + "insert_position = 120\n"), file + ": circuit.insert_position: must lie on the loop [0, 120)");
+  EXPECT_EQ(loadError(dir, "scenario = \"plant\"\n" + insert),
+            file + ": circuit.placement: insert is for the circuit; the plant's robots start queued at the initial station "
+                   "and leave it one by one with their tasks");
+  writeFile(dir / "x.toml", insert + "insert_position = 30\n");
+  const Experiment e = loadExperiment(dir / "x.toml");
+  const auto json = resolvedConfiguration(e);
+  EXPECT_EQ(json["circuit"]["placement"], "insert");
+  EXPECT_EQ(json["circuit"]["insert_interval"], 8.0);
+  EXPECT_EQ(json["circuit"]["insert_gap"], 3.0);  // d_min when not given
+  EXPECT_EQ(json["circuit"]["insert_position"], 30.0);
+}
+
 TEST(ExperimentErrors, TooManyRobotsToFitAtTheMinimumSafetyDistance) {
   ScratchDirectory dir;
   // Each robot needs 0.5 + 3.0 m: 34 fit on 120 m, 35 do not.

@@ -76,43 +76,43 @@ struct LiteralRun {
 // and ACC (II)'s dampers act; the 20-robot ones are the paper's circuit, jam-free.
 constexpr LiteralRun kLiteralRuns[] = {
     {"previous-20", "circuit-previous-20.toml --set circuit.laps=20",
-     "a4896c292f2ac08b90d6b3d0b30981337c322390265a9352f32c7489ce8a1a2a", nullptr, "7bef15c7bdae6764e7a20de6294774cd08b4cb055a400bea08c048749c0ea997"},
+     "a4896c292f2ac08b90d6b3d0b30981337c322390265a9352f32c7489ce8a1a2a", nullptr, "2563d4b8eb7b5d3b8bd7ced724bd0241fe0bd37f1cf6206c845ff4365e103f89"},
     {"acc1-20", "circuit-acc1-20.toml --set circuit.laps=20",
-     "a4896c292f2ac08b90d6b3d0b30981337c322390265a9352f32c7489ce8a1a2a", nullptr, "e08fac9ec8bf37f3a0279155b8f094369aeb324224da9d6b265e34921d188da8"},
+     "a4896c292f2ac08b90d6b3d0b30981337c322390265a9352f32c7489ce8a1a2a", nullptr, "70ef13f475cff1f23156ae1a829fb78d79e723b0f08ec09fc49a5cea1497e278"},
     {"acc2-20", "circuit-acc2-20.toml --set circuit.laps=20",
-     "8c253388d7e3d586d172920a09a11c0a84afc306f7c01b3e98ebfbccb1c8f0ad", nullptr, "21d046c1b950fd6e3d9ab7b67c59319e6166cee881d88e46f025e691d5423c0f"},
+     "8c253388d7e3d586d172920a09a11c0a84afc306f7c01b3e98ebfbccb1c8f0ad", nullptr, "feff2fb786d22f45c2895bcb5e0579b839a6b91247fc1e19545b0a2c7f47f726"},
     {"acc1-3-braked",
      "circuit-acc1-20.toml --set circuit.robots=3 --set circuit.laps=5 --set perturbation.robot=1 "
      "--set perturbation.start=60 --set perturbation.duration=60",
-     "f736334e24cffdf070e284f2f67937d450fa94d58e1da3825d48af1b3e94432f", nullptr, "811b1608045adedcea127afe00f9c22c13087433e0b2a0d38a492f5552283ebc"},
+     "f736334e24cffdf070e284f2f67937d450fa94d58e1da3825d48af1b3e94432f", nullptr, "4fcea203b3db3d5d625c2e095f2155b70e5a54822086f4ff75443de2616ec5de"},
     {"acc2-6-braked",
      "circuit-acc2-20.toml --set circuit.robots=6 --set circuit.laps=5 --set perturbation.robot=2 "
      "--set perturbation.start=60 --set perturbation.duration=30",
-     "20c07f4666cc38d4e56e82cb7fb1413099498cd1daf38c0f5b30164268eae13d", nullptr, "56fc7700b341a974e7a88c1b6778f5ba574317bf3b067c098c503b8cf257df02"},
+     "20c07f4666cc38d4e56e82cb7fb1413099498cd1daf38c0f5b30164268eae13d", nullptr, "fa921c426789338d62df10b33730658969bbb233cd35504aeb1aca3815aef358"},
     {"plant-acc1-10", "plant-acc1-10.toml --set plant.products=20",
      "0b1d6a35601d730b9a5b9b7c74c8cf969973298b992221d85dfa3a0718630abc",
-     "dfe16d22e4ecebe1a766fb71b51757acb8439117d1897ed5029b89e8154abc4c", "3aa283c09a7c64de6a0f0bb8b5fde1136bddb01a98305d8e4a0820839622171a"},
+     "dfe16d22e4ecebe1a766fb71b51757acb8439117d1897ed5029b89e8154abc4c", "00bd6c0e4b1ce62ccd8d3a880c58d83a9dd5d2170877a99f694720a50d3e13e4"},
     // The paper preset (experiments/paper/, every option on) as jamlab gave it before its laws
     // moved behind the law interface (commit a8bb9ed): the interface, user laws and fleets
     // change nothing a built-in law does.
     {"paper-previous-20", "paper/circuit-previous-20.toml --set circuit.laps=20",
-     "29d8bcaa10816b0874c96a40b9c605514f8c542d49dfcc18aba817a7a8c27d7f", nullptr, "05f4369773b93d84ab391b095fe836d1772e40f6a1067291c2d78ed7fdca8db2"},
+     "29d8bcaa10816b0874c96a40b9c605514f8c542d49dfcc18aba817a7a8c27d7f", nullptr, "5a24d7c805b00697c99d78df6f15d9407512b5e0777aa3e4ede5c01fa4857154"},
     {"paper-acc1-20", "paper/circuit-acc1-20.toml --set circuit.laps=20",
-     "6392b45afa6ee43d5f3d7c5cd8fc041660362b9547d9e0e4d60846c7c207cfe1", nullptr, "9afa8b74d601ecc6003bbe05277ff5909803d20d4f61b6821ffafddfc36af67d"},
+     "6392b45afa6ee43d5f3d7c5cd8fc041660362b9547d9e0e4d60846c7c207cfe1", nullptr, "94c82b5468439c6d1d316b808200c58f55b6aef1ce8e753ebf1033be1d615749"},
     {"paper-acc2-20", "paper/circuit-acc2-20.toml --set circuit.laps=20",
-     "7b5f3589d7f0741f4774d01f23235053d2cae9e6df8c701c2c39d72c050a3774", nullptr, "c3ddeefb180c56ad462552e49488719479f5903a971eebabdf7ea12a09b2217c"},
+     "7b5f3589d7f0741f4774d01f23235053d2cae9e6df8c701c2c39d72c050a3774", nullptr, "c8211d90242da607af271a748d6b904e45da0abcdf24fcf906c1c0e266d7c70d"},
     {"paper-plant-acc1-10", "paper/plant-acc1-10.toml --set plant.products=20",
      "be8a704c0a99c065cc36c949d2d5ebae034eaddbf6eed378f8355ebfc283d4ec",
-     "466f6515a3c89d101f2b9e838e2d4ae9b416a7559def461e8efbde5f8913fbc5", "79b9cd586710fe2a25ab8db1efe809264baa8834586ee9db67b380fe43be8d51"},
+     "466f6515a3c89d101f2b9e838e2d4ae9b416a7559def461e8efbde5f8913fbc5", "b9fe564461ae1e3f22928cfcabfbd77ea4ef9b784417d95ee01f95b11680322c"},
     // Mixed traffic (two fleets, one switching from SUMO's model to a law) and SUMO's own
     // model driving every robot, as jamlab gave them before the redesign of issue 21 (commit
     // e2a7133 of main, which also gave every summary hash here; since then the summaries'
-// configuration records two more keys, robot.protective_stop_dwell and robot.sensing_range,
-// and nothing else in them changed).
+// configuration records five more keys, robot.protective_stop_dwell, robot.sensing_range and
+// circuit.insert_interval, insert_gap and insert_position, and nothing else in them changed).
     {"fleet-stern-ring", "stern-ring/ring.toml --set duration=60 --set fleet.av.human_until=30",
-     "f7e7fb2ad9bc88566ede6bec1281ea56fe94dbffbc5365d0423bda1d65ef151d", nullptr, "890e354cbca743805ea9376a9562e795812de562ef5d91e262b25d1f58feace2"},
+     "f7e7fb2ad9bc88566ede6bec1281ea56fe94dbffbc5365d0423bda1d65ef151d", nullptr, "a37e86d9e3e89f211b0fefced09b8ee5f9221acd4f88eadc01c556233804cfe3"},
     {"sumo-idm-20", "circuit-acc1-20.toml --set circuit.laps=5 --set control=sumo:IDM", "fc1bec3f66c3646287d173016da005f6bc17eeed86ee12aed4f622a8254fba77", nullptr,
-     "5d99d8b1f582426e45ec69c96014a2b0d0e0578d259ebe06d0d64e701f23731d"},
+     "b0d9fd6e787e93ffec27cf04f4e089657d07bec81589da54c9e2047629b3fefc"},
 };
 
 class LiteralOutputs : public ::testing::TestWithParam<LiteralRun> {};

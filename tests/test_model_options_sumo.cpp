@@ -237,6 +237,61 @@ TEST(ModelOptions, SensingRangeHidesLeadersFartherAway) {
   EXPECT_LE(farthest_damped(ranged), 17.0);
 }
 
+// circuit.placement = "insert": 20 robots enter one after another at s = 0 under each
+// control. Robot 0 stands there at t = 0; robot k's first row is at t >= 8k s, after robot
+// k - 1's, at rest at s = 0, with at least d_min free ahead and behind; every robot does its
+// laps from its entry, none collides; the same seed gives the same bytes.
+TEST(ModelOptions, InsertPlacementEntersRobotsOneAfterAnother) {
+  ScratchDirectory dir;
+  constexpr int kRobots = 20;
+  const std::string insert = " --set circuit.robots=20 --set circuit.laps=3 --set circuit.placement=insert";
+  for (const char* control : {"previous", "acc1", "acc2"}) {
+    const RunOutputs run = runCircuit(dir, control, braked(control), "--set perturbation.duration=0" + insert);
+    ASSERT_EQ(run.by_robot.size(), static_cast<std::size_t>(kRobots)) << control;
+    long entered_before = -1;
+    for (int k = 0; k < kRobots; ++k) {
+      const auto& rows = run.by_robot.at(k);
+      const long entry = rows.begin()->first;
+      const Row& first = *rows.begin()->second;
+      if (k == 0) {
+        EXPECT_EQ(entry, 0) << control;
+      } else {
+        EXPECT_GE(entry, 8L * k) << control << " robot " << k;
+        EXPECT_GT(entry, entered_before) << control << " robot " << k;
+      }
+      EXPECT_EQ(first.speed, 0.0) << control << " robot " << k;
+      EXPECT_EQ(static_cast<long>(rows.size()), rows.rbegin()->first - entry + 1) << "rows from its entry on, every step";
+      if (k > 0) {
+        EXPECT_GE(first.gap, kDmin - 1e-6) << control << " robot " << k << " room ahead";
+      }
+      // The robot behind it at its entry: its gap to the newcomer.
+      for (const auto& [robot, by_time] : run.by_robot) {
+        const auto at = by_time.find(entry);
+        if (robot != k && at != by_time.end() && at->second->leader == k) {
+          EXPECT_GE(at->second->gap, kDmin - 1e-6) << control << " robot " << k << " room behind";
+        }
+      }
+      entered_before = entry;
+    }
+    EXPECT_GE(run.results["laps"]["min"].get<int>(), 3) << control;
+  }
+  const RunOutputs again = runCircuit(dir, "acc1-again", braked("acc1"), "--set perturbation.duration=0" + insert);
+  EXPECT_EQ(readFile(dir / "acc1" / "trajectories.csv"), readFile(dir / "acc1-again" / "trajectories.csv"));
+}
+
+// Bad insert settings are refused before anything is written: one line, exit 2.
+TEST(ModelOptions, InsertPlacementRefusesBadSettings) {
+  ScratchDirectory dir;
+  writeFile(dir / "x.toml", "[circuit]\nplacement = \"insert\"\n");
+  for (const char* bad : {"--set circuit.insert_interval=-1", "--set circuit.insert_gap=6"}) {
+    const auto out = dir / "out";
+    const auto outcome = runJamlab(dir, "run " + (dir / "x.toml").string() + " " + bad + " --out " + out.string());
+    EXPECT_EQ(outcome.status, 2) << bad;
+    EXPECT_EQ(std::count(outcome.stderr_text.begin(), outcome.stderr_text.end(), '\n'), 1) << outcome.stderr_text;
+    EXPECT_FALSE(std::filesystem::exists(out)) << bad;
+  }
+}
+
 // A 3 s lag: the increase robot 0's law asks for at t = 60 is driven from t = 64; the
 // increases asked at t = 57-59 (none, it stood) are what t = 60-62 may apply.
 TEST(ModelOptions, ActuationDelayDelaysTheRestart) {

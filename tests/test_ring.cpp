@@ -63,5 +63,32 @@ TEST(Ring, AheadWrapsForward) {
   EXPECT_DOUBLE_EQ(ring.ahead(10.0, 10.0), 0.0);
 }
 
+// Two of three robots of 0.5 m on a 100 m loop at 20 and 60 m; robot 2 not on it yet.
+TEST(Ring, ARobotNotPresentIsNobodysLeaderUntilItEnters) {
+  Eigen::ArrayXd s(3);
+  s << 20.0, 60.0, 99.0;  // robot 2's position is ignored while it is absent
+  Ring ring(100.0, Eigen::ArrayXd::Constant(3, 0.5), s, {true, true, false});
+  EXPECT_EQ(ring.leader(0), 1);
+  EXPECT_EQ(ring.leader(1), 0);
+  EXPECT_EQ(ring.leader(2), -1);
+  EXPECT_TRUE(std::isinf(ring.gap()[2]));
+  EXPECT_DOUBLE_EQ(ring.gap()[1], 59.5);  // 60 → 20 round the loop, less robot 0's length
+  // Room at 0 m for a 0.5 m robot: 19.5 m to robot 0's back, 39.5 m from robot 1's front to its back.
+  EXPECT_DOUBLE_EQ(ring.roomAt(0.0, 0.5), 19.5);
+  EXPECT_DOUBLE_EQ(ring.roomAt(58.0, 0.5), 1.5);   // robot 1's back at 59.5 m
+  EXPECT_DOUBLE_EQ(ring.roomAt(21.0, 0.5), 0.5);   // robot 0's front at 20 m, our back at 20.5 m
+  EXPECT_DOUBLE_EQ(ring.roomAt(20.0, 0.5), -0.5);  // on top of robot 0
+  ring.enter(2, 0.0);
+  EXPECT_EQ(ring.leader(1), 2);
+  EXPECT_EQ(ring.leader(2), 0);
+  EXPECT_DOUBLE_EQ(ring.gap()[2], 19.5);
+  EXPECT_DOUBLE_EQ(ring.gap()[1], 39.5);
+  EXPECT_DOUBLE_EQ(ring.distance()[2], 0.0);
+  s << 21.0, 61.0, 1.0;
+  ring.update(s);
+  EXPECT_DOUBLE_EQ(ring.distance()[2], 1.0);  // its odometer counts from its entry
+  EXPECT_EQ(ring.laps(2), 0);
+}
+
 }  // namespace
 }  // namespace jamlab::circuit

@@ -31,15 +31,20 @@ void distanceToStoppedAhead(const Ring& ring, const std::vector<double>& speeds,
   const Eigen::Index n = ring.size();
   out.setConstant(n, control::kNoLeader);
   Eigen::Index first_stopped = -1;
-  for (Eigen::Index i = 0; i < n && first_stopped < 0; ++i) {
-    if (speeds[static_cast<std::size_t>(i)] < stopped) first_stopped = i;
+  Eigen::Index present = 0;  // robots on the loop (all but with the insert placement)
+  for (Eigen::Index i = 0; i < n; ++i) {
+    if (!ring.present(i)) continue;
+    ++present;
+    if (first_stopped < 0 && speeds[static_cast<std::size_t>(i)] < stopped) first_stopped = i;
   }
-  if (first_stopped < 0 || n == 1) return;
+  if (first_stopped < 0 || present == 1) return;
   std::vector<Eigen::Index> follower(static_cast<std::size_t>(n));
-  for (Eigen::Index i = 0; i < n; ++i) follower[static_cast<std::size_t>(ring.leader(i))] = i;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    if (ring.leader(i) >= 0) follower[static_cast<std::size_t>(ring.leader(i))] = i;
+  }
   double distance = control::kNoLeader;
   Eigen::Index front = first_stopped;
-  for (Eigen::Index step = 0; step < n; ++step) {
+  for (Eigen::Index step = 0; step < present; ++step) {
     const Eigen::Index self = follower[static_cast<std::size_t>(front)];
     const double gap = ring.gap()[self];
     distance = speeds[static_cast<std::size_t>(front)] < stopped ? gap : distance + lengths[front] + gap;
@@ -159,8 +164,9 @@ CircuitRun::CircuitRun(const config::Experiment& experiment, const std::filesyst
     for (const network::Segment& segment : experiment.circuit.loop.segments) segments.push_back(segment.id);
     // With fleets each group's speed is taken when its law starts to drive it (decideGroups).
     const bool take_all = experiment.fleets.empty() && !experiment.run.control.drivenBySumo();
-    session_ = sumo::openSession(
-        {configuration, directory / "sumo.log", vehicleIds(experiment.circuit.robots), segments, take_all, live_view});
+    sumo::SessionOptions options{configuration, directory / "sumo.log", vehicleIds(experiment.circuit.robots), segments,
+                                 take_all, live_view, intended.size()};
+    session_ = sumo::openSession(options);
   } catch (const sumo::LoadError& error) {
     // jamlab writes the rest of the scenario from checked input; the routes file carries the
     // free vType attributes (checked against SUMO's schema), the net is the user's own.
@@ -175,6 +181,10 @@ CircuitRun::CircuitRun(const config::Experiment& experiment, const std::filesyst
   if (experiment.output.trajectory) trajectory_.emplace(directory / "trajectories.csv", !experiment.fleets.empty());
   observations_.resize(experiment.circuit.robots);
   observations_.destination.setConstant(control::kNoDestination);  // robots never stop on the circuit
+  if (experiment.circuit.placement == config::Placement::insert) {
+    next_route_check_.assign(static_cast<std::size_t>(n), experiment.circuit.laps);
+    route_length_.assign(static_cast<std::size_t>(n), (experiment.circuit.laps + 2) * static_cast<int>(experiment.circuit.edges.size()));
+  }
   sense();
 }
 
@@ -204,7 +214,60 @@ void CircuitRun::checkLoopMatchesNet(const std::vector<double>& intended) {
     start_segments.push_back(static_cast<std::size_t>(r.edge));
     start_lane_positions.push_back(r.lane_position);
   }
+  // Robots that enter later (the insert placement) are left out until they do.
+  const std::size_t entered = intended.size();
+  start_segments.resize(static_cast<std::size_t>(c.robots), 0);
+  start_lane_positions.resize(static_cast<std::size_t>(c.robots), 0.0);
   loop_.emplace(std::move(lengths), std::move(start_segments), std::move(start_lane_positions));
+  for (std::size_t i = entered; i < static_cast<std::size_t>(c.robots); ++i) loop_->leaveOut(i);
+}
+
+// With the insert placement the robots that entered first drive more laps than `laps` + 2,
+// the length of the route they share: every `laps` laps each robot's route is checked, and
+// renewed from its current edge for laps + 3 more loops when fewer than laps + 2 are left.
+void CircuitRun::extendRoutes() {
+  const auto& c = experiment_.circuit;
+  if (c.placement != config::Placement::insert) return;
+  const auto loop_edges = static_cast<int>(c.edges.size());
+  for (Eigen::Index i = 0; i < ring_->size(); ++i) {
+    const auto robot = static_cast<std::size_t>(i);
+    if (!ring_->present(i) || ring_->laps(i) < next_route_check_[robot]) continue;
+    next_route_check_[robot] = ring_->laps(i) + c.laps;
+    const int index = session_->routeIndex(robot);
+    if (route_length_[robot] - index >= (c.laps + 2) * loop_edges) continue;
+    std::vector<std::string> route;
+    for (int k = 0; k < (c.laps + 3) * loop_edges; ++k) route.push_back(c.edges[static_cast<std::size_t>((index + k) % loop_edges)]);
+    session_->setRoute(robot, route);
+    route_length_[robot] = static_cast<int>(route.size());
+  }
+}
+
+// The insert placement: the next robot enters at rest at circuit.insert_position once its
+// time has come (robot k at k × circuit.insert_interval at the earliest, after robot k − 1)
+// and the insert gap is free ahead of and behind that place, measured as the laws measure
+// distance; at most one a step.
+void CircuitRun::insertNext() {
+  const auto& c = experiment_.circuit;
+  if (c.placement != config::Placement::insert) return;
+  Eigen::Index next = 0;
+  while (next < ring_->size() && ring_->present(next)) ++next;
+  if (next == ring_->size() || time() < static_cast<double>(next) * c.insert_interval - 1e-9) return;
+  const double room = control::interRobotDistance(experiment_.control, ring_->roomAt(c.insert_position, lengths_[next]));
+  if (room < config::insertGap(experiment_) - 1e-9) return;
+  const auto robot = static_cast<std::size_t>(next);
+  const network::Where where = c.loop.locate(c.insert_position);
+  session_->insert(robot, "loop", "robot", static_cast<int>(where.segment), where.position);
+  const sumo::RobotPlace r = session_->place(robot);
+  if (r.edge != static_cast<int>(where.segment) || std::abs(r.lane_position - where.position) > kPlacementTolerance) {
+    throw SimulationError(fmt::format("SUMO inserted robot {} at {} m of segment {} instead of {} m of segment {}", next,
+                                      r.lane_position, r.edge, where.position, where.segment));
+  }
+  route_length_[robot] = (c.laps + 2) * static_cast<int>(c.edges.size());
+  lane_positions_[robot] = where.position;
+  speeds_[robot] = 0.0;
+  loop_->enter(robot, where.segment, where.position);
+  positions_[next] = c.insert_position;
+  ring_->enter(next, c.insert_position);
 }
 
 double CircuitRun::time() const { return static_cast<double>(steps_) * experiment_.run.step_length; }
@@ -243,8 +306,12 @@ void CircuitRun::sense() {
   if (ring_) {
     ring_->update(positions_);
   } else {
-    ring_.emplace(perimeter, lengths_, positions_);
+    std::vector<bool> present(static_cast<std::size_t>(experiment_.circuit.robots));
+    for (std::size_t i = 0; i < present.size(); ++i) present[i] = session_->active(i);
+    ring_.emplace(perimeter, lengths_, positions_, std::move(present));
   }
+  insertNext();
+  extendRoutes();
 
   // What the law sees of the robot ahead is robot.sensing_delay old (the start state until
   // then): the last delay + 1 steps sit in a ring of preallocated slots, oldest read.
@@ -265,6 +332,12 @@ void CircuitRun::sense() {
   if (speed_change_.size() != ring_->size()) speed_change_.setZero(ring_->size());
   bool all_stopped = true;
   for (Eigen::Index i = 0; i < ring_->size(); ++i) {
+    if (!ring_->present(i)) {  // not on the loop yet: at rest, no leader (the ring's gap is +inf)
+      observations_.speed[i] = 0.0;
+      leader_speed[i] = 0.0;
+      observations_.leader[i] = -1;
+      continue;
+    }
     const double previous_speed = observations_.speed[i];
     const double speed = speeds_[static_cast<std::size_t>(i)];
     const double change = steps_ > 0 ? speed - previous_speed : 0.0;
@@ -396,6 +469,7 @@ void CircuitRun::record() {
   if (t < window.trajectory_from - 1e-9 || t > window.trajectory_until + 1e-9) return;
   const auto& segments = experiment_.circuit.loop.segments;
   for (Eigen::Index i = 0; i < ring_->size(); ++i) {
+    if (!ring_->present(i)) continue;
     const auto robot = static_cast<std::size_t>(i);
     const sumo::RobotDetail r = session_->detail(robot);
     output::TrajectoryRow row;

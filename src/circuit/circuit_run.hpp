@@ -88,6 +88,8 @@ class CircuitRun {
   bool finished() const;
   bool sensesStoppedAhead() const;  // the law reads the distance to the first stopped robot ahead
   void checkLoopMatchesNet(const std::vector<double>& intended_positions);
+  void insertNext();
+  void extendRoutes();
   void decideGroups();
   void applyBehaviour(double time);
 
@@ -141,6 +143,10 @@ class CircuitRun {
   long long oscillating_robot_steps_ = 0;
   std::vector<long long> stopped_steps_of_;  // per vehicle
   std::vector<long long> stop_events_of_;    // per vehicle
+  // The insert placement: per robot, the lap count at which its route is next checked, and
+  // its route's length in edges as last handed to SUMO.
+  std::vector<int> next_route_check_;
+  std::vector<int> route_length_;
 };
 
 }  // namespace jamlab::circuit

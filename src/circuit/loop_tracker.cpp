@@ -21,7 +21,8 @@ LoopTracker::LoopTracker(std::vector<double> segment_lengths, std::vector<std::s
                          std::vector<double> start_lane_positions)
     : lengths_(std::move(segment_lengths)),
       segments_(std::move(start_segments)),
-      lane_positions_(std::move(start_lane_positions)) {
+      lane_positions_(std::move(start_lane_positions)),
+      present_(segments_.size(), true) {
   for (double length : lengths_) {
     offsets_.push_back(perimeter_);
     perimeter_ += length;
@@ -32,6 +33,7 @@ void LoopTracker::update(const std::vector<double>& lane_positions, const std::v
                          double step_length, Eigen::ArrayXd& positions) {
   positions.resize(static_cast<Eigen::Index>(lane_positions.size()));
   for (std::size_t i = 0; i < lane_positions.size(); ++i) {
+    if (!present_[i]) continue;
     const double lane_position = lane_positions[i];
     if (lane_position < 0.0) throw SimulationError(fmt::format("robot {} left the loop's edges", i));
     // Where the robot's speed took it, measured from the start of its last segment; each
@@ -59,6 +61,12 @@ void LoopTracker::update(const std::vector<double>& lane_positions, const std::v
     const double s = offsets_[best] + lane_position;
     positions[static_cast<Eigen::Index>(i)] = s >= perimeter_ ? s - perimeter_ : s;
   }
+}
+
+void LoopTracker::enter(std::size_t robot, std::size_t segment, double lane_position) {
+  present_[robot] = true;
+  segments_[robot] = segment;
+  lane_positions_[robot] = lane_position;
 }
 
 }  // namespace jamlab::circuit

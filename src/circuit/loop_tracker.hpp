@@ -19,12 +19,17 @@ class LoopTracker {
   LoopTracker(std::vector<double> segment_lengths, std::vector<std::size_t> start_segments,
               std::vector<double> start_lane_positions);
 
-  // Takes each robot's new lane position [m] (negative: off the road, a SimulationError) and
-  // its speed over the last step [m/s], step_length Δt [s], and writes its loop position [m],
+  // Takes each present robot's new lane position [m] (negative: off the road, a
+  // SimulationError) and its speed over the last step [m/s], step_length Δt [s], and writes its loop position [m],
   // in [0, perimeter). A lane position that no segment explains within 1 mm is a
   // SimulationError (the robot did not drive along the loop).
   void update(const std::vector<double>& lane_positions, const std::vector<double>& speeds, double step_length,
               Eigen::ArrayXd& positions);
+
+  // A robot not on the loop yet: update() skips it (its lane position and speed are not
+  // read) until enter() says where it came onto the loop.
+  void leaveOut(std::size_t robot) { present_[robot] = false; }
+  void enter(std::size_t robot, std::size_t segment, double lane_position);
 
   std::size_t segment(std::size_t robot) const { return segments_[robot]; }
   double perimeter() const { return perimeter_; }
@@ -35,6 +40,7 @@ class LoopTracker {
   double perimeter_ = 0.0;
   std::vector<std::size_t> segments_;
   std::vector<double> lane_positions_;  // m, at the last update
+  std::vector<bool> present_;
 };
 
 }  // namespace jamlab::circuit

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numeric>
 
 #include "control/control_law.hpp"
 
@@ -19,13 +18,25 @@ Ring::Ring(double perimeter, double robot_length, const Eigen::ArrayXd& initial_
     : Ring(perimeter, Eigen::ArrayXd::Constant(initial_positions.size(), robot_length), initial_positions) {}
 
 Ring::Ring(double perimeter, const Eigen::ArrayXd& lengths, const Eigen::ArrayXd& initial_positions)
+    : Ring(perimeter, lengths, initial_positions, std::vector<bool>(static_cast<std::size_t>(initial_positions.size()), true)) {}
+
+Ring::Ring(double perimeter, const Eigen::ArrayXd& lengths, const Eigen::ArrayXd& initial_positions,
+           std::vector<bool> present)
     : perimeter_(perimeter),
       length_(lengths),
       position_(initial_positions),
       distance_(Eigen::ArrayXd::Zero(initial_positions.size())),
       gap_(initial_positions.size()),
-      order_(static_cast<std::size_t>(initial_positions.size())),
+      present_(std::move(present)),
       leader_(static_cast<std::size_t>(initial_positions.size()), -1) {
+  sortOrder();
+  computeLeadersAndGaps();
+}
+
+void Ring::enter(Eigen::Index robot, double position) {
+  present_[static_cast<std::size_t>(robot)] = true;
+  position_[robot] = position;
+  distance_[robot] = 0.0;
   sortOrder();
   computeLeadersAndGaps();
 }
@@ -35,15 +46,26 @@ double Ring::ahead(double from, double to) const {
   return d < 0.0 ? d + perimeter_ : d;
 }
 
+double Ring::roomAt(double at, double length) const {
+  double room = control::kNoLeader;
+  for (int j : order_) {
+    const double ahead_gap = ahead(at, position_[j]) - length_[j];  // its back ahead of our front
+    const double behind_gap = ahead(position_[j], at) - length;     // its front behind our back
+    room = std::min({room, ahead_gap, behind_gap});
+  }
+  return room;
+}
+
 int Ring::laps(Eigen::Index robot) const {
   return static_cast<int>(std::floor((distance_[robot] + kLapTolerance) / perimeter_));
 }
 
 void Ring::update(const Eigen::ArrayXd& positions) {
   for (Eigen::Index i = 0; i < position_.size(); ++i) {
+    if (!present_[static_cast<std::size_t>(i)]) continue;
     distance_[i] += ahead(position_[i], positions[i]);  // robots only move forward
+    position_[i] = positions[i];
   }
-  position_ = positions;
   if (!orderStillValid()) {
     sortOrder();
   }
@@ -51,7 +73,10 @@ void Ring::update(const Eigen::ArrayXd& positions) {
 }
 
 void Ring::sortOrder() {
-  std::iota(order_.begin(), order_.end(), 0);
+  order_.clear();
+  for (std::size_t i = 0; i < present_.size(); ++i) {
+    if (present_[i]) order_.push_back(static_cast<int>(i));
+  }
   std::stable_sort(order_.begin(), order_.end(), [this](int a, int b) { return position_[a] < position_[b]; });
 }
 
@@ -68,6 +93,8 @@ bool Ring::orderStillValid() const {
 
 void Ring::computeLeadersAndGaps() {
   const std::size_t n = order_.size();
+  gap_.setConstant(control::kNoLeader);  // for the robots not present
+  if (n == 0) return;
   if (n == 1) {
     leader_[static_cast<std::size_t>(order_[0])] = -1;
     gap_[order_[0]] = control::kNoLeader;

@@ -20,8 +20,17 @@ class Ring {
   Ring(double perimeter, double robot_length, const Eigen::ArrayXd& initial_positions);
   // Vehicles of different lengths [m] each (mixed traffic): the gap is to the back of the one ahead.
   Ring(double perimeter, const Eigen::ArrayXd& lengths, const Eigen::ArrayXd& initial_positions);
+  // Some vehicles not on the loop yet (present[i] false; their positions are ignored): they
+  // are nobody's leader and have none, until enter().
+  Ring(double perimeter, const Eigen::ArrayXd& lengths, const Eigen::ArrayXd& initial_positions,
+       std::vector<bool> present);
 
-  // Takes each robot's new loop position and advances odometers, laps, leaders and gaps.
+  // A vehicle comes onto the loop at `position` [m]; its odometer starts at 0.
+  void enter(Eigen::Index robot, double position);
+  bool present(Eigen::Index robot) const { return present_[static_cast<std::size_t>(robot)]; }
+
+  // Takes each robot's new loop position (ignored for one not present) and advances
+  // odometers, laps, leaders and gaps.
   void update(const Eigen::ArrayXd& positions);
 
   double perimeter() const { return perimeter_; }
@@ -29,10 +38,15 @@ class Ring {
   const Eigen::ArrayXd& position() const { return position_; }  // s [m]
   const Eigen::ArrayXd& distance() const { return distance_; }  // cumulative odometer [m]
   int laps(Eigen::Index robot) const;                            // completed laps
-  // Index of the preceding robot, or -1 when the robot is alone on the loop.
+  // Index of the preceding robot, or -1 when the robot is alone on the loop (or not on it).
   int leader(Eigen::Index robot) const { return leader_[robot]; }
-  // Bumper-to-bumper gap to the preceding robot [m]; +inf when alone.
+  // Bumper-to-bumper gap to the preceding robot [m]; +inf when alone (or not on the loop).
   const Eigen::ArrayXd& gap() const { return gap_; }
+
+  // The room for a vehicle of `length` [m] to come onto the loop with its front at `at` [m]:
+  // the smaller of the bumper gaps it would have to the present vehicle ahead and the present
+  // vehicle behind would have to it (negative where they overlap); +inf with none present.
+  double roomAt(double at, double length) const;
 
   // Forward distance from a to b along the loop, in [0, perimeter).
   double ahead(double from, double to) const;
@@ -47,7 +61,8 @@ class Ring {
   Eigen::ArrayXd position_;
   Eigen::ArrayXd distance_;
   Eigen::ArrayXd gap_;
-  std::vector<int> order_;   // robot indices by increasing loop position
+  std::vector<bool> present_;  // per robot: on the loop
+  std::vector<int> order_;   // indices of the robots present, by increasing loop position
   std::vector<int> leader_;  // per robot
 };
 

@@ -77,6 +77,15 @@ std::vector<double> initialPositions(const config::Experiment& e) {
       }
       break;
     }
+    case config::Placement::insert:
+      // Robot 0 alone at the start; the others enter later at the same place (the run).
+      if (const network::Segment* lane = internalAt(c.insert_position)) {
+        throw InputError(fmt::format("{}: circuit.insert_position: {} m lies on the junction lane '{}' [{}, {}) m; "
+                                     "SUMO inserts vehicles on edges only",
+                                     e.source.string(), c.insert_position, lane->id, lane->offset,
+                                     lane->offset + lane->length));
+      }
+      return {c.insert_position};
     case config::Placement::list:
       positions = c.positions;
       for (std::size_t k = 0; k < n; ++k) {
@@ -167,7 +176,7 @@ fs::path writeScenarioFiles(const config::Experiment& e, const std::vector<doubl
       out.print(
           "    <vehicle id=\"{}\" type=\"{}\" route=\"loop\" depart=\"0\" departEdge=\"{}\" departLane=\"0\" "
           "departPos=\"{:.6f}\" departSpeed=\"0\"/>\n",
-          vehicleId(i, positions.size()), type[i], edge, depart_pos);
+          vehicleId(i, static_cast<std::size_t>(c.robots)), type[i], edge, depart_pos);
     }
     out.print("</routes>\n");
   }

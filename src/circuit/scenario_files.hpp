@@ -15,7 +15,7 @@ namespace jamlab::circuit {
 // vehicles on edges only, so on a loop with junction lanes the even and queue placements
 // count along its edges alone (a junction lane between two robots widens their gap), a
 // listed position on a junction lane is an InputError, and so are robots that then come
-// within d_min of each other.
+// within d_min of each other. The insert placement gives robot 0's place alone.
 std::vector<double> initialPositions(const config::Experiment& experiment);
 
 // SUMO's id of a robot among `robots`: "r" and the index, zero-padded to one width so that

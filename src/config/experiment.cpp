@@ -205,6 +205,7 @@ std::string_view placementName(Placement p) {
     case Placement::even: return "even";
     case Placement::queue: return "queue";
     case Placement::list: return "list";
+    case Placement::insert: return "insert";
   }
   return "?";
 }
@@ -355,10 +356,10 @@ const std::vector<Binding>& bindings() {
       bind("circuit.placement", JAMLAB_FIELD(circuit.placement),
            [](const Value& v) {
              const std::string s = v.text();
-             for (Placement p : {Placement::even, Placement::queue, Placement::list}) {
+             for (Placement p : {Placement::even, Placement::queue, Placement::list, Placement::insert}) {
                if (s == placementName(p)) return p;
              }
-             v.fail(fmt::format("unknown placement '{}' (known: even, queue, list)", s));
+             v.fail(fmt::format("unknown placement '{}' (known: even, queue, list, insert)", s));
            }),
       bind("circuit.placement_jitter", JAMLAB_FIELD(circuit.placement_jitter), nonNegativeReal),
       bind("circuit.queue_head", JAMLAB_FIELD(circuit.queue_head), nonNegativeReal),
@@ -367,6 +368,11 @@ const std::vector<Binding>& bindings() {
            [](const Value& v) {
              return v.reals(requireNonNegative);
            }),
+      bind("circuit.insert_interval", JAMLAB_FIELD(circuit.insert_interval), nonNegativeReal),
+      // Read as written; written as the gap used (d_min when not given).
+      Binding{"circuit.insert_gap", [](const Value& v, Experiment& e) { e.circuit.insert_gap = positiveReal(v); },
+              [](const Experiment& e) { return toJson(insertGap(e)); }},
+      bind("circuit.insert_position", JAMLAB_FIELD(circuit.insert_position), nonNegativeReal),
 
       bind("plant.robots", JAMLAB_FIELD(plant.robots), [](const Value& v) { return requireInt(v, v.integer(), 1); }),
       bind("plant.net", JAMLAB_FIELD(plant.net), [](const Value& v) { return v.path(); }),
@@ -1007,6 +1013,23 @@ void validateCircuit(Experiment& e, const Origins& origins, Fail fail) {
       }
       break;
     }
+    case Placement::insert: {
+      if (!e.fleets.empty()) fail("circuit.placement", "insert does not take [[fleet]] groups; place them even or as a list");
+      if (c.insert_position >= c.perimeter) {
+        fail("circuit.insert_position", fmt::format("must lie on the loop [0, {})", c.perimeter));
+      }
+      const double gap = insertGap(e);
+      if (gap < d_min - 1e-9) fail("circuit.insert_gap", fmt::format("must be at least d_min = {} m, got {}", d_min, gap));
+      // The last robot enters with the gap free on both sides: every robot then holds its
+      // length and the gap's bumper part.
+      const double bumper_gap = e.control.inter_robot_distance == control::InterRobotDistance::centre ? gap - e.robot.length : gap;
+      const double needs = static_cast<double>(c.robots) * (e.robot.length + bumper_gap);
+      if (c.robots > 1 && needs > c.perimeter + 1e-9) {
+        fail("circuit.insert_gap", fmt::format("{} robots of {} m entering {} m apart need {} m, more than the {} m loop",
+                                               c.robots, e.robot.length, gap, needs, c.perimeter));
+      }
+      break;
+    }
     case Placement::list: {
       if (static_cast<int>(c.positions.size()) != c.robots) {
         fail("circuit.positions", fmt::format("lists {} positions for {} robots", c.positions.size(), c.robots));
@@ -1063,6 +1086,10 @@ void validateSumoModel(const Experiment& e, Fail fail) {
 
 template <class Fail>
 void validatePlant(const Experiment& e, Fail fail) {
+  if (e.circuit.placement == Placement::insert) {
+    fail("circuit.placement", "insert is for the circuit; the plant's robots start queued at the initial station and "
+                              "leave it one by one with their tasks");
+  }
   requireRobotsFit(e, fail, "plant.robots", e.plant.robots, kPlantMainLoop);
   if (e.perturbation.duration > 0.0) fail("perturbation.duration", "perturbations are for the circuit only");
   if (e.robot.sensing_delay > 0.0) fail("robot.sensing_delay", "a sensing delay is for the circuit only");

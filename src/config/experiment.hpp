@@ -27,6 +27,7 @@ enum class Placement {
   even,   // evenly spaced around the loop, at rest
   queue,  // one queue at rest, bumper gaps of circuit.queue_gap behind circuit.queue_head
   list,   // circuit.positions, one front-bumper position per robot
+  insert,  // one after another at circuit.insert_position, as SUMO inserts a flow (issue 19)
 };
 
 struct RunSettings {
@@ -67,6 +68,13 @@ struct CircuitSettings {
   // m; the even placement's error: each robot is displaced from its even position by a
   // uniform draw in [-jitter, +jitter], from run.seed. 0: exactly even (the default).
   double placement_jitter = 0.0;
+  // The insert placement: robot k enters at rest at insert_position [m along the loop] at the
+  // first step t >= k * insert_interval [s] at which robot k-1 has entered and the loop holds
+  // at least the insert gap (an inter-robot distance, as the laws measure it) free ahead of
+  // and behind that point. insert_gap as written; insertGap() gives d_min without it.
+  double insert_interval = 8.0;
+  std::optional<double> insert_gap;
+  double insert_position = 0.0;
 };
 
 // The manufacturing-transportation plant (IV-A, IV-C; docs/plant.md).
@@ -152,6 +160,9 @@ struct Experiment {
   // Mixed traffic on the circuit; empty: every vehicle drives by `control` (the default).
   std::vector<FleetSettings> fleets;
 };
+
+// The insert placement's gap [m, an inter-robot distance]: circuit.insert_gap, or d_min.
+inline double insertGap(const Experiment& e) { return e.circuit.insert_gap.value_or(e.control.min_safety_distance); }
 
 // The experiment as one fleet sees it: its control, [law], vehicle and law parameters in
 // place of the experiment's, for laws::makeLaw and the fleet's vType.

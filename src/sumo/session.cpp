@@ -11,6 +11,7 @@
 #include <libsumo/libsumo.h>
 #endif
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <exception>
@@ -90,6 +91,8 @@ class LibrarySession final : public Session {
   void addStop(std::size_t robot, const std::string& stopping_place, double duration) override;
   void resume(std::size_t robot) override;
   void remove(std::size_t robot) override;
+  void insert(std::size_t robot, const std::string& route, const std::string& type, int edge,
+              double lane_position) override;
   bool active(std::size_t robot) const override { return active_[robot]; }
   void close() override;
 
@@ -102,6 +105,7 @@ class LibrarySession final : public Session {
   std::vector<std::string> edges_;
   std::unordered_map<std::string, int> edge_index_;
   std::vector<double> commanded_;  // m/s, last speed sent per robot; NaN before the first
+  bool take_control_ = true;
 #ifdef JAMLAB_SUMO_VIA_TRACI
   GuiProcess gui_;
 #endif
@@ -110,9 +114,12 @@ class LibrarySession final : public Session {
 
 LibrarySession::LibrarySession(const SessionOptions& options)
     : vehicles_(options.vehicles),
-      active_(options.vehicles.size(), true),
+      active_(options.vehicles.size(), false),
       edges_(options.edges),
-      commanded_(options.vehicles.size(), std::numeric_limits<double>::quiet_NaN()) {
+      commanded_(options.vehicles.size(), std::numeric_limits<double>::quiet_NaN()),
+      take_control_(options.take_control) {
+  const std::size_t departing = std::min(options.departing, vehicles_.size());
+  std::fill(active_.begin(), active_.begin() + static_cast<std::ptrdiff_t>(departing), true);
   for (std::size_t k = 0; k < edges_.size(); ++k) edge_index_.emplace(edges_[k], static_cast<int>(k));
   // SUMO finds its XML schemas (for the network check) under SUMO_HOME; without it it
   // would try to fetch them from the web. Default to the installation CMake found.
@@ -123,13 +130,13 @@ LibrarySession::LibrarySession(const SessionOptions& options)
   try {
     step();
     const int present = guarded("count robots", [] { return api::Vehicle::getIDCount(); });
-    if (present != static_cast<int>(vehicles_.size())) {
-      throw SimulationError(fmt::format("SUMO inserted {} of {} robots at the start (see {})", present,
-                                        vehicles_.size(), options.log.string()));
+    if (present != static_cast<int>(departing)) {
+      throw SimulationError(fmt::format("SUMO inserted {} of {} robots at the start (see {})", present, departing,
+                                        options.log.string()));
     }
     if (options.take_control) {
-      guarded("take over the robots' speed", [this] {
-        for (const std::string& id : vehicles_) api::Vehicle::setSpeedMode(id, 0);
+      guarded("take over the robots' speed", [&] {
+        for (std::size_t i = 0; i < departing; ++i) api::Vehicle::setSpeedMode(vehicles_[i], 0);
       });
     }
   } catch (const SimulationError&) {
@@ -306,6 +313,20 @@ void LibrarySession::takeControl(std::size_t robot) {
 void LibrarySession::remove(std::size_t robot) {
   guarded(fmt::format("remove robot {}", robot), [&] { api::Vehicle::remove(vehicles_.at(robot)); });
   active_[robot] = false;
+}
+
+void LibrarySession::insert(std::size_t robot, const std::string& route, const std::string& type, int edge,
+                            double lane_position) {
+  const std::string& id = vehicles_.at(robot);
+  guarded(fmt::format("insert robot {}", robot), [&] {
+    // Added, then moved onto its lane at once: moveTo puts a vehicle that has not departed on
+    // the road where it is told, without SUMO's insertion checks, so it is there before the
+    // next step, exactly where asked.
+    api::Vehicle::add(id, route, type, "now", "first", fmt::format("{:.6f}", lane_position), "0");
+    api::Vehicle::moveTo(id, edges_.at(static_cast<std::size_t>(edge)) + "_0", lane_position);
+    if (take_control_) api::Vehicle::setSpeedMode(id, 0);
+  });
+  active_[robot] = true;
 }
 
 void LibrarySession::close() {

@@ -73,10 +73,11 @@ struct LiveView {
 struct SessionOptions {
   std::filesystem::path configuration;  // the .sumocfg
   std::filesystem::path log;            // SUMO's messages go here, not to the terminal
-  std::vector<std::string> vehicles;    // robot ids, all departing at the first step
+  std::vector<std::string> vehicles;    // robot ids; the first `departing` depart at the first step
   std::vector<std::string> edges;       // edges whose names a reading resolves to indices
   bool take_control = true;             // false: SUMO's own model drives (no speed mode 0)
   LiveView live_view;
+  std::size_t departing = static_cast<std::size_t>(-1);  // the rest enter later through insert(); default all
 };
 
 class Session {
@@ -121,6 +122,13 @@ class Session {
   virtual void addStop(std::size_t robot, const std::string& stopping_place, double duration) = 0;
   virtual void resume(std::size_t robot) = 0;  // ends the stop the robot stands at
   virtual void remove(std::size_t robot) = 0;
+  // Puts a robot that has not entered yet (beyond `departing`) on the road at once, at rest,
+  // `lane_position` [m] along `edge` (an index into the edges given at start) on route
+  // `route` with vehicle type `type`, bypassing SUMO's insertion checks (the caller has
+  // checked the room), and, with take_control, hands its speed over (speed mode 0).
+  virtual void insert(std::size_t robot, const std::string& route, const std::string& type, int edge,
+                      double lane_position) = 0;
+  // The robot is on the road: it has entered and has not been removed.
   virtual bool active(std::size_t robot) const = 0;
 
   virtual void close() = 0;
