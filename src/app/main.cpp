@@ -1,8 +1,10 @@
 // jamlab: experiments on congestion of circulating robots, driven through SUMO.
 //
 //   jamlab run experiments/<name>.toml [--set key=value]... [--out DIR] [--gui [--gui-delay MS]]
-//   jamlab sweep experiments/<sweep>.toml [-j N] [--out DIR]
-//   jamlab analyze trajectories.csv [--perimeter M] [--slow-speed V] [--cluster-gap G] [--min-duration T] [--json]
+//   jamlab sweep experiments/<sweep>.toml [-j N] [--out DIR] [--check]
+//   jamlab fit experiments/fit/<study>.toml [--trials N] [-j N] [--out DIR] [--slurm ...]
+//   jamlab analyze trajectories.csv [--perimeter M] [--slow-speed V] [--cluster-gap G] [--min-duration T]
+//                  [--min-size N] [--from T0] [--until T1] [--json]
 //
 // Exit status: 0 done; 2 bad input (nothing written); 1 the run failed (its directory
 // says why); 128 + the signal's number when SIGINT or SIGTERM stopped it (nothing written).
@@ -24,6 +26,7 @@
 #include <vector>
 
 #include "analysis/jam_metrics.hpp"
+#include "app/fit_command.hpp"
 #include "app/run_experiment.hpp"
 #include "common/errors.hpp"
 #include "common/parse_number.hpp"
@@ -143,6 +146,9 @@ struct AnalyzeRequest {
   std::optional<double> slow_speed;
   std::optional<double> cluster_gap;
   std::optional<double> min_duration;
+  std::optional<int> min_size;
+  std::optional<double> from;   // s, the window's first time
+  std::optional<double> until;  // s, its last
   bool as_json = false;
 };
 
@@ -208,13 +214,24 @@ int analyzeTrajectory(const AnalyzeRequest& request) {
   parameters.slow_speed = request.slow_speed.value_or(parameters.slow_speed);
   parameters.cluster_gap = request.cluster_gap.value_or(parameters.cluster_gap);
   parameters.min_duration = request.min_duration.value_or(parameters.min_duration);
-  const analysis::Trajectory data = analysis::readTrajectory(trajectory);
+  parameters.min_size = request.min_size.value_or(parameters.min_size);
+  if (request.from && request.until && *request.from > *request.until) {
+    throw InputError(fmt::format("--from {} s is after --until {} s", *request.from, *request.until));
+  }
+  const analysis::Trajectory whole = analysis::readTrajectory(trajectory);
   const std::optional<double> perimeter = request.perimeter ? request.perimeter : beside.perimeter;
   try {
     parameters.perimeter = analysis::checkedPerimeter(
-        data, perimeter, request.perimeter ? "--perimeter" : "circuit.perimeter of the summary.json beside it");
+        whole, perimeter, request.perimeter ? "--perimeter" : "circuit.perimeter of the summary.json beside it");
   } catch (const InputError& error) {
     throw InputError(fmt::format("{}: {}", trajectory.string(), error.what()));
+  }
+  const analysis::Trajectory data = analysis::timeWindow(whole, request.from, request.until);
+  if (data.steps.empty()) {
+    throw InputError(fmt::format("{}: no rows between {} and {} (the trajectory covers {} to {} s)",
+                                 trajectory.string(), request.from ? fmt::format("{} s", *request.from) : "the start",
+                                 request.until ? fmt::format("{} s", *request.until) : "the end", whole.times.front(),
+                                 whole.times.back()));
   }
   const analysis::JamMetrics m = analysis::analyze(data, parameters);
   const auto groups = analysis::analyzeGroups(data, parameters);
@@ -299,9 +316,13 @@ int main(int argc, char** argv) {
   sweep->add_option("--poll", slurm.poll_seconds, "With --wait: s between squeue queries (default 10)")
       ->check(CLI::PositiveNumber)
       ->needs(wait);
+  bool check_only = false;
+  CLI::Option* check = sweep->add_flag("--check", check_only,
+                                       "Only check every run's configuration (exit 2 naming the first bad one); run nothing")
+                           ->excludes(on_slurm);
   CLI::Option* on_collect = sweep->add_flag(
       "--collect", collect, "Write results.csv from the finished runs of a Slurm sweep and say what is missing");
-  on_collect->excludes(on_slurm);
+  on_collect->excludes(on_slurm)->excludes(check);
   sweep->add_option("--slurm-task", slurm_task, "One Slurm array task's runs (what the batch script runs)")
       ->group("")
       ->check(CLI::NonNegativeNumber)
@@ -339,7 +360,34 @@ int main(int argc, char** argv) {
   analyze->add_option("--min-duration", analysis_request.min_duration,
                       "s a jam must last (default: the run's jam.min_duration, else 20)")
       ->check(positive("s", true));
+  analyze->add_option("--min-size", analysis_request.min_size,
+                      "robots a jam needs at least (default: the run's jam.min_size, else 2)")
+      ->check(CLI::PositiveNumber);
+  analyze->add_option("--from", analysis_request.from, "s; analyze the rows from this time on (default: the first)");
+  analyze->add_option("--until", analysis_request.until, "s; analyze the rows up to this time (default: the last)");
   analyze->add_flag("--json", analysis_request.as_json, "Print the metrics as JSON");
+
+  app::FitRequest fit_request;
+  CLI::App* fit = app.add_subcommand("fit", "Fit parameters to an objective with Optuna over sweeps (docs/fit.md)");
+  fit->add_option("study", fit_request.study, "Study file (TOML)")->required();
+  fit->add_option("--trials", fit_request.trials, "Trials in all, those done before counted (default: the study's)")
+      ->check(CLI::PositiveNumber);
+  fit->add_option("-j,--jobs", fit_request.workers, "Runs at once (default: the number of cores)")
+      ->check(CLI::PositiveNumber);
+  fit->add_option("--out", fit_request.out, "Fit directory (default: the study's `out`, else runs/fit-<study name>)");
+  CLI::Option* fit_on_slurm =
+      fit->add_flag("--slurm", fit_request.slurm, "Run each candidate's runs as a Slurm job array (sbatch)");
+  // Each given as `jamlab sweep --slurm` takes it (docs/cluster.md).
+  for (const char* name : {"--partition", "--time", "--cpus-per-task", "--mem", "--runs-per-task", "--max-running",
+                           "--sbatch-arg", "--poll"}) {
+    fit->add_option_function<std::vector<std::string>>(
+           name,
+           [&fit_request, name](const std::vector<std::string>& values) {
+             for (const std::string& v : values) fit_request.slurm_arguments.push_back(fmt::format("{}={}", name, v));
+           },
+           fmt::format("With --slurm: as `jamlab sweep --slurm {}`", name))
+        ->needs(fit_on_slurm);
+  }
 
   try {
     app.parse(argc, argv);
@@ -352,6 +400,7 @@ int main(int argc, char** argv) {
 
   return withErrorsReported([&] {
     if (analyze->parsed()) return analyzeTrajectory(analysis_request);
+    if (fit->parsed()) return app::runFit(fit_request);
     if (sweep->parsed()) {
       if (runs_per_task->count() > 0 && !use_slurm && slurm_task < 0) {
         throw InputError("--runs-per-task: needs --slurm");
@@ -363,6 +412,10 @@ int main(int argc, char** argv) {
       const sweep::RunCommand run_in_worker = [](const sweep::RunArguments& a) {
         return withErrorsReported([&] { return runInterruptibly({a.experiment, a.overrides, a.override_base, a.out, {}}); });
       };
+      if (check_only) {
+        fmt::print("{}: {} runs, every configuration valid\n", sweep_file.string(), plan.runs.size());
+        return 0;
+      }
       if (use_slurm) return sweep::slurm::submit(plan, slurm, fs::read_symlink("/proc/self/exe"));
       if (collect) return sweep::slurm::collect(plan, slurm.wait, slurm.poll_seconds);
       if (slurm_task >= 0) return sweep::slurm::runTask(plan, slurm_task, slurm.runs_per_task, workers, run_in_worker);
