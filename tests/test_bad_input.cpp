@@ -92,7 +92,7 @@ const BadInput kCases[] = {
     {"unknown_control_in_override", "", "--set control=pid", "{file} (--set control=pid): control: unknown control 'pid' (known: previous, acc1, acc2, sumo:<model>, plugin:<file>, python:<file.py>:<class>)"},
     {"sumo_parameter_jamlab_sets", "control = \"sumo:IDM\"\n[sumo.parameters]\nminGap = 2.5\n", "", "{file}: sumo.parameters.minGap: jamlab sets this vType attribute itself (set robot.min_safety_distance)"},
     {"sumo_parameter_unknown_to_sumo", "control = \"sumo:IDM\"\n[sumo.parameters]\ndleta = 4\n", "", "{file}: sumo.parameters: SUMO refuses the robots' vehicle type: attribute 'dleta' is not declared for element 'vType'"},
-    {"unknown_placement", "[circuit]\nplacement = \"random\"\n", "", "{file}: circuit.placement: unknown placement 'random' (known: even, queue, list)"},
+    {"unknown_placement", "[circuit]\nplacement = \"random\"\n", "", "{file}: circuit.placement: unknown placement 'random' (known: even, queue, list, insert)"},
     {"no_robots", "[circuit]\nrobots = 0\n", "", "{file}: circuit.robots: must be at least 1, got 0"},
     {"laps_beyond_int", "[circuit]\nlaps = 3000000000\n", "", "{file}: circuit.laps: is too large, got 3000000000"},
     {"negative_seed", "seed = -1\n", "", "{file}: seed: must not be negative, got -1"},

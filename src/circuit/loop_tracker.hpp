@@ -20,8 +20,8 @@ class LoopTracker {
               std::vector<double> start_lane_positions);
 
   // Takes each present robot's new lane position [m] (negative: off the road, a
-  // SimulationError) and its speed over the last step [m/s], step_length Δt [s], and writes its loop position [m],
-  // in [0, perimeter). A lane position that no segment explains within 1 mm is a
+  // SimulationError) and its speed over the last step [m/s], step_length Δt [s], and writes
+  // its loop position [m], in [0, perimeter). A lane position that no segment explains within 1 mm is a
   // SimulationError (the robot did not drive along the loop).
   void update(const std::vector<double>& lane_positions, const std::vector<double>& speeds, double step_length,
               Eigen::ArrayXd& positions);
