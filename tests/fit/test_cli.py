@@ -170,3 +170,83 @@ def test_a_stopped_fit_resumes_to_what_an_uninterrupted_one_gives(jamlab, tmp_pa
     assert resumed.returncode == 0, resumed.stderr
     strip = lambda rows: [{k: v for k, v in r.items()} for r in rows]
     assert strip(read_trials(out)) == strip(read_trials(whole))
+
+
+def test_robust_mode_scores_the_worst_of_the_candidate_and_its_copies(jamlab, tmp_path):
+    # A Python objective (the run's mean velocity, read from the trajectory it is given) beside a target.
+    (tmp_path / "score.py").write_text(
+        "import csv\n"
+        "def speed(summary, trajectory):\n"
+        "    with open(trajectory) as f:\n"
+        "        speeds = [float(r['speed']) for r in csv.DictReader(f)]\n"
+        "    assert summary['results']['status'] == 'completed'\n"
+        "    return sum(speeds) / len(speeds)\n")
+    study = write_study(tmp_path, """
+        seeds = [1]
+        trials = 2
+        batch = 2
+        [sampler]
+        name = "random"
+        [[parameter]]
+        key = "robot.accelerations[0]"
+        low = 0.5
+        high = 2.5
+        [objective]
+        robust = { perturbation = 0.1 }
+        [[objective.target]]
+        field = "mean_velocity"
+        value = 6.0
+        tolerance = 0.5
+        [[objective.python]]
+        function = "score.py:speed"
+        weight = 0.5
+        """)
+    out = str(tmp_path / "fit")
+    result = fit(jamlab, study, out, "-j", "2")
+    assert result.returncode == 0, result.stderr
+    for t in read_trials(out):
+        value = float(t["robot.accelerations[0]"])
+        scores = {}
+        for variant, factor in (("base", 1.0), ("robot.accelerations-0--minus", 0.9), ("robot.accelerations-0--plus", 1.1)):
+            run = os.path.join(out, "trials", f"{int(t['trial']):04d}", variant, "runs", "seed=1")
+            with open(os.path.join(run, "summary.json")) as f:
+                summary = json.load(f)
+            assert summary["configuration"]["robot"]["accelerations"][0] == pytest.approx(min(max(value * factor, 0.5), 2.5))
+            with open(os.path.join(run, "trajectories.csv")) as f:
+                speeds = [float(r["speed"]) for r in csv.DictReader(f)]
+            scores[variant] = abs(summary["results"]["mean_velocity"] - 6.0) / 0.5 + 0.5 * sum(speeds) / len(speeds)
+        assert float(t["score"]) == pytest.approx(scores["base"], rel=1e-12)
+        assert float(t["python:speed"]) == pytest.approx(2 * (scores["base"] - float(t["target:mean_velocity"])))
+        assert float(t["robust_score"]) == pytest.approx(max(scores.values()), rel=1e-12)
+    with open(os.path.join(out, "fit.md")) as f:
+        assert "Perturbed copies" in f.read()
+
+
+def test_help_needs_no_python_and_a_missing_optuna_names_the_debian_package(jamlab, tmp_path):
+    shown = subprocess.run([jamlab, "fit", "--help"], capture_output=True, text=True)
+    assert shown.returncode == 0 and "--trials" in shown.stdout and "--slurm" in shown.stdout
+    # The driver as `jamlab fit` runs it, in a Python where `import optuna` fails.
+    driver = os.path.join(os.path.dirname(os.path.realpath(jamlab)), "..", "share", "jamlab", "python", "fit_driver.py")
+    study = write_study(tmp_path, STUDY)
+    out = tmp_path / "fit"
+    code = ("import runpy, sys; sys.modules['optuna'] = None; "
+            f"sys.argv = [{driver!r}, '--jamlab', {jamlab!r}, {study!r}, '--out', {str(out)!r}]; "
+            f"sys.path.insert(0, {os.path.dirname(driver)!r}); runpy.run_path({driver!r}, run_name='__main__')")
+    missing = subprocess.run(["/usr/bin/python3", "-c", code], capture_output=True, text=True)
+    assert missing.returncode == 2, missing.stderr
+    assert missing.stderr.strip().splitlines() == [
+        "jamlab: error: jamlab fit needs Optuna: install Debian's python3-optuna (and python3-cmaes for the cmaes sampler)"]
+    assert not out.exists()
+
+
+def test_sweep_check_checks_every_run_and_writes_nothing(jamlab, tmp_path):
+    from conftest import RING
+    sweep = tmp_path / "sweep.toml"
+    sweep.write_text(f'experiment = "{RING}"\n[[vary]]\nkey = "robot.response_time"\nvalues = [1.0, 1.5, 2.0]\n')
+    out = tmp_path / "out"
+    checked = subprocess.run([jamlab, "sweep", str(sweep), "--check", "--out", str(out)], capture_output=True, text=True)
+    assert checked.returncode == 0, checked.stderr
+    assert "3 runs, every configuration valid" in checked.stdout and not out.exists()
+    sweep.write_text(f'experiment = "{RING}"\n[[vary]]\nkey = "robot.response_time"\nvalues = [1.0, -1.0]\n')
+    refused = subprocess.run([jamlab, "sweep", str(sweep), "--check", "--out", str(out)], capture_output=True, text=True)
+    assert refused.returncode == 2 and "response_time=-1.0" in refused.stderr and not out.exists()
