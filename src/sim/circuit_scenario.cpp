@@ -32,15 +32,20 @@ void distanceToStoppedAhead(const circuit::Ring& ring, const std::vector<double>
   const Eigen::Index n = ring.size();
   out.setConstant(n, control::kNoLeader);
   Eigen::Index first_stopped = -1;
-  for (Eigen::Index i = 0; i < n && first_stopped < 0; ++i) {
-    if (speeds[static_cast<std::size_t>(i)] < stopped) first_stopped = i;
+  Eigen::Index present = 0;  // robots on the loop (all but with the insert placement)
+  for (Eigen::Index i = 0; i < n; ++i) {
+    if (!ring.present(i)) continue;
+    ++present;
+    if (first_stopped < 0 && speeds[static_cast<std::size_t>(i)] < stopped) first_stopped = i;
   }
-  if (first_stopped < 0 || n == 1) return;
+  if (first_stopped < 0 || present == 1) return;
   std::vector<Eigen::Index> follower(static_cast<std::size_t>(n));
-  for (Eigen::Index i = 0; i < n; ++i) follower[static_cast<std::size_t>(ring.leader(i))] = i;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    if (ring.leader(i) >= 0) follower[static_cast<std::size_t>(ring.leader(i))] = i;
+  }
   double distance = control::kNoLeader;
   Eigen::Index front = first_stopped;
-  for (Eigen::Index step = 0; step < n; ++step) {
+  for (Eigen::Index step = 0; step < present; ++step) {
     const Eigen::Index self = follower[static_cast<std::size_t>(front)];
     const double gap = ring.gap()[self];
     distance = speeds[static_cast<std::size_t>(front)] < stopped ? gap : distance + lengths[front] + gap;
@@ -88,6 +93,10 @@ CircuitScenario::CircuitScenario(const config::Experiment& experiment)
   stop_events_of_.assign(n, 0);
   sensed_speed_.setZero(experiment.circuit.robots);
   speed_change_.setZero(experiment.circuit.robots);
+  if (experiment.circuit.placement == config::Placement::insert) {
+    next_route_check_.assign(n, experiment.circuit.laps);
+    route_length_.assign(n, (experiment.circuit.laps + 2) * static_cast<int>(experiment.circuit.edges.size()));
+  }
 }
 
 void CircuitScenario::open(const std::filesystem::path& directory, const sumo::LiveView& live_view, bool take_control) {
@@ -97,8 +106,8 @@ void CircuitScenario::open(const std::filesystem::path& directory, const sumo::L
   try {
     std::vector<std::string> segments;  // edges and internal lanes, so that a place on either resolves
     for (const network::Segment& segment : e.circuit.loop.segments) segments.push_back(segment.id);
-    session_ = sumo::openSession(
-        {configuration, directory / "sumo.log", vehicleIds(e.circuit.robots), segments, take_control, live_view});
+    session_ = sumo::openSession({configuration, directory / "sumo.log", vehicleIds(e.circuit.robots), segments,
+                                  take_control, live_view, intended.size()});
   } catch (const sumo::LoadError& error) {
     // jamlab writes the rest of the scenario from checked input; the routes file carries the
     // free vType attributes (checked against SUMO's schema), the net is the user's own.
@@ -138,7 +147,60 @@ void CircuitScenario::checkLoopMatchesNet(const std::vector<double>& intended) {
     start_segments.push_back(static_cast<std::size_t>(r.edge));
     start_lane_positions.push_back(r.lane_position);
   }
+  // Robots that enter later (the insert placement) are left out until they do.
+  const std::size_t entered = intended.size();
+  start_segments.resize(static_cast<std::size_t>(c.robots), 0);
+  start_lane_positions.resize(static_cast<std::size_t>(c.robots), 0.0);
   loop_.emplace(std::move(lengths), std::move(start_segments), std::move(start_lane_positions));
+  for (std::size_t i = entered; i < static_cast<std::size_t>(c.robots); ++i) loop_->leaveOut(i);
+}
+
+// With the insert placement the robots that entered first drive more laps than `laps` + 2,
+// the length of the route they share: every `laps` laps each robot's route is checked, and
+// renewed from its current edge for laps + 3 more loops when fewer than laps + 2 are left.
+void CircuitScenario::extendRoutes() {
+  const auto& c = experiment_.circuit;
+  if (c.placement != config::Placement::insert) return;
+  const auto loop_edges = static_cast<int>(c.edges.size());
+  for (Eigen::Index i = 0; i < ring_->size(); ++i) {
+    const auto robot = static_cast<std::size_t>(i);
+    if (!ring_->present(i) || ring_->laps(i) < next_route_check_[robot]) continue;
+    next_route_check_[robot] = ring_->laps(i) + c.laps;
+    const int index = session_->routeIndex(robot);
+    if (route_length_[robot] - index >= (c.laps + 2) * loop_edges) continue;
+    std::vector<std::string> route;
+    for (int k = 0; k < (c.laps + 3) * loop_edges; ++k) route.push_back(c.edges[static_cast<std::size_t>((index + k) % loop_edges)]);
+    session_->setRoute(robot, route);
+    route_length_[robot] = static_cast<int>(route.size());
+  }
+}
+
+// The insert placement: the next robot enters at rest at circuit.insert_position once its
+// time has come (robot k at k × circuit.insert_interval at the earliest, after robot k − 1)
+// and the insert gap is free ahead of and behind that place, measured as the laws measure
+// distance; at most one a step.
+void CircuitScenario::insertNext(double time) {
+  const auto& c = experiment_.circuit;
+  if (c.placement != config::Placement::insert) return;
+  Eigen::Index next = 0;
+  while (next < ring_->size() && ring_->present(next)) ++next;
+  if (next == ring_->size() || time < static_cast<double>(next) * c.insert_interval - 1e-9) return;
+  const double room = control::interRobotDistance(experiment_.control, ring_->roomAt(c.insert_position, types_.lengths[next]));
+  if (room < config::insertGap(experiment_) - 1e-9) return;
+  const auto robot = static_cast<std::size_t>(next);
+  const network::Where where = c.loop.locate(c.insert_position);
+  session_->insert(robot, "loop", "robot", static_cast<int>(where.segment), where.position);
+  const sumo::RobotPlace r = session_->place(robot);
+  if (r.edge != static_cast<int>(where.segment) || std::abs(r.lane_position - where.position) > kPlacementTolerance) {
+    throw SimulationError(fmt::format("SUMO inserted robot {} at {} m of segment {} instead of {} m of segment {}", next,
+                                      r.lane_position, r.edge, where.position, where.segment));
+  }
+  route_length_[robot] = (c.laps + 2) * static_cast<int>(c.edges.size());
+  lane_positions_[robot] = where.position;
+  speeds_[robot] = 0.0;
+  loop_->enter(robot, where.segment, where.position);
+  positions_[next] = c.insert_position;
+  ring_->enter(next, c.insert_position);
 }
 
 void CircuitScenario::sense(const StepContext& step) {
@@ -147,11 +209,16 @@ void CircuitScenario::sense(const StepContext& step) {
   if (ring_) {
     ring_->update(positions_);
   } else {
-    ring_.emplace(experiment_.circuit.perimeter, types_.lengths, positions_);
+    std::vector<bool> present(static_cast<std::size_t>(experiment_.circuit.robots));
+    for (std::size_t i = 0; i < present.size(); ++i) present[i] = session_->active(i);
+    ring_.emplace(experiment_.circuit.perimeter, types_.lengths, positions_, std::move(present));
   }
+  insertNext(step.time());
+  extendRoutes();
   // Stop events and step-to-step oscillations, from the speeds of this sense and the last.
   const double stopped = experiment_.control.stopped_speed;
   for (Eigen::Index i = 0; i < ring_->size(); ++i) {
+    if (!ring_->present(i)) continue;  // not on the loop yet: at rest, no leader (the ring's gap is +inf)
     const auto robot = static_cast<std::size_t>(i);
     const double previous_speed = sensed_speed_[i];
     const double speed = speeds_[robot];
@@ -176,6 +243,7 @@ void CircuitScenario::sense(const StepContext& step) {
 void CircuitScenario::observe(StepContext& step) {
   control::Observations& o = step.observations;
   for (Eigen::Index i = 0; i < ring_->size(); ++i) {
+    if (!ring_->present(i)) continue;  // the kernel's neutral entries
     const int leader = ring_->leader(i);
     o.speed[i] = speeds_[static_cast<std::size_t>(i)];
     o.leader[i] = leader;

@@ -81,6 +81,8 @@ class CircuitScenario final : public Scenario {
 
  private:
   void checkLoopMatchesNet(const std::vector<double>& intended_positions);
+  void insertNext(double time);
+  void extendRoutes();
 
   const config::Experiment& experiment_;
   VehicleTypes types_;
@@ -98,6 +100,10 @@ class CircuitScenario final : public Scenario {
   long long oscillating_robot_steps_ = 0;
   std::vector<long long> stopped_steps_of_;  // per vehicle
   std::vector<long long> stop_events_of_;    // per vehicle
+  // The insert placement: per robot, the lap count at which its route is next checked, and
+  // its route's length in edges as last handed to SUMO.
+  std::vector<int> next_route_check_;
+  std::vector<int> route_length_;
 };
 
 }  // namespace jamlab::sim
