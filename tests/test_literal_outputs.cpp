@@ -103,7 +103,10 @@ constexpr LiteralRun kLiteralRuns[] = {
      "7b5f3589d7f0741f4774d01f23235053d2cae9e6df8c701c2c39d72c050a3774", nullptr, "c8211d90242da607af271a748d6b904e45da0abcdf24fcf906c1c0e266d7c70d"},
     {"paper-plant-acc1-10", "paper/plant-acc1-10.toml --set plant.products=20",
      "be8a704c0a99c065cc36c949d2d5ebae034eaddbf6eed378f8355ebfc283d4ec",
-     "466f6515a3c89d101f2b9e838e2d4ae9b416a7559def461e8efbde5f8913fbc5", "b9fe564461ae1e3f22928cfcabfbd77ea4ef9b784417d95ee01f95b11680322c"},
+     "466f6515a3c89d101f2b9e838e2d4ae9b416a7559def461e8efbde5f8913fbc5",
+     // Its summary also since the preset's plant file dropped noise.sigma, which the plant
+     // ignored until the kernel (that key alone differs; checked against e2a7133 on that file).
+     "8484e5a32f131e3b3eb334e567312105729f433341496b96fd5c9981ee0354a0"},
     // Mixed traffic (two fleets, one switching from SUMO's model to a law) and SUMO's own
     // model driving every robot, as jamlab gave them before the redesign of issue 21 (commit
     // e2a7133 of main, which also gave every summary hash here; since then the summaries'
