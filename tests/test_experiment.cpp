@@ -287,6 +287,15 @@ TEST(ExperimentErrors, LawReadingsAndRobotBehaviourNameTheKey) {
             file + ": damper.trigger: stopped_ahead is for the circuit only (the plant senses no path to the first "
                    "stopped robot ahead)");
   EXPECT_EQ(loadError(dir, "scenario = \"plant\"\n[damper]\ntrigger = \"congested_leader\"\n"), "");
+  // The step features of the kernel reach the plant; SUMO's models do not fit it.
+  EXPECT_EQ(loadError(dir, "scenario = \"plant\"\n[robot]\nsensing_delay = 2\n[noise]\nsigma = 0.05\n"
+                           "[perturbation]\nrobot = 9\nstart = 10\nduration = 5\n"),
+            "");
+  EXPECT_EQ(loadError(dir, "scenario = \"plant\"\n[perturbation]\nrobot = 10\nduration = 5\n"),
+            file + ": perturbation.robot: there is no robot 10 among 10 (robots count from 0)");
+  EXPECT_EQ(loadError(dir, "scenario = \"plant\"\ncontrol = \"sumo:IDM\"\n"),
+            file + ": control: the plant's merges are jamlab's own (its net has no junction logic), so SUMO's models "
+                   "would drive through them, and its stations need a law that brakes to stop on them");
   EXPECT_EQ(loadError(dir, "control = \"sumo:IDM\"\n[robot]\nrestart_wait = 5\n"),
             file + ": robot.restart_wait: applies to jamlab's controls only");
   EXPECT_EQ(loadError(dir, "control = \"sumo:IDM\"\n[robot]\nprotective_stop_dwell = 5\n"),
@@ -304,6 +313,31 @@ TEST(ExperimentErrors, LawReadingsAndRobotBehaviourNameTheKey) {
   writeFile(dir / "law.py", "class Law:\n    pass\n");
   EXPECT_EQ(loadError(dir, "control = \"python:law.py:Law\"\n[robot]\nsensing_range = 16\n"),
             file + ": robot.sensing_range: applies to jamlab's built-in laws (previous, acc1, acc2) only");
+}
+
+TEST(ExperimentErrors, InsertPlacement) {
+  ScratchDirectory dir;
+  const std::string file = (dir / "x.toml").string();
+  const std::string insert = "[circuit]\nplacement = \"insert\"\n";
+  EXPECT_EQ(loadError(dir, insert), "");
+  EXPECT_EQ(loadError(dir, insert + "insert_interval = -1\n"),
+            file + ": circuit.insert_interval: must not be negative, got -1");
+  EXPECT_EQ(loadError(dir, insert + "insert_gap = 2\n"), file + ": circuit.insert_gap: must be at least d_min = 3 m, got 2");
+  // 20 robots of 0.5 m at 6 m gaps need 130 m of the 120 m loop; 5.5 m fit (120 m).
+  EXPECT_EQ(loadError(dir, insert + "insert_gap = 6\n"),
+            file + ": circuit.insert_gap: 20 robots of 0.5 m entering 6 m apart need 130 m, more than the 120 m loop");
+  EXPECT_EQ(loadError(dir, insert + "insert_gap = 5.5\n"), "");
+  EXPECT_EQ(loadError(dir, insert + "insert_position = 120\n"), file + ": circuit.insert_position: must lie on the loop [0, 120)");
+  EXPECT_EQ(loadError(dir, "scenario = \"plant\"\n" + insert),
+            file + ": circuit.placement: insert is for the circuit; the plant's robots start queued at the initial station "
+                   "and leave it one by one with their tasks");
+  writeFile(dir / "x.toml", insert + "insert_position = 30\n");
+  const Experiment e = loadExperiment(dir / "x.toml");
+  const auto json = resolvedConfiguration(e);
+  EXPECT_EQ(json["circuit"]["placement"], "insert");
+  EXPECT_EQ(json["circuit"]["insert_interval"], 8.0);
+  EXPECT_EQ(json["circuit"]["insert_gap"], 3.0);  // d_min when not given
+  EXPECT_EQ(json["circuit"]["insert_position"], 30.0);
 }
 
 TEST(ExperimentErrors, TooManyRobotsToFitAtTheMinimumSafetyDistance) {

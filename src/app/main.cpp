@@ -121,7 +121,7 @@ int runCommand(const RunRequest& request) {
       return kExitSimulationError;
     case app::RunStatus::completed: break;
   }
-  const bool plant = experiment.run.scenario == "plant";
+  const bool plant = experiment.run.scenario == config::ScenarioKind::plant;
   const char* time_key = plant ? "operation_time" : "circulating_time";
   const auto& r = outcome.results;
   std::string control = "control " + config::controlName(experiment.run);
@@ -140,8 +140,9 @@ int runCommand(const RunRequest& request) {
           : fmt::format("{} {:.0f} s", time_key, r[time_key].get<double>());
   fmt::print("{}: {} {} robots, {}: {}, mean velocity {:.3f} m/s, {} collisions, {} teleports "
              "({:.1f} s wall) -> {}\n",
-             experiment.name, experiment.run.scenario, plant ? experiment.plant.robots : experiment.circuit.robots,
-             control, ended, r["mean_velocity"].get<double>(), r["collisions"].get<long long>(), r["teleports"].get<long long>(),
+             experiment.name, config::scenarioName(experiment.run.scenario),
+             plant ? experiment.plant.robots : experiment.circuit.robots, control, ended, r["mean_velocity"].get<double>(),
+             r["collisions"].get<long long>(), r["teleports"].get<long long>(),
              outcome.wall_time, destination.string());
   return 0;
 }

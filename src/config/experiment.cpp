@@ -205,10 +205,12 @@ std::string_view placementName(Placement p) {
     case Placement::even: return "even";
     case Placement::queue: return "queue";
     case Placement::list: return "list";
+    case Placement::insert: return "insert";
   }
   return "?";
 }
 nlohmann::ordered_json toJson(Placement p) { return std::string(placementName(p)); }
+nlohmann::ordered_json toJson(ScenarioKind kind) { return std::string(scenarioName(kind)); }
 nlohmann::ordered_json toJson(const plant::DwellRange& r) { return {r.min, r.max}; }
 std::string_view assignmentName(plant::AssignmentRule rule) {
   return rule == plant::AssignmentRule::even ? "even" : "fifo";
@@ -303,9 +305,11 @@ const std::vector<Binding>& bindings() {
   static const std::vector<Binding> table = {
       bind("scenario", JAMLAB_FIELD(run.scenario),
            [](const Value& v) {
-             std::string s = v.text();
-             if (s != "circuit" && s != "plant") v.fail(fmt::format("unknown scenario '{}' (known: circuit, plant)", s));
-             return s;
+             const std::string s = v.text();
+             for (auto kind : {ScenarioKind::circuit, ScenarioKind::plant}) {
+               if (s == scenarioName(kind)) return kind;
+             }
+             v.fail(fmt::format("unknown scenario '{}' (known: circuit, plant)", s));
            }),
       Binding{"control",
               [](const Value& v, Experiment& e) {
@@ -355,10 +359,10 @@ const std::vector<Binding>& bindings() {
       bind("circuit.placement", JAMLAB_FIELD(circuit.placement),
            [](const Value& v) {
              const std::string s = v.text();
-             for (Placement p : {Placement::even, Placement::queue, Placement::list}) {
+             for (Placement p : {Placement::even, Placement::queue, Placement::list, Placement::insert}) {
                if (s == placementName(p)) return p;
              }
-             v.fail(fmt::format("unknown placement '{}' (known: even, queue, list)", s));
+             v.fail(fmt::format("unknown placement '{}' (known: even, queue, list, insert)", s));
            }),
       bind("circuit.placement_jitter", JAMLAB_FIELD(circuit.placement_jitter), nonNegativeReal),
       bind("circuit.queue_head", JAMLAB_FIELD(circuit.queue_head), nonNegativeReal),
@@ -367,6 +371,11 @@ const std::vector<Binding>& bindings() {
            [](const Value& v) {
              return v.reals(requireNonNegative);
            }),
+      bind("circuit.insert_interval", JAMLAB_FIELD(circuit.insert_interval), nonNegativeReal),
+      // Read as written; written as the gap used (d_min when not given).
+      Binding{"circuit.insert_gap", [](const Value& v, Experiment& e) { e.circuit.insert_gap = positiveReal(v); },
+              [](const Experiment& e) { return toJson(insertGap(e)); }},
+      bind("circuit.insert_position", JAMLAB_FIELD(circuit.insert_position), nonNegativeReal),
 
       bind("plant.robots", JAMLAB_FIELD(plant.robots), [](const Value& v) { return requireInt(v, v.integer(), 1); }),
       bind("plant.net", JAMLAB_FIELD(plant.net), [](const Value& v) { return v.path(); }),
@@ -897,7 +906,10 @@ void resolveLoop(Experiment& e, const Origins& origins, Fail fail) {
 template <class Fail>
 void validateFleets(Experiment& e, const Origins& origins, Fail fail) {
   if (e.fleets.empty()) return;
-  if (e.run.scenario == "plant") fail("fleet", "mixed traffic ([[fleet]]) runs on the circuit only, not on the plant");
+  if (e.run.scenario == ScenarioKind::plant) {
+    fail("fleet", "the plant holds one type of robot: where a robot stands at a station, where the queue at the initial "
+                  "station starts and how far apart robots merge all follow robot.length and d_min of the experiment");
+  }
   int total = 0;
   for (const FleetSettings& f : e.fleets) total += f.count;
   if (origins.count("circuit.robots") > 0 && e.circuit.robots != total) {
@@ -978,6 +990,21 @@ void checkFleetsFit(const Experiment& e, Fail fail) {
   }
 }
 
+// The perturbation brakes one of the scenario's `robots`, within the run.
+template <class Fail>
+void validatePerturbation(const Experiment& e, int robots, Fail fail) {
+  if (e.perturbation.duration > 0.0 && e.perturbation.robot >= robots) {
+    fail("perturbation.robot", fmt::format("there is no robot {} among {} (robots count from 0)", e.perturbation.robot, robots));
+  }
+  if (e.perturbation.duration >= e.run.stall_time) {
+    fail("stall_time", fmt::format("must be longer than perturbation.duration = {} s, or the braking reads as a deadlock",
+                                   e.perturbation.duration));
+  }
+  if (e.perturbation.duration > 0.0 && e.perturbation.start >= e.run.max_time) {
+    fail("perturbation.start", fmt::format("{} s is not before max_time = {} s", e.perturbation.start, e.run.max_time));
+  }
+}
+
 template <class Fail>
 void validateCircuit(Experiment& e, const Origins& origins, Fail fail) {
   const auto& c = e.circuit;
@@ -1015,6 +1042,23 @@ void validateCircuit(Experiment& e, const Origins& origins, Fail fail) {
       }
       break;
     }
+    case Placement::insert: {
+      if (!e.fleets.empty()) fail("circuit.placement", "insert does not take [[fleet]] groups; place them even or as a list");
+      if (c.insert_position >= c.perimeter) {
+        fail("circuit.insert_position", fmt::format("must lie on the loop [0, {})", c.perimeter));
+      }
+      const double gap = insertGap(e);
+      if (gap < d_min - 1e-9) fail("circuit.insert_gap", fmt::format("must be at least d_min = {} m, got {}", d_min, gap));
+      // The last robot enters with the gap free on both sides: every robot then holds its
+      // length and the gap's bumper part.
+      const double bumper_gap = e.control.inter_robot_distance == control::InterRobotDistance::centre ? gap - e.robot.length : gap;
+      const double needs = static_cast<double>(c.robots) * (e.robot.length + bumper_gap);
+      if (c.robots > 1 && needs > c.perimeter + 1e-9) {
+        fail("circuit.insert_gap", fmt::format("{} robots of {} m entering {} m apart need {} m, more than the {} m loop",
+                                               c.robots, e.robot.length, gap, needs, c.perimeter));
+      }
+      break;
+    }
     case Placement::list: {
       if (static_cast<int>(c.positions.size()) != c.robots) {
         fail("circuit.positions", fmt::format("lists {} positions for {} robots", c.positions.size(), c.robots));
@@ -1035,16 +1079,7 @@ void validateCircuit(Experiment& e, const Origins& origins, Fail fail) {
     }
   }
   if (!e.fleets.empty()) checkFleetsFit(e, fail);
-  if (e.perturbation.duration > 0.0 && e.perturbation.robot >= c.robots) {
-    fail("perturbation.robot", fmt::format("there is no robot {} among {} (robots count from 0)", e.perturbation.robot, c.robots));
-  }
-  if (e.perturbation.duration >= e.run.stall_time) {
-    fail("stall_time", fmt::format("must be longer than perturbation.duration = {} s, or the braking reads as a deadlock",
-                                   e.perturbation.duration));
-  }
-  if (e.perturbation.duration > 0.0 && e.perturbation.start >= e.run.max_time) {
-    fail("perturbation.start", fmt::format("{} s is not before max_time = {} s", e.perturbation.start, e.run.max_time));
-  }
+  validatePerturbation(e, c.robots, fail);
 }
 
 // SUMO's models drive by themselves; the perturbation takes a robot over through libsumo
@@ -1052,7 +1087,10 @@ void validateCircuit(Experiment& e, const Origins& origins, Fail fail) {
 // which SUMO's models do not have.
 template <class Fail>
 void validateSumoModel(const Experiment& e, Fail fail) {
-  if (e.run.scenario == "plant") fail("control", "SUMO's models run on the circuit only");
+  if (e.run.scenario == ScenarioKind::plant) {
+    fail("control", "the plant's merges are jamlab's own (its net has no junction logic), so SUMO's models would drive "
+                    "through them, and its stations need a law that brakes to stop on them");
+  }
   if (e.noise.sigma > 0.0) {
     fail("noise.sigma", "applies to jamlab's controls only (their free-driving mode 3); for SUMO's Krauss model use "
                         "sumo.sigma, or seed a jam in any model with [perturbation]");
@@ -1071,9 +1109,12 @@ void validateSumoModel(const Experiment& e, Fail fail) {
 
 template <class Fail>
 void validatePlant(const Experiment& e, Fail fail) {
+  if (e.circuit.placement == Placement::insert) {
+    fail("circuit.placement", "insert is for the circuit; the plant's robots start queued at the initial station and "
+                              "leave it one by one with their tasks");
+  }
   requireRobotsFit(e, fail, "plant.robots", e.plant.robots, kPlantMainLoop);
-  if (e.perturbation.duration > 0.0) fail("perturbation.duration", "perturbations are for the circuit only");
-  if (e.robot.sensing_delay > 0.0) fail("robot.sensing_delay", "a sensing delay is for the circuit only");
+  validatePerturbation(e, e.plant.robots, fail);
   if (e.control.trigger == control::DamperTrigger::stopped_ahead) {
     fail("damper.trigger", "stopped_ahead is for the circuit only (the plant senses no path to the first stopped robot ahead)");
   }
@@ -1160,7 +1201,7 @@ void validate(Experiment& e, const Origins& origins) {
                                            : std::any_of(e.fleets.begin(), e.fleets.end(),
                                                          [](const FleetSettings& f) { return f.lawDriven(); });
   if (!law_driven) validateSumoModel(e, fail);
-  if (e.run.scenario == "plant") {
+  if (e.run.scenario == ScenarioKind::plant) {
     validatePlant(e, fail);
   } else {
     validateCircuit(e, origins, fail);
@@ -1238,6 +1279,8 @@ std::vector<std::string_view> sumoOutputNames() {
   for (const SumoOutput& output : kSumoOutputs) names.push_back(output.name);
   return names;
 }
+
+std::string_view scenarioName(ScenarioKind kind) { return kind == ScenarioKind::plant ? "plant" : "circuit"; }
 
 std::string controlName(const RunSettings& run) {
   return run.control.name();
