@@ -53,13 +53,28 @@ std::string withoutSourceDirectory(std::string text) {
   return text;
 }
 
+// Keys of the resolved configuration added since the golden record (main e2a7133), each a
+// model option off by default whose reading and default test_experiment.cpp checks: a new
+// option adds its key here rather than changing every summary hash below, so the hashes keep
+// saying that nothing else in any summary changed.
+constexpr const char* kKeysAddedSinceTheRecord[] = {
+    "/configuration/robot/protective_stop_dwell",
+    "/configuration/robot/sensing_range",
+    "/configuration/robot/protective_stop",
+    "/configuration/robot/protective_stop_dwell_spread",
+};
+
 // summary.json as two builds and two runs of the same experiment write it alike: without the
-// build id, jamlab's version, the wall time and the checkout's path.
+// build id, jamlab's version, the wall time, the checkout's path and the keys added since.
 std::string comparableSummary(const std::filesystem::path& file) {
   nlohmann::ordered_json summary = nlohmann::ordered_json::parse(readFile(file));
   summary.erase("jamlab_build");
   summary.erase("jamlab_version");
   summary["results"].erase("wall_time");
+  for (const char* key : kKeysAddedSinceTheRecord) {
+    const nlohmann::ordered_json::json_pointer pointer(key);
+    if (summary.contains(pointer)) summary[pointer.parent_pointer()].erase(pointer.back());
+  }
   return withoutSourceDirectory(summary.dump(2));
 }
 
@@ -76,43 +91,41 @@ struct LiteralRun {
 // and ACC (II)'s dampers act; the 20-robot ones are the paper's circuit, jam-free.
 constexpr LiteralRun kLiteralRuns[] = {
     {"previous-20", "circuit-previous-20.toml --set circuit.laps=20",
-     "a4896c292f2ac08b90d6b3d0b30981337c322390265a9352f32c7489ce8a1a2a", nullptr, "7bef15c7bdae6764e7a20de6294774cd08b4cb055a400bea08c048749c0ea997"},
+     "a4896c292f2ac08b90d6b3d0b30981337c322390265a9352f32c7489ce8a1a2a", nullptr, "cf47028e2b06c2f5b5d50b4cd6c5c81890bcfd79df1dba629bc5084cbd466166"},
     {"acc1-20", "circuit-acc1-20.toml --set circuit.laps=20",
-     "a4896c292f2ac08b90d6b3d0b30981337c322390265a9352f32c7489ce8a1a2a", nullptr, "e08fac9ec8bf37f3a0279155b8f094369aeb324224da9d6b265e34921d188da8"},
+     "a4896c292f2ac08b90d6b3d0b30981337c322390265a9352f32c7489ce8a1a2a", nullptr, "6548281c5b96a6178a147e1d248818d5cc855ed45a3cfaa01573ca0c080c2c05"},
     {"acc2-20", "circuit-acc2-20.toml --set circuit.laps=20",
-     "8c253388d7e3d586d172920a09a11c0a84afc306f7c01b3e98ebfbccb1c8f0ad", nullptr, "21d046c1b950fd6e3d9ab7b67c59319e6166cee881d88e46f025e691d5423c0f"},
+     "8c253388d7e3d586d172920a09a11c0a84afc306f7c01b3e98ebfbccb1c8f0ad", nullptr, "815405d74629aecc9cacb9f31eebaa4a3ed5bf9ab79acef42eb10a7b47de5122"},
     {"acc1-3-braked",
      "circuit-acc1-20.toml --set circuit.robots=3 --set circuit.laps=5 --set perturbation.robot=1 "
      "--set perturbation.start=60 --set perturbation.duration=60",
-     "f736334e24cffdf070e284f2f67937d450fa94d58e1da3825d48af1b3e94432f", nullptr, "811b1608045adedcea127afe00f9c22c13087433e0b2a0d38a492f5552283ebc"},
+     "f736334e24cffdf070e284f2f67937d450fa94d58e1da3825d48af1b3e94432f", nullptr, "ff5af6ce7ea4bed86fe1f48aee593c6ef38975efecbc998a621d5f4eef62921a"},
     {"acc2-6-braked",
      "circuit-acc2-20.toml --set circuit.robots=6 --set circuit.laps=5 --set perturbation.robot=2 "
      "--set perturbation.start=60 --set perturbation.duration=30",
-     "20c07f4666cc38d4e56e82cb7fb1413099498cd1daf38c0f5b30164268eae13d", nullptr, "56fc7700b341a974e7a88c1b6778f5ba574317bf3b067c098c503b8cf257df02"},
+     "20c07f4666cc38d4e56e82cb7fb1413099498cd1daf38c0f5b30164268eae13d", nullptr, "e40a2ff19f490ca63621a82abd731b07a9e9cd41103c0cd7301b64cd36914e71"},
     {"plant-acc1-10", "plant-acc1-10.toml --set plant.products=20",
      "0b1d6a35601d730b9a5b9b7c74c8cf969973298b992221d85dfa3a0718630abc",
-     "dfe16d22e4ecebe1a766fb71b51757acb8439117d1897ed5029b89e8154abc4c", "3aa283c09a7c64de6a0f0bb8b5fde1136bddb01a98305d8e4a0820839622171a"},
+     "dfe16d22e4ecebe1a766fb71b51757acb8439117d1897ed5029b89e8154abc4c", "5ee60cb4601606b7ecdd8d236464164410c1551d7ed0d0a5b9667b8d58a6ef8a"},
     // The paper preset (experiments/paper/, every option on) as jamlab gave it before its laws
     // moved behind the law interface (commit a8bb9ed): the interface, user laws and fleets
     // change nothing a built-in law does.
     {"paper-previous-20", "paper/circuit-previous-20.toml --set circuit.laps=20",
-     "29d8bcaa10816b0874c96a40b9c605514f8c542d49dfcc18aba817a7a8c27d7f", nullptr, "05f4369773b93d84ab391b095fe836d1772e40f6a1067291c2d78ed7fdca8db2"},
+     "29d8bcaa10816b0874c96a40b9c605514f8c542d49dfcc18aba817a7a8c27d7f", nullptr, "5411dbf860ddfc5bf2fdd892fc19829f6bb4c2456ca8f120d3040960898e771d"},
     {"paper-acc1-20", "paper/circuit-acc1-20.toml --set circuit.laps=20",
-     "6392b45afa6ee43d5f3d7c5cd8fc041660362b9547d9e0e4d60846c7c207cfe1", nullptr, "9afa8b74d601ecc6003bbe05277ff5909803d20d4f61b6821ffafddfc36af67d"},
+     "6392b45afa6ee43d5f3d7c5cd8fc041660362b9547d9e0e4d60846c7c207cfe1", nullptr, "e4bdb7394e1e22e38f082e35c4400346621a25e6bc0f04c8781241d5c4029ffd"},
     {"paper-acc2-20", "paper/circuit-acc2-20.toml --set circuit.laps=20",
-     "7b5f3589d7f0741f4774d01f23235053d2cae9e6df8c701c2c39d72c050a3774", nullptr, "c3ddeefb180c56ad462552e49488719479f5903a971eebabdf7ea12a09b2217c"},
+     "7b5f3589d7f0741f4774d01f23235053d2cae9e6df8c701c2c39d72c050a3774", nullptr, "82b2da4b4b6c714ff8d1152aa09ba392d19629cd73870556b5dc0fa93cffc96c"},
     {"paper-plant-acc1-10", "paper/plant-acc1-10.toml --set plant.products=20",
      "be8a704c0a99c065cc36c949d2d5ebae034eaddbf6eed378f8355ebfc283d4ec",
-     "466f6515a3c89d101f2b9e838e2d4ae9b416a7559def461e8efbde5f8913fbc5", "79b9cd586710fe2a25ab8db1efe809264baa8834586ee9db67b380fe43be8d51"},
+     "466f6515a3c89d101f2b9e838e2d4ae9b416a7559def461e8efbde5f8913fbc5", "79e55e853daf05c5f6d9a05ba629fba3540674e8c749b5a53437999d70377d1f"},
     // Mixed traffic (two fleets, one switching from SUMO's model to a law) and SUMO's own
     // model driving every robot, as jamlab gave them before the redesign of issue 21 (commit
-    // e2a7133 of main, which also gave every summary hash here; since then the summaries'
-// configuration records two more keys, robot.protective_stop_dwell and robot.sensing_range,
-// and nothing else in them changed).
+    // e2a7133 of main, which also gave every summary hash here).
     {"fleet-stern-ring", "stern-ring/ring.toml --set duration=60 --set fleet.av.human_until=30",
-     "f7e7fb2ad9bc88566ede6bec1281ea56fe94dbffbc5365d0423bda1d65ef151d", nullptr, "890e354cbca743805ea9376a9562e795812de562ef5d91e262b25d1f58feace2"},
+     "f7e7fb2ad9bc88566ede6bec1281ea56fe94dbffbc5365d0423bda1d65ef151d", nullptr, "c9d822df786797e2ff704b890509dd24a28f8dbc6bbe4e2792da9e47ceff611e"},
     {"sumo-idm-20", "circuit-acc1-20.toml --set circuit.laps=5 --set control=sumo:IDM", "fc1bec3f66c3646287d173016da005f6bc17eeed86ee12aed4f622a8254fba77", nullptr,
-     "5d99d8b1f582426e45ec69c96014a2b0d0e0578d259ebe06d0d64e701f23731d"},
+     "ac941a559912d81335c75125faa9769017ca698c11ac1e063cfc5d50cf957308"},
 };
 
 class LiteralOutputs : public ::testing::TestWithParam<LiteralRun> {};

@@ -217,6 +217,41 @@ TEST(ModelOptions, ProtectiveStopDwellHoldsOnlyAfterASafetyHalt) {
   EXPECT_GT(damper_halts_released, 0);
 }
 
+// robot.protective_stop = mode_one, the braked previous control: robot 0's halt in mode 1 is
+// held for the 40 s dwell, while the followers' halts in mode 2 (stopping d_min short) are
+// released as soon as the law asks; with a spread of 0.5 every safety halt is held at least
+// 20 s (the spread's upper end is the unit test's), and the run is the same for the same seed.
+TEST(ModelOptions, ProtectiveStopModeOneHoldsOnlyModeOneHalts) {
+  ScratchDirectory dir;
+  constexpr int kDwell = 40;
+  const RunOutputs run = runCircuit(dir, "mode-one", braked("previous"),
+                                    "--set robot.protective_stop_dwell=40 --set robot.protective_stop=mode_one");
+  int mode_one = 0;
+  int mode_two_released = 0;
+  for (const Halt& h : halts(run)) {
+    if (h.mode == 1) {
+      ++mode_one;
+      EXPECT_TRUE(heldAtZero(run, h.robot, h.time, kDwell)) << "robot " << h.robot << " halted at " << h.time;
+    } else if (h.mode == 2 && !heldAtZero(run, h.robot, h.time, kDwell)) {
+      ++mode_two_released;
+    }
+  }
+  EXPECT_GT(mode_one, 0);
+  EXPECT_GT(mode_two_released, 0);
+
+  const std::string spread = "--set robot.protective_stop_dwell=40 --set robot.protective_stop_dwell_spread=0.5";
+  const RunOutputs spread_run = runCircuit(dir, "spread", braked("previous"), spread);
+  const RunOutputs again = runCircuit(dir, "again", braked("previous"), spread);
+  EXPECT_EQ(readFile(dir / "spread" / "trajectories.csv"), readFile(dir / "again" / "trajectories.csv"));
+  int safety_halts = 0;
+  for (const Halt& h : halts(spread_run)) {
+    if (h.mode != 1 && h.mode != 2) continue;
+    ++safety_halts;
+    EXPECT_TRUE(heldAtZero(spread_run, h.robot, h.time, kDwell / 2)) << "robot " << h.robot << " at " << h.time;
+  }
+  EXPECT_GT(safety_halts, 1);
+}
+
 // robot.sensing_range = 17 m, three robots: ACC (I) behind the stopped robot 0 damps from
 // 33 m on in the literal reading, and only within 17 m with the range (above the end of the
 // objective control area at the speed limit, 16.1 m, so nobody meets a stopped robot too fast

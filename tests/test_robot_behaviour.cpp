@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <set>
 #include <vector>
 
 #include "control/robot_behaviour.hpp"
@@ -242,6 +243,52 @@ TEST(ProtectiveStopDwell, NoHaltWithoutMovingFirst) {
   Robots fresh(p);
   EXPECT_EQ(fresh.step(0.0005, 0.0, 2, 3.0), 0.0);  // from below stopped_speed: no halt
   EXPECT_NEAR(fresh.step(0.0, 0.05, 3, 3.1), 0.05, kTight);
+}
+
+// protective_stop = mode_one: only a halt in mode 1 (d_min breached) is protective; mode 2's
+// planned stop d_min short is released at once.
+TEST(ProtectiveStopDwell, ModeOneReadingHoldsOnlyModeOneHalts) {
+  RobotBehaviourParameters p;
+  p.protective_stop_dwell = 2.0;
+  p.protective_stop = ProtectiveStop::mode_one;
+  Robots robots(p);
+  EXPECT_NEAR(robots.step(0.15, 0.0, 2, 3.1), 0.0, kTight);   // mode 2 halt: not protective
+  EXPECT_NEAR(robots.step(0.0, 0.05, 3, 5.0), 0.05, kTight);  // released at once
+  EXPECT_NEAR(robots.step(0.05, 0.0, 1, 2.9), 0.0, kTight);   // mode 1 halt
+  EXPECT_EQ(robots.step(0.0, 0.05, 3, 5.0), 0.0);
+  EXPECT_EQ(robots.step(0.0, 0.05, 3, 5.0), 0.0);
+  EXPECT_NEAR(robots.step(0.0, 0.05, 3, 5.0), 0.05, kTight);
+}
+
+// Steps robot 0 through a mode-1 halt and counts the steps it is then held at 0.
+int heldAfterHalt(Robots& robots) {
+  robots.step(0.1, 0.0, 1, 2.9);
+  int held = 0;
+  while (robots.step(0.0, 0.05, 3, 5.0) == 0.0) ++held;
+  robots.step(0.05, 0.1, 3, 5.0);  // moving again
+  return held;
+}
+
+// protective_stop_dwell_spread = 0.5 of 10 s: every dwell lies in [5, 15] whole steps, they
+// differ, the same seed gives the same dwells, and the draws leave the braking/restart stream
+// (uniform()) untouched.
+TEST(ProtectiveStopDwell, SpreadDrawsEachDwellWithinItsRange) {
+  RobotBehaviourParameters p;
+  p.protective_stop_dwell = 10.0;
+  p.protective_stop_dwell_spread = 0.5;
+  Robots robots(p, {}, 7);
+  Robots again(p, {}, 7);
+  std::vector<int> dwells;
+  for (int k = 0; k < 40; ++k) {
+    dwells.push_back(heldAfterHalt(robots));
+    EXPECT_EQ(heldAfterHalt(again), dwells.back()) << "halt " << k;
+  }
+  EXPECT_GE(*std::min_element(dwells.begin(), dwells.end()), 5);
+  EXPECT_LE(*std::max_element(dwells.begin(), dwells.end()), 15);
+  EXPECT_GT(std::set<int>(dwells.begin(), dwells.end()).size(), 5u);
+  RobotBehaviourParameters plain;
+  Robots untouched(plain, {}, 7);
+  EXPECT_EQ(robots.behaviour().uniform(), untouched.behaviour().uniform());
 }
 
 // actuation_delay = 2 at a steady 1 m/s: an increase commanded at step 2 takes effect at

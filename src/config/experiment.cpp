@@ -199,6 +199,7 @@ nlohmann::ordered_json toJson(control::StoppedReference reference) {
   return std::string(control::stoppedReferenceName(reference));
 }
 nlohmann::ordered_json toJson(control::ObjectiveArea area) { return std::string(control::objectiveAreaName(area)); }
+nlohmann::ordered_json toJson(control::ProtectiveStop stop) { return std::string(control::protectiveStopName(stop)); }
 
 std::string_view placementName(Placement p) {
   switch (p) {
@@ -430,6 +431,14 @@ const std::vector<Binding>& bindings() {
       bind("robot.restart_at_start", JAMLAB_FIELD(behaviour.restart_at_start), [](const Value& v) { return v.boolean(); }),
       bind("robot.release_delay", JAMLAB_FIELD(behaviour.release_delay), nonNegativeReal),
       bind("robot.protective_stop_dwell", JAMLAB_FIELD(behaviour.protective_stop_dwell), nonNegativeReal),
+      bind("robot.protective_stop", JAMLAB_FIELD(behaviour.protective_stop),
+           reading(control::parseProtectiveStop, "safety_modes, mode_one")),
+      bind("robot.protective_stop_dwell_spread", JAMLAB_FIELD(behaviour.protective_stop_dwell_spread),
+           [](const Value& v) {
+             const double x = v.real();
+             if (!(x >= 0.0 && x < 1.0)) v.fail(fmt::format("must lie in [0, 1) (a fraction of the dwell), got {}", x));
+             return x;
+           }),
       bind("robot.actuation_delay", JAMLAB_FIELD(behaviour.actuation_delay), nonNegativeReal),
       bind("robot.acceleration_band_speeds", JAMLAB_FIELD(control.acceleration.band_speeds),
            [](const Value& v) {
@@ -1103,6 +1112,15 @@ void validate(Experiment& e, const Origins& origins) {
     const double steps = seconds / e.run.step_length;
     if (std::abs(steps - std::round(steps)) > 1e-9) {
       fail(key, fmt::format("must be a whole number of steps of {} s, got {}", e.run.step_length, seconds));
+    }
+  }
+  // The dwell's reading and spread shape a dwell; without one they would be silently inert.
+  if (e.behaviour.protective_stop_dwell == 0.0) {
+    if (e.behaviour.protective_stop != control::ProtectiveStop::safety_modes) {
+      fail("robot.protective_stop", "needs robot.protective_stop_dwell > 0 (there is no dwell to assign)");
+    }
+    if (e.behaviour.protective_stop_dwell_spread > 0.0) {
+      fail("robot.protective_stop_dwell_spread", "needs robot.protective_stop_dwell > 0 (there is no dwell to spread)");
     }
   }
   if (e.control.inter_robot_distance == control::InterRobotDistance::centre &&

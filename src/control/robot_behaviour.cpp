@@ -9,15 +9,31 @@ namespace {
 // Mixed into the seed so that this generator's stream differs from the speed noise's, which
 // the runs seed with run.seed alone.
 constexpr std::uint32_t kStreamTag = 0x726f626fu;  // "robo"
+constexpr std::uint32_t kDwellStreamTag = 0x6477656cu;  // "dwel"
 
 int wholeSteps(double seconds, double step) { return static_cast<int>(std::lround(seconds / step)); }
 
 }  // namespace
 
+bool parseProtectiveStop(std::string_view name, ProtectiveStop& stop) {
+  for (auto candidate : {ProtectiveStop::safety_modes, ProtectiveStop::mode_one}) {
+    if (name == protectiveStopName(candidate)) {
+      stop = candidate;
+      return true;
+    }
+  }
+  return false;
+}
+
+std::string_view protectiveStopName(ProtectiveStop stop) {
+  return stop == ProtectiveStop::mode_one ? "mode_one" : "safety_modes";
+}
+
 RobotBehaviour::RobotBehaviour(RobotBehaviourParameters parameters, const ControlParameters& control, double step,
                                std::uint64_t seed, Eigen::Index robots)
     : parameters_(parameters),
       control_(control),
+      step_(step),
       restart_wait_steps_(wholeSteps(parameters.restart_wait, step)),
       release_delay_steps_(wholeSteps(parameters.release_delay, step)),
       protective_stop_dwell_steps_(wholeSteps(parameters.protective_stop_dwell, step)),
@@ -29,6 +45,16 @@ RobotBehaviour::RobotBehaviour(RobotBehaviourParameters parameters, const Contro
       increases_(static_cast<std::size_t>(actuation_delay_steps_), Eigen::ArrayXd(robots)) {
   std::seed_seq sequence{static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32), kStreamTag};
   source_.seed(sequence);
+  std::seed_seq dwell_sequence{static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32),
+                               kDwellStreamTag};
+  dwell_source_.seed(dwell_sequence);
+}
+
+int RobotBehaviour::dwellSteps() {
+  if (parameters_.protective_stop_dwell_spread == 0.0) return protective_stop_dwell_steps_;
+  const double u = static_cast<double>(dwell_source_() >> 11) * 0x1.0p-53;
+  const double factor = 1.0 + parameters_.protective_stop_dwell_spread * (2.0 * u - 1.0);
+  return wholeSteps(parameters_.protective_stop_dwell * factor, step_);
 }
 
 double RobotBehaviour::uniform() { return static_cast<double>(source_() >> 11) * 0x1.0p-53; }
@@ -81,12 +107,14 @@ void RobotBehaviour::apply(double time, const Observations& observations, Decisi
     if (protective_stop_dwell_steps_ > 0) {
       // Counted from the halt: the halt step itself drives its command, the next dwell steps 0.
       // A robot sensed at >= stopped has moved (moved_), so "has moved" needs no test of its own.
-      const bool safety_halt = v >= stopped && command < stopped && (decisions.mode[i] == 1 || decisions.mode[i] == 2);
+      const int mode = decisions.mode[i];
+      const bool protective = mode == 1 || (mode == 2 && p.protective_stop == ProtectiveStop::safety_modes);
+      const bool safety_halt = v >= stopped && command < stopped && protective;
       if (dwelling_[robot] > 0) {
         --dwelling_[robot];
         command = 0.0;
       } else if (safety_halt) {
-        dwelling_[robot] = protective_stop_dwell_steps_;
+        dwelling_[robot] = dwellSteps();
       }
     }
     if (actuation_delay_steps_ > 0) {

@@ -10,11 +10,20 @@
 #include <cstdint>
 #include <limits>
 #include <random>
+#include <string_view>
 #include <vector>
 
 #include "control/control_law.hpp"
 
 namespace jamlab::control {
+
+// Which safety halts cost the protective-stop dwell.
+enum class ProtectiveStop {
+  safety_modes,  // a halt in mode 1 or 2
+  mode_one,      // a halt in mode 1 only
+};
+bool parseProtectiveStop(std::string_view name, ProtectiveStop& stop);
+std::string_view protectiveStopName(ProtectiveStop stop);
 
 struct RobotBehaviourParameters {
   // Restart penalty: a robot standing still (speed < stopped_speed) that is commanded to move
@@ -45,6 +54,13 @@ struct RobotBehaviourParameters {
   // safety field releases only after a dwell. A robot its own damper (mode 3) slowed to rest
   // is not held.
   double protective_stop_dwell = 0.0;
+  // Which halts are protective: both safety modes (the robot braked to rest in mode 1 or 2), or
+  // only mode 1, the robot's minimum safety distance breached (a safety scanner's protective
+  // field proper; mode 2's planned stop d_min short then costs nothing).
+  ProtectiveStop protective_stop = ProtectiveStop::safety_modes;
+  // Each dwell is drawn uniformly in protective_stop_dwell·(1 ± spread) (then whole steps), as
+  // a real field's reset time varies; 0: every dwell the same, and nothing drawn. In [0, 1).
+  double protective_stop_dwell_spread = 0.0;
   // Actuation lag [s, whole steps]: a speed increase takes effect only this long after it was
   // commanded (the applied increase is the smaller of now's and the one commanded that long
   // ago, at least 0); decreases act at once. Before the run has this much history, increases
@@ -73,13 +89,18 @@ class RobotBehaviour {
   const RobotBehaviourParameters& parameters() const { return parameters_; }
 
  private:
+  // The next dwell [whole steps]: protective_stop_dwell, or drawn within its spread.
+  int dwellSteps();
+
   RobotBehaviourParameters parameters_;
   ControlParameters control_;
+  double step_;  // Δt [s]
   int restart_wait_steps_;
   int release_delay_steps_;
   int protective_stop_dwell_steps_;
   int actuation_delay_steps_;
   std::mt19937_64 source_;
+  std::mt19937_64 dwell_source_;  // the dwells' spread only, so that it leaves source_'s draws alone
   std::vector<bool> moved_;       // has driven at >= stopped_speed since the start
   std::vector<int> waited_;       // steps held by the restart wait since it last moved
   std::vector<int> held_;         // steps of release delay still to hold
