@@ -74,7 +74,9 @@ add_dependencies(jamlab_slurm_tests jamlab)
 gtest_discover_tests(jamlab_slurm_tests PROPERTIES LABELS slurm FIXTURES_REQUIRED slurm_cluster
                      ENVIRONMENT "SUMO_HOME=${SUMO_HOME}" DISCOVERY_TIMEOUT 60)
 
-# The plant claim's scoring (scripts/score_plant.py): hand-made outcomes, refusals, a real sweep.
+# The plant claims' scoring (scripts/score_plant.py): hand-made outcomes of every claim, refusals, a real sweep.
+add_test(NAME score_plant_synthetic COMMAND ${PROJECT_SOURCE_DIR}/tests/test_score_plant.py)
+set_tests_properties(score_plant_synthetic PROPERTIES LABELS unit)
 add_test(NAME score_plant COMMAND ${PROJECT_SOURCE_DIR}/tests/score_plant_test.sh $<TARGET_FILE:jamlab>)
 set_tests_properties(score_plant PROPERTIES LABELS sumo ENVIRONMENT "SUMO_HOME=${SUMO_HOME}")
 
@@ -94,3 +96,13 @@ set_tests_properties(docs_self_contained PROPERTIES LABELS unit)
 add_test(NAME law_plugins_out_of_tree
          COMMAND ${PROJECT_SOURCE_DIR}/tests/law_plugins_out_of_tree.sh $<TARGET_FILE:jamlab> ${PROJECT_BINARY_DIR})
 set_tests_properties(law_plugins_out_of_tree PROPERTIES LABELS "sumo;slow" ENVIRONMENT "SUMO_HOME=${SUMO_HOME}")
+
+# `jamlab fit` (tests/fit, pytest through tests/fit/run-pytest): the study file, objective parts
+# worked out by hand, the result fields it knows against real runs, and whole fits of a small
+# ring (outputs, bad input, failed trials, resume after SIGINT and kill -9, a changed study).
+foreach(suite units fields cli)
+  add_test(NAME fit_${suite} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fit/run-pytest ${CMAKE_CURRENT_SOURCE_DIR}/fit/test_${suite}.py)
+  set_tests_properties(fit_${suite} PROPERTIES LABELS "fit;sumo" ENVIRONMENT
+                       "SUMO_HOME=${SUMO_HOME};JAMLAB_BINARY=$<TARGET_FILE:jamlab>;PYTHONDONTWRITEBYTECODE=1")
+endforeach()
+set_tests_properties(fit_units PROPERTIES LABELS "fit;unit")

@@ -62,6 +62,9 @@ constexpr const char* kKeysAddedSinceTheRecord[] = {
     "/configuration/robot/sensing_range",
     "/configuration/robot/protective_stop",
     "/configuration/robot/protective_stop_dwell_spread",
+    "/configuration/circuit/insert_interval",
+    "/configuration/circuit/insert_gap",
+    "/configuration/circuit/insert_position",
 };
 
 // summary.json as two builds and two runs of the same experiment write it alike: without the
