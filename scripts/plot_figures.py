@@ -146,8 +146,10 @@ def curve(axis, rows, x_key, y_of, path, label_filter=None):
             continue
         xs = sorted(groups)
         means = [statistics.fmean(groups[x]) for x in xs]
-        low = [m - min(groups[x]) for m, x in zip(means, xs)]
-        high = [max(groups[x]) - m for m, x in zip(means, xs)]
+        # The mean of equal values can round past them (fmean of five 0.8930 gives 0.8930000000000001),
+        # and matplotlib refuses a negative error bar: the range is never below 0.
+        low = [max(0.0, m - min(groups[x])) for m, x in zip(means, xs)]
+        high = [max(0.0, max(groups[x]) - m) for m, x in zip(means, xs)]
         spread = any(len(groups[x]) > 1 for x in xs)
         axis.errorbar(xs, means, yerr=[low, high] if spread else None, marker=marker, color=colour, label=label,
                       capsize=3 if spread else 0, linewidth=1.2, markersize=5, markerfacecolor="none")
