@@ -245,7 +245,9 @@ TEST(ModelOptions, ProtectiveStopModeOneHoldsOnlyModeOneHalts) {
   EXPECT_EQ(readFile(dir / "spread" / "trajectories.csv"), readFile(dir / "again" / "trajectories.csv"));
   int safety_halts = 0;
   for (const Halt& h : halts(spread_run)) {
-    if (h.mode != 1 && h.mode != 2) continue;
+    const auto& rows = spread_run.by_robot.at(h.robot);
+    // A halt in the run's last 20 s has no 20 rows after it to look at.
+    if ((h.mode != 1 && h.mode != 2) || rows.find(h.time + kDwell / 2) == rows.end()) continue;
     ++safety_halts;
     EXPECT_TRUE(heldAtZero(spread_run, h.robot, h.time, kDwell / 2)) << "robot " << h.robot << " at " << h.time;
   }
