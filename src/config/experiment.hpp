@@ -30,8 +30,15 @@ enum class Placement {
   insert,  // one after another at circuit.insert_position, as SUMO inserts a flow (issue 19)
 };
 
+// What the vehicles do (sim/scenarios.hpp makes the class that runs it).
+enum class ScenarioKind {
+  circuit,  // circulate a closed one-lane loop (IV-B)
+  plant,    // the manufacturing-transportation plant (IV-A, IV-C)
+};
+std::string_view scenarioName(ScenarioKind kind);
+
 struct RunSettings {
-  std::string scenario = "circuit";
+  ScenarioKind scenario = ScenarioKind::circuit;
   // What drives the robots: a built-in law (default acc1), `sumo:<model>` (SUMO's own
   // car-following model, no speed override) or a user law; law_choice.hpp.
   LawChoice control;
