@@ -124,7 +124,7 @@ constexpr LiteralRun kLiteralRuns[] = {
      "466f6515a3c89d101f2b9e838e2d4ae9b416a7559def461e8efbde5f8913fbc5",
      // Its summary also since the preset's plant file dropped noise.sigma, which the plant
      // ignored until the kernel (that key alone differs; checked against e2a7133 on that file).
-     "8484e5a32f131e3b3eb334e567312105729f433341496b96fd5c9981ee0354a0"},
+     "8ce9432570f4e29d05d51854b19bf6504a9c1bbc20fc820523f4081b60c79c6a"},
     // Mixed traffic (two fleets, one switching from SUMO's model to a law) and SUMO's own
     // model driving every robot, as jamlab gave them before the redesign of issue 21 (commit
     // e2a7133 of main, which also gave every summary hash here).
