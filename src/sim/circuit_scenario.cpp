@@ -57,7 +57,7 @@ void distanceToStoppedAhead(const circuit::Ring& ring, const std::vector<double>
 }  // namespace
 
 nlohmann::ordered_json CircuitResults::toJson() const {
-  nlohmann::ordered_json json = {{"circulating_time", circulating_time},
+  nlohmann::ordered_json json = {{"circulating_time", circulating_time ? nlohmann::ordered_json(*circulating_time) : nullptr},
           {"mean_velocity", mean_velocity},
           {"stopped_fraction", stopped_fraction},
           {"stop_events", stop_events},
@@ -68,6 +68,7 @@ nlohmann::ordered_json CircuitResults::toJson() const {
           {"step_oscillation", {{"robot_steps", oscillating_robot_steps}, {"fraction", oscillating_fraction}}},
           {"units",
            {{"circulating_time", "s"}, {"mean_velocity", "m/s"}, {"stopped_fraction", "1"}, {"wall_time", "s"}}}};
+  if (!circulating_time) json["cut_at"] = cut_at;
   if (groups.empty()) return json;
   nlohmann::ordered_json by_group;
   for (const Group& g : groups) {
@@ -296,8 +297,13 @@ CircuitResults CircuitScenario::circuitResults(const StepContext& step) const {
   const auto robots = static_cast<double>(ring_->size());
   const auto steps = static_cast<double>(step.steps);
   r.steps = step.steps;
-  r.circulating_time = step.time();
-  r.mean_velocity = r.circulating_time > 0.0 ? ring_->distance().sum() / (robots * r.circulating_time) : 0.0;
+  const double elapsed = step.time();  // s
+  if (!finished(step) && elapsed >= experiment_.run.duration) {
+    r.cut_at = elapsed;  // short of its laps: no circulating time
+  } else {
+    r.circulating_time = elapsed;  // a failed run's: when it failed
+  }
+  r.mean_velocity = elapsed > 0.0 ? ring_->distance().sum() / (robots * elapsed) : 0.0;
   r.stopped_fraction = step.steps > 0 ? static_cast<double>(stopped_robot_steps_) / (robots * steps) : 0.0;
   r.stop_events = stop_events_;
   r.collisions = step.collisions;
@@ -320,7 +326,7 @@ CircuitResults CircuitScenario::circuitResults(const StepContext& step) const {
       g.max_laps = std::max(g.max_laps, ring_->laps(i));
     }
     const double vehicles = static_cast<double>(fleet.count);
-    g.mean_velocity = r.circulating_time > 0.0 ? distance / (vehicles * r.circulating_time) : 0.0;
+    g.mean_velocity = elapsed > 0.0 ? distance / (vehicles * elapsed) : 0.0;
     g.stopped_fraction = step.steps > 0 ? static_cast<double>(stopped) / (vehicles * steps) : 0.0;
     r.groups.push_back(std::move(g));
   }

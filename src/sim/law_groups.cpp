@@ -129,7 +129,7 @@ void LawGroups::decide(StepContext& step, sumo::Session& session) {
       control::decideWith(*g.law, step.observations, decisions);
     } else {
       gather(step.observations, g.members, g.observations);
-      control::decideWith(*g.law, g.observations, g.decisions);
+      control::decideWith(*g.law, g.observations, g.decisions, g.members);
       scatter(g.decisions, g.members, decisions);
     }
   }

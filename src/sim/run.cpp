@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "common/errors.hpp"
+#include "common/format_time.hpp"
 
 namespace jamlab::sim {
 namespace {
@@ -46,7 +47,7 @@ bool Run::advance() {
   }
   if (static_cast<double>(standstill_steps_) * run.step_length >= run.stall_time) {
     throw SimulationError(
-        fmt::format("every robot has stood still for stall_time = {} s (a deadlock) at t = {} s", run.stall_time, t));
+        fmt::format("every robot has stood still for stall_time = {} s (a deadlock) at t = {} s", run.stall_time, formatNumber(t)));
   }
   actuate();
   scenario_.sense(step_);
