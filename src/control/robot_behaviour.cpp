@@ -13,6 +13,9 @@ constexpr std::uint32_t kDwellStreamTag = 0x6477656cu;  // "dwel"
 
 int wholeSteps(double seconds, double step) { return static_cast<int>(std::lround(seconds / step)); }
 
+// A uniform in [0, 1) from 53 random bits of `source`.
+double unitUniform(std::mt19937_64& source) { return static_cast<double>(source() >> 11) * 0x1.0p-53; }
+
 }  // namespace
 
 bool parseProtectiveStop(std::string_view name, ProtectiveStop& stop) {
@@ -52,12 +55,11 @@ RobotBehaviour::RobotBehaviour(RobotBehaviourParameters parameters, const Contro
 
 int RobotBehaviour::dwellSteps() {
   if (parameters_.protective_stop_dwell_spread == 0.0) return protective_stop_dwell_steps_;
-  const double u = static_cast<double>(dwell_source_() >> 11) * 0x1.0p-53;
-  const double factor = 1.0 + parameters_.protective_stop_dwell_spread * (2.0 * u - 1.0);
+  const double factor = 1.0 + parameters_.protective_stop_dwell_spread * (2.0 * unitUniform(dwell_source_) - 1.0);
   return wholeSteps(parameters_.protective_stop_dwell * factor, step_);
 }
 
-double RobotBehaviour::uniform() { return static_cast<double>(source_() >> 11) * 0x1.0p-53; }
+double RobotBehaviour::uniform() { return unitUniform(source_); }
 
 void RobotBehaviour::apply(double time, const Observations& observations, Decisions& decisions) {
   const RobotBehaviourParameters& p = parameters_;
