@@ -292,32 +292,45 @@ def values_section(w, config, preset, literal, centre):
 
 
 def moved_values(config):
-    """{key: {value: combination}} from every claims.json under the sensitivity directory (scripts/run_sensitivity.py
-    writes one per value moved, its sweep varying that key)."""
+    """{key: {"combinations": {value: combination}, "moves": [move]}} from the sensitivity directory
+    (scripts/run_sensitivity.py writes, per value moved, a claims.json of its sweep varying that key and a
+    moves.json of the moves it ran or jamlab refused)."""
     moved = {}
     if config["sensitivity"] is None or not config["sensitivity"].is_dir():
         return moved
     for path in sorted(config["sensitivity"].glob("*/claims.json")):
         for combination in read_json(path)["combinations"]:
             for key, value in combination["axes"].items():
-                moved.setdefault(key, {})[float(value)] = combination
+                moved.setdefault(key, {"combinations": {}, "moves": []})["combinations"][float(value)] = combination
+    for path in sorted(config["sensitivity"].glob("*/moves.json")):
+        moved.setdefault(path.parent.name, {"combinations": {}, "moves": []})["moves"] = read_json(path)
     return moved
 
 
 def sensitivity_cells(moved, key, centre_value, centre):
-    """The −20 % and +20 % cells of one value: the claims lost against the centre, or why there is none."""
+    """The −20 % and +20 % cells of one value: the claims lost against the centre, or why there is none. A move
+    run at another value than exactly ±20 % (a whole number of steps) names its value and its percentage."""
     if not isinstance(centre_value, (int, float)) or isinstance(centre_value, bool) or not math.isfinite(centre_value):
         return "– (not a finite number)", "– (not a finite number)"
     cells = []
+    entry = moved.get(key, {"combinations": {}, "moves": []})
     for factor in (0.8, 1.2):
-        value = centre_value * factor
-        combination = next((c for v, c in moved.get(key, {}).items() if math.isclose(v, value, rel_tol=1e-6)), None)
+        move = next((m for m in entry["moves"] if math.isclose(m["factor"], factor)), None)
+        value = move["value"] if move else centre_value * factor
+        shown = f"{value:g}"
+        if not math.isclose(value, centre_value * factor, rel_tol=1e-6):
+            shown += f" ({(value / centre_value - 1) * 100:+.0f} %)"
+        if move and "refused" in move:
+            cells.append(f"{shown}: refused by jamlab ({move['refused']}), not run")
+            continue
+        combination = next((c for v, c in entry["combinations"].items() if math.isclose(v, value, rel_tol=1e-6)),
+                           None)
         if combination is None or centre is None:
-            cells.append(f"{value:g}: not run")
+            cells.append(f"{shown}: not run")
             continue
         lost = [c for c in centre["claims_met"] if majority(centre, c) and not majority(combination, c)]
         gained = [c for c in centre["claims_met"] if majority(combination, c) and not majority(centre, c)]
-        cells.append(f"{value:g}: loses {', '.join(lost) or 'none'}{'; gains ' + ', '.join(gained) if gained else ''}"
+        cells.append(f"{shown}: loses {', '.join(lost) or 'none'}{'; gains ' + ', '.join(gained) if gained else ''}"
                      f"{' (' + str(combination['collisions']) + ' collisions)' if combination['collisions'] else ''}")
     return cells
 

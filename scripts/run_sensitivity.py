@@ -11,8 +11,14 @@ The values that differ are read as the report reads them: from the resolved conf
 the main jobs of `figures` (which must be PRESET_DIR's) and `literal` in the report
 configuration. For each KEY it writes OUT/KEY/sweep.toml (PRESET_DIR's fig5-fig8-circuit.toml
 with one more axis, KEY = [0.8 x, 1.2 x]), runs it into OUT/KEY/sweep and scores it into
-OUT/KEY/claims.json. A sweep resumes, so a second call only runs what is missing. --plan writes
-the sweep files and prints what it would run, running nothing. Bad input: one line, exit 2.
+OUT/KEY/claims.json. A sweep resumes, so a second call only runs what is missing.
+
+A move jamlab refuses (`jamlab sweep --check`) is tried once more at the nearest whole number
+when the preset's value is whole (a duration must be whole steps of a 1 s step: 0.8 x 28 s runs
+as 22 s); a move refused even so (a gap below d_min, say) is not run. OUT/KEY/moves.json records
+every move as run (its value, which may be the whole number) or refused (jamlab's reason), and
+the report shows both. --plan writes the sweep files of the exact moves and prints them,
+checking and running nothing. Bad input: one line, exit 2.
 """
 
 import argparse
@@ -22,6 +28,7 @@ import math
 import pathlib
 import subprocess
 import sys
+import tempfile
 import tomllib
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
@@ -65,6 +72,33 @@ def sweep_text(report, preset, key, values):
     return "\n".join(lines) + "\n"
 
 
+def refusal(jamlab, sweep_file_text):
+    """jamlab's one-line reason for refusing a sweep (its --check), or None when every run is accepted."""
+    with tempfile.TemporaryDirectory() as scratch:
+        path = pathlib.Path(scratch) / "sweep.toml"
+        path.write_text(sweep_file_text)
+        done = subprocess.run([str(jamlab), "sweep", str(path), "--check"], capture_output=True, text=True)
+    if done.returncode == 0:
+        return None
+    lines = done.stderr.strip().splitlines()
+    return lines[-1].split(": ")[-1] if lines else f"jamlab exited with {done.returncode}"
+
+
+def checked_moves(jamlab, report, preset, key, now):
+    """Each move of `now` as {"factor", "value"} when jamlab accepts it (retried at the nearest whole number when
+    `now` is whole), else {"factor", "value", "refused": reason}."""
+    moves = []
+    for factor in FACTORS:
+        value = moved(now, factor)
+        reason = refusal(jamlab, sweep_text(report, preset, key, [value]))
+        if reason is not None and float(now).is_integer() and not float(value).is_integer():
+            whole = float(round(value))
+            if refusal(jamlab, sweep_text(report, preset, key, [whole])) is None:
+                value, reason = whole, None
+        moves.append({"factor": factor, "value": value, **({"refused": reason} if reason else {})})
+    return moves
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("preset", type=pathlib.Path, metavar="PRESET_DIR")
@@ -101,13 +135,21 @@ def main():
         numeric = [(key, now) for key, now in numeric if key in args.only]
     status = 0
     for key, now in numeric:
-        values = [moved(now, f) for f in FACTORS]
         directory = args.out / key
         directory.mkdir(parents=True, exist_ok=True)
-        (directory / "sweep.toml").write_text(sweep_text(report, args.preset.resolve(), key, values))
-        print(f"{key} = {now:g}: {', '.join(f'{v:g}' for v in values)} -> {directory}")
         if args.plan:
+            values = [moved(now, f) for f in FACTORS]
+            (directory / "sweep.toml").write_text(sweep_text(report, args.preset.resolve(), key, values))
+            print(f"{key} = {now:g}: {', '.join(f'{v:g}' for v in values)} -> {directory}")
             continue
+        moves = checked_moves(args.jamlab, report, args.preset.resolve(), key, now)
+        (directory / "moves.json").write_text(json.dumps(moves, indent=2) + "\n")
+        values = [m["value"] for m in moves if "refused" not in m]
+        print(f"{key} = {now:g}: " + ", ".join(f"{m['value']:g}" + (f" (refused: {m['refused']})" if "refused" in m
+                                                                    else "") for m in moves) + f" -> {directory}")
+        if not values:
+            continue
+        (directory / "sweep.toml").write_text(sweep_text(report, args.preset.resolve(), key, values))
         done = subprocess.run([str(args.jamlab), "sweep", str(directory / "sweep.toml"), "-j", str(args.jobs),
                                "--out", str(directory / "sweep")])
         status = status or done.returncode

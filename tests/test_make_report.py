@@ -7,6 +7,7 @@ and a report configuration naming them.
 """
 
 import csv
+import importlib.util
 import json
 import pathlib
 import subprocess
@@ -59,9 +60,11 @@ class Report(unittest.TestCase):
         root = pathlib.Path(cls.scratch.name)
         write_main_job(root / "results" / "literal", LITERAL, {"S1": 3, "S7": 3})
         write_main_job(root / "results" / "preset", PRESET, {"S1": 3, "S5": 2, "S6": 2, "S7": 1})
-        # restart_wait 8 s loses S5 (1 of 3 seeds) and gains S7; 12 s is not run.
+        # restart_wait 8 s loses S5 (1 of 3 seeds) and gains S7; jamlab refused 12 s.
         write_claims(root / "results" / "sensitivity" / "robot.restart_wait" / "claims.json",
                      {"S1": 3, "S5": 1, "S6": 2, "S7": 3}, ("1", "2", "3"), {"robot.restart_wait": "8.0"})
+        (root / "results" / "sensitivity" / "robot.restart_wait" / "moves.json").write_text(json.dumps(
+            [{"factor": 0.8, "value": 8.0}, {"factor": 1.2, "value": 12.0, "refused": "must be at most 11 s"}]))
         (root / "experiments").mkdir()
         cls.config = root / "experiments" / "report.toml"
         cls.config.write_text('''preset_name = "the test preset"
@@ -104,9 +107,20 @@ about = "A preset of two values."
     def test_the_values_that_differ_with_their_sensitivity(self):
         self.assertIn("differs from the literal reading in **2 values**", self.text)  # not output.*, seed, control
         self.assertIn("| `robot.restart_wait` | 0.0 | 10.0 | searched | Against S5. | 8: loses S5; gains S7 | "
-                      "12: not run |", self.text)
+                      "12: refused by jamlab (must be at most 11 s), not run |", self.text)
         self.assertIn("| `damper.trigger` | stopped_leader | braking_leader | not stated |  | – (not a finite number) |",
                       self.text)
+
+    def test_a_move_run_at_a_whole_number_names_its_percentage(self):
+        spec = importlib.util.spec_from_file_location("make_report", ROOT / "scripts" / "make_report.py")
+        report = importlib.util.module_from_spec(spec)
+        spec.loader.exec_module(report)
+        centre = combination({}, {"S1": 3, "S5": 2}, ("1", "2", "3"))
+        moved = {"robot.protective_stop_dwell": {
+            "combinations": {22.0: combination({}, {"S1": 3, "S5": 2}, ("1", "2", "3"))},
+            "moves": [{"factor": 0.8, "value": 22.0}, {"factor": 1.2, "value": 34.0}]}}
+        self.assertEqual(report.sensitivity_cells(moved, "robot.protective_stop_dwell", 28.0, centre),
+                         ["22 (-21 %): loses none", "34 (+21 %): not run"])
 
     def test_the_claims_stand_beside_the_paper(self):
         self.assertIn("| **S6** | IV-B: \"In Fig. 6(b), on the other hand, the proposed ACC (I) solved the congestion",
