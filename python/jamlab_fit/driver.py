@@ -165,6 +165,11 @@ def _safe(name):
     return "".join(c if c.isalnum() or c in ".-_" else "-" for c in name)
 
 
+def mean_parts(runs_parts):
+    """One seed's run-level parts: each part's mean over the seed's runs (the run's own with one run a seed)."""
+    return {name: sum(parts[name] for parts in runs_parts) / len(runs_parts) for name in runs_parts[0]}
+
+
 def score_candidate(objective, candidate):
     """(aggregated score, parts aggregated per part, per-seed run scores, per-seed parts)."""
     errors = candidate.errors()
@@ -173,7 +178,10 @@ def score_candidate(objective, candidate):
     if errors:
         seed, reason = sorted(errors.items())[0]
         raise objective_module.TrialFailure(f"{candidate.variant}, seed {seed}: {reason}")
-    per_seed = {seed: objective.score_run(candidate.run_directory(seed)) for seed in candidate.seeds}
+    per_seed = {seed: mean_parts([objective.score_run(run) for run in candidate.run_directories(seed)])
+                for seed in candidate.seeds}
+    for seed, parts in objective.score_sweep(candidate.directory, candidate.seeds).items():
+        per_seed[seed].update(parts)
     totals = {seed: objective.total(parts) for seed, parts in per_seed.items()}
     names = list(next(iter(per_seed.values())))
     parts = {name: objective.aggregate([per_seed[s][name] for s in candidate.seeds]) for name in names}

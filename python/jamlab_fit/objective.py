@@ -153,6 +153,7 @@ class Objective:
         self.study = study
         self.references = [Reference(p) for p in study.trajectories]
         self.functions = [(p, load_function(p)) for p in study.functions]
+        self.sweep_functions = [(p, load_function(p)) for p in study.sweep_functions]
 
     def score_run(self, run_directory):
         """The parts of one completed run: part name -> value (unweighted)."""
@@ -183,10 +184,28 @@ class Objective:
             parts[part.part] = value
         return parts
 
+    def score_sweep(self, directory, seeds):
+        """The sweep parts of one candidate: seed -> part name -> value (unweighted), each function called once
+        with the candidate's sweep directory and its seeds, returning a value per seed."""
+        per_seed = {seed: {} for seed in seeds}
+        for part, function in self.sweep_functions:
+            try:
+                returned = function(directory, list(seeds))
+                values = {int(seed): float(value) for seed, value in dict(returned).items()}
+            except Exception as error:  # the user's function: its failure fails the trial, with its reason
+                raise TrialFailure(f"sweep objective {part.name}: {type(error).__name__}: {error}") from None
+            for seed in seeds:
+                if seed not in values:
+                    raise TrialFailure(f"sweep objective {part.name} returned no value for seed {seed}")
+                if not math.isfinite(values[seed]):
+                    raise TrialFailure(f"sweep objective {part.name} returned {values[seed]} for seed {seed}")
+                per_seed[seed][part.part] = values[seed]
+        return per_seed
+
     def weights(self):
         w = {t.part: t.weight for t in self.study.targets}
         w.update({r.part.part: r.part.weight for r in self.references})
-        w.update({p.part: p.weight for p, _ in self.functions})
+        w.update({p.part: p.weight for p, _ in self.functions + self.sweep_functions})
         return w
 
     def total(self, parts):

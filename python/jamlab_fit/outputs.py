@@ -44,13 +44,26 @@ def grid_exhausted(study, stored):
 
 
 def seed_results(study, candidate):
-    """seed -> the value of each target's field in its run (None when null), for fit.md's spread."""
+    """seed -> the value of each target's field in its run(s) (None when null), for fit.md's spread."""
     values = {}
     for seed in candidate.seeds:
-        with open(os.path.join(candidate.run_directory(seed), "summary.json")) as f:
-            summary = json.load(f)
-        values[str(seed)] = {t.field: objective_module.result_value(summary, t.field) for t in study.targets}
+        found = {t.field: [] for t in study.targets}
+        for run in candidate.run_directories(seed):
+            with open(os.path.join(run, "summary.json")) as f:
+                summary = json.load(f)
+            for t in study.targets:
+                found[t.field].append(objective_module.result_value(summary, t.field))
+        values[str(seed)] = {name: _mean_of_known(found[name]) for name in found}
     return values
+
+
+def _mean_of_known(values):
+    """A field's value in one seed: the run's own, or with several runs a seed (the study's axes) the mean of
+    the runs that have one (None when none has)."""
+    known = [v for v in values if v is not None]
+    if not known:
+        return None
+    return known[0] if len(values) == 1 else sum(known) / len(known)
 
 
 def finished(stored):
@@ -198,6 +211,12 @@ def fit_md(study, stored, out, budget, wall_time, drawn, holdout):
                      f"(weight {r.weight})")
     for f in study.functions:
         lines.append(f"- `{f.script}:{f.function}` (weight {f.weight})")
+    for f in study.sweep_functions:
+        lines.append(f"- `{f.script}:{f.function}` over each candidate's whole sweep, a value per seed "
+                     f"(weight {f.weight})")
+    if study.axes:
+        lines.append("- each seed's run-level parts are their mean over the runs of the study's axes ("
+                     + ", ".join(f"`{a.key}`" for a in study.axes) + ")")
     if study.robust_fraction:
         lines.append(f"- robust: every fitted number also at ±{study.robust_fraction * 100:g} %, one at a time; "
                      f"the trial's objective is the {study.robust_score} of the candidate's and its copies' scores")

@@ -1,5 +1,5 @@
 """A trial's runs through `jamlab sweep`: one generated sweep file per candidate (a set of values),
-[set] for the values and [[vary]] over the seeds, so the runs are ordinary run directories with
+[set] for the values and [[vary]] over the study's own axes (if any) and the seeds, so the runs are ordinary run directories with
 the sweep's reuse rules (never a stale result), its workers and its Slurm job arrays.
 
 Candidates run side by side, as many worker slots as -j gives; on Slurm each is a job array.
@@ -54,6 +54,8 @@ def sweep_text(study, values, seeds):
     lines = [f"# Written by jamlab fit for {study.path}: one candidate over its seeds.",
              f"experiment = {toml_value(study.experiment)}", "", "[set]"]
     lines += [f"{key} = {toml_value(value)}" for key, value in overrides(study, values).items()]
+    for axis in study.axes:
+        lines += ["", "[[vary]]"] + [f"{key} = {toml_value(value)}" for key, value in axis.table.items()]
     lines += ["", "[[vary]]", 'key = "seed"', f"values = {toml_value(list(seeds))}", ""]
     return "\n".join(lines)
 
@@ -68,8 +70,11 @@ class Candidate:
         self.text = sweep_text(study, values, seeds)
         self.exit_status = None
 
-    def run_directory(self, seed):
-        return os.path.join(self.directory, "runs", f"seed={seed}")
+    def run_directories(self, seed):
+        """The run directories of one seed, as the sweep's results.csv names them: one per point of the
+        study's axes (one alone without axes)."""
+        with open(os.path.join(self.directory, "results.csv"), newline="") as f:
+            return [os.path.join(self.directory, row["run"]) for row in csv.DictReader(f) if int(row["seed"]) == seed]
 
     def prepare(self):
         os.makedirs(os.path.dirname(self.sweep_file), exist_ok=True)

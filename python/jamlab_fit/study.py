@@ -80,6 +80,27 @@ class PythonPart:
 
 
 @dataclass
+class SweepPart:
+    """A Python objective over a candidate's whole sweep, for claims about many runs at once (a phase
+    transition across robot counts): function(sweep_directory, seeds) -> {seed: value}."""
+    script: str  # absolute path
+    function: str
+    weight: float
+    name: str
+
+    @property
+    def part(self):
+        return f"sweep:{self.name}"
+
+
+@dataclass
+class Axis:
+    """A [[vary]] axis every candidate's sweep also runs (not fitted), as a sweep file's [[vary]]."""
+    key: str
+    table: dict  # key and values, or from/to/step, as written
+
+
+@dataclass
 class Study:
     path: str  # absolute
     experiment: str  # absolute path of the base experiment
@@ -92,6 +113,8 @@ class Study:
     targets: list
     trajectories: list
     functions: list
+    sweep_functions: list
+    axes: list
     aggregate: str
     quantile: float
     robust_fraction: float  # 0: no robust mode
@@ -113,7 +136,8 @@ class Study:
 
     @property
     def parts(self):
-        return [t.part for t in self.targets] + [t.part for t in self.trajectories] + [f.part for f in self.functions]
+        return ([t.part for t in self.targets] + [t.part for t in self.trajectories] + [f.part for f in self.functions]
+                + [f.part for f in self.sweep_functions])
 
 
 def sha256(path):
@@ -239,6 +263,41 @@ def _parameter(path, table, number, seen):
     return p
 
 
+def _function(reader, base_dir):
+    """(absolute script, function name) of a `function = "file.py:function"`."""
+    spec = reader.get("function", (str,), required=True)
+    script, _, function = spec.rpartition(":")
+    if not script or not function.isidentifier():
+        reader.fail("function", f"must be file.py:function, got '{spec}'")
+    return _relative(script, base_dir, reader, "function"), function
+
+
+def _axis(path, table, number, parameters):
+    r = _Reader(path, table, f"vary[{number}]")
+    key = r.get("key", (str,), required=True)
+    if not PLAIN_KEY.match(key):
+        r.fail("key", f"'{key}' is no experiment key")
+    if key == "seed":
+        r.fail("key", "the seeds are the study's own `seeds`, not an axis")
+    if any(p.key == key for p in parameters):
+        r.fail("key", f"'{key}' is a [[parameter]]: fit it or vary it, not both")
+    if r.has("values"):
+        values = r.get("values", (list,))
+        if not values:
+            r.fail("values", "must list at least one value")
+        if r.has("from") or r.has("to") or r.has("step"):
+            r.fail("values", "give values, or from and to, not both")
+    else:
+        low, high = r.get("from", (int,), required=True), r.get("to", (int,), required=True)
+        step = r.get("step", (int,), 1)
+        if step < 1:
+            r.fail("step", f"must be at least 1, got {step}")
+        if high < low:
+            r.fail("to", f"must be at least from ({low}), got {high}")
+    r.done()
+    return Axis(key=key, table=dict(table))
+
+
 def _check_lists(path, parameters):
     """The elements of a list-valued key are all given, index 0 up (the list is written whole)."""
     by_key = {}
@@ -295,6 +354,9 @@ def load(path):
     if not any(p.fitted for p in parameters):
         r.fail("parameter", "needs at least one parameter to fit ([[parameter]] with low and high, or choices)")
     _check_lists(path, parameters)
+    axes = [_axis(path, t, n, parameters) for n, t in enumerate(_tables(r, "vary"))]
+    if len({a.key for a in axes}) != len(axes):
+        r.fail("vary", f"varies a key twice: {[a.key for a in axes]}")
 
     objective = r.get("objective", (dict,), required=True)
     o = _Reader(path, objective, "objective")
@@ -324,18 +386,25 @@ def load(path):
     functions = []
     for n, t in enumerate(_tables(o, "python")):
         tr = _Reader(path, t, f"objective.python[{n}]")
-        spec = tr.get("function", (str,), required=True)
-        script, _, function = spec.rpartition(":")
-        if not script or not function.isidentifier():
-            tr.fail("function", f"must be file.py:function, got '{spec}'")
-        script = _relative(script, base_dir, tr, "function")
+        script, function = _function(tr, base_dir)
         name = tr.get("name", (str,), function)
         if any(f.name == name for f in functions):
             tr.fail("name", f"'{name}' names two Python objectives; give each its own name")
         functions.append(PythonPart(script=script, function=function, weight=tr.positive("weight", 1.0), name=name))
         tr.done()
-    if not targets and not trajectories and not functions:
-        o.fail("", "needs at least one part: [[objective.target]], [[objective.trajectory]] or [[objective.python]]")
+    sweep_functions = []
+    for n, t in enumerate(_tables(o, "sweep")):
+        tr = _Reader(path, t, f"objective.sweep[{n}]")
+        script, function = _function(tr, base_dir)
+        name = tr.get("name", (str,), function)
+        if any(f.name == name for f in functions + sweep_functions):
+            tr.fail("name", f"'{name}' names two Python objectives; give each its own name")
+        sweep_functions.append(SweepPart(script=script, function=function, weight=tr.positive("weight", 1.0),
+                                         name=name))
+        tr.done()
+    if not targets and not trajectories and not functions and not sweep_functions:
+        o.fail("", "needs at least one part: [[objective.target]], [[objective.trajectory]], [[objective.python]] "
+                   "or [[objective.sweep]]")
     fields = [t.field for t in targets]
     if len(set(fields)) != len(fields):
         o.fail("target", f"names a field twice: {fields}")
@@ -376,10 +445,11 @@ def load(path):
     digests = {experiment: sha256(experiment)}
     for t in trajectories:
         digests[t.reference] = sha256(t.reference)
-    for f in functions:
+    for f in functions + sweep_functions:
         digests[f.script] = sha256(f.script)
     return Study(path=path, experiment=experiment, out=out, seeds=seeds, holdout=holdout, trials=trials, batch=batch,
                  parameters=parameters, targets=targets, trajectories=trajectories, functions=functions,
+                 sweep_functions=sweep_functions, axes=axes,
                  aggregate=aggregate, quantile=quantile, robust_fraction=robust_fraction, robust_score=robust_score,
                  sampler=sampler_name, sampler_seed=sampler_seed, grid_points=grid_points, startup=startup, content=content,
                  digests=digests)

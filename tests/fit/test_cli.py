@@ -250,3 +250,70 @@ def test_sweep_check_checks_every_run_and_writes_nothing(jamlab, tmp_path):
     sweep.write_text(f'experiment = "{RING}"\n[[vary]]\nkey = "robot.response_time"\nvalues = [1.0, -1.0]\n')
     refused = subprocess.run([jamlab, "sweep", str(sweep), "--check", "--out", str(out)], capture_output=True, text=True)
     assert refused.returncode == 2 and "response_time=-1.0" in refused.stderr and not out.exists()
+
+
+AXES_STUDY = """
+seeds = [1, 2]
+trials = 2
+batch = 2
+
+[sampler]
+name = "random"
+seed = 3
+
+[[parameter]]
+key = "robot.accelerations[0]"
+low = 0.5
+high = 2.5
+
+[[vary]]
+key = "circuit.robots"
+values = [4, 6]
+
+[objective]
+[[objective.target]]
+field = "mean_velocity"
+value = 6.0
+tolerance = 0.5
+
+[[objective.sweep]]
+function = "spread.py:spread"
+weight = 2.0
+"""
+
+SPREAD = '''
+import csv, os
+
+def spread(directory, seeds):
+    """Per seed: how far apart the mean velocities of 4 and 6 cars lie, from the candidate's results.csv."""
+    with open(os.path.join(directory, "results.csv"), newline="") as f:
+        rows = list(csv.DictReader(f))
+    return {s: abs(float(next(r["mean_velocity"] for r in rows if r["seed"] == str(s) and r["circuit.robots"] == "6"))
+                   - float(next(r["mean_velocity"] for r in rows if r["seed"] == str(s) and r["circuit.robots"] == "4")))
+            for s in seeds}
+'''
+
+
+def test_a_study_with_axes_scores_each_seed_over_its_runs_and_its_whole_sweep(jamlab, tmp_path):
+    (tmp_path / "spread.py").write_text(SPREAD)
+    study = write_study(tmp_path, AXES_STUDY)
+    out = str(tmp_path / "fit")
+    result = fit(jamlab, study, out, "-j", "2")
+    assert result.returncode == 0, result.stderr
+    trials = read_trials(out)
+    assert len(trials) == 2 and all(t["status"] == "completed" for t in trials)
+    for t in trials:
+        scores = []
+        for seed in (1, 2):
+            velocity = {}
+            for robots in (4, 6):
+                run = os.path.join(out, t["directory"], "runs", f"robots={robots}_seed={seed}", "summary.json")
+                with open(run) as f:
+                    summary = json.load(f)
+                assert summary["configuration"]["circuit"]["robots"] == robots
+                velocity[robots] = summary["results"]["mean_velocity"]
+            # the target's distance, mean over the seed's two runs, plus 2 x the sweep objective's spread
+            target = (abs(velocity[4] - 6.0) / 0.5 + abs(velocity[6] - 6.0) / 0.5) / 2
+            scores.append(target + 2.0 * abs(velocity[6] - velocity[4]))
+        assert float(t["score"]) == pytest.approx(sum(scores) / 2, rel=1e-12)
+        assert float(t["sweep:spread"]) > 0

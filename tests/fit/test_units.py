@@ -108,6 +108,65 @@ def test_a_candidate_is_a_sweep_over_the_seeds(tmp_path):
     assert sweep["vary"] == [{"key": "seed", "values": [1, 2, 3]}]
 
 
+AXES = """
+[[vary]]
+key = "circuit.robots"
+from = 4
+to = 6
+[[vary]]
+key = "robot.speed_limit"
+values = [10.0, 12.0]
+[[objective.sweep]]
+function = "claims.py:unmet"
+weight = 2.0
+"""
+
+
+def test_a_candidate_also_runs_the_studys_axes_before_the_seeds(tmp_path):
+    (tmp_path / "claims.py").write_text("def unmet(directory, seeds):\n    return {s: 0.0 for s in seeds}\n")
+    s = study.load(write(tmp_path, BASE + AXES))
+    assert s.parts == ["target:jam_metrics.jam_front_speed", "sweep:unmet"]
+    assert [a.key for a in s.axes] == ["circuit.robots", "robot.speed_limit"]
+    sweep = tomllib.loads(runs.sweep_text(s, {"robot.accelerations[0]": 1.0, "robot.response_time": 2,
+                                              "control": "sumo:IDM"}, s.seeds))
+    assert sweep["vary"] == [{"key": "circuit.robots", "from": 4, "to": 6},
+                             {"key": "robot.speed_limit", "values": [10.0, 12.0]}, {"key": "seed", "values": [1, 2, 3]}]
+
+
+@pytest.mark.parametrize("old, new, message", [
+    ('key = "circuit.robots"', 'key = "seed"', "vary[0].key: the seeds are the study's own `seeds`"),
+    ('key = "circuit.robots"', 'key = "robot.response_time"', "is a [[parameter]]: fit it or vary it, not both"),
+    ('key = "circuit.robots"', 'key = "robot.speed_limit"', "varies a key twice"),
+    ("to = 6", "to = 3", "vary[0].to: must be at least from (4), got 3"),
+    ("values = [10.0, 12.0]", "values = []", "vary[1].values: must list at least one value"),
+    ("values = [10.0, 12.0]", "values = [10.0]\nfrom = 1", "give values, or from and to, not both"),
+    ('function = "claims.py:unmet"', 'function = "nowhere.py:unmet"', "objective.sweep[0].function: no such file"),
+    ('function = "claims.py:unmet"', 'function = "claims.py"', "must be file.py:function"),
+])
+def test_bad_axes_and_sweep_objectives_name_the_key(tmp_path, old, new, message):
+    (tmp_path / "claims.py").write_text("def unmet(directory, seeds):\n    return {}\n")
+    text = BASE + AXES
+    assert old in text
+    with pytest.raises(study.StudyError) as error:
+        study.load(write(tmp_path, text.replace(old, new, 1)))
+    assert message in str(error.value)
+
+
+def test_a_sweep_objective_gives_each_seed_its_value_or_fails_the_trial(tmp_path):
+    (tmp_path / "claims.py").write_text(textwrap.dedent("""
+        def unmet(directory, seeds):
+            return {str(s): 7 - s for s in seeds if s != 3} | ({3: float("nan")} if "nan" in directory else {})
+        """))
+    o = objective.Objective(study.load(write(tmp_path, BASE + AXES)))
+    with pytest.raises(objective.TrialFailure, match="returned no value for seed 3"):
+        o.score_sweep("/a/candidate", [1, 2, 3])
+    assert o.score_sweep("/a/candidate", [1, 2]) == {1: {"sweep:unmet": 6.0}, 2: {"sweep:unmet": 5.0}}
+    with pytest.raises(objective.TrialFailure, match="returned nan for seed 3"):
+        o.score_sweep("/a/nan", [1, 2, 3])
+    assert o.total({"target:jam_metrics.jam_front_speed": 1.5, "sweep:unmet": 6.0}) == 13.5
+    assert driver.mean_parts([{"a": 1.0, "b": 4.0}, {"a": 2.0, "b": 0.0}]) == {"a": 1.5, "b": 2.0}
+
+
 def test_robust_copies_move_one_value_at_a_time_within_bounds(tmp_path):
     s = study.load(write(tmp_path, BASE + "[objective.robust]\nperturbation = 0.1\n"))
     copies = driver.robust_copies(s, {"robot.accelerations[0]": 1.9, "robot.response_time": 2, "control": "sumo:IDM"})
