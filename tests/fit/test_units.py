@@ -218,3 +218,19 @@ def test_seeds_aggregate_by_mean_worst_or_quantile(tmp_path):
     assert o.aggregate([3.0, 1.0, 2.0]) == 3.0
     s.aggregate = "mean"
     assert o.aggregate([3.0, 1.0, 5.0]) == 3.0
+
+
+def test_the_paper_mechanism_study_is_the_mechanism_presets_main_job_per_candidate():
+    shipped = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "experiments", "fit")
+    s = study.load(os.path.join(shipped, "paper-mechanism.toml"))
+    assert s.parts == ["sweep:unmet_claims"] and s.robust_fraction == 0.2
+    assert [(a.key, a.table.get("values", [a.table.get("from"), a.table.get("to")])) for a in s.axes] == [
+        ("control", ["previous", "acc1", "acc2"]), ("circuit.robots", [1, 20])]
+    assert s.seeds == [1, 2, 3, 4, 5]
+    # Its start is the preset itself: every fitted value's start is the preset's value (the insertion
+    # interval is the preset's default, 8 s, which its file does not write).
+    with open(os.path.join(shipped, "..", "mechanism", "circuit-acc1-20.toml"), "rb") as f:
+        preset = tomllib.load(f)
+    for p in s.fitted:
+        section, name = p.key.split(".")
+        assert preset[section].get(name, 8 if p.key == "circuit.insert_interval" else None) == p.value, p.key
