@@ -63,6 +63,7 @@ add_library(jamlab_core
   scenario/sumo_files.cpp
   sweep/sweep.cpp
   sweep/run_reuse.cpp
+  sweep/run_names.cpp
   sweep/sweep_lock.cpp
   sweep/slurm.cpp
   analysis/jam_metrics.cpp

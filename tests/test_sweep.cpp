@@ -328,5 +328,80 @@ TEST(Sweep, VaryThatIsNotATableOfAxesIsBadInput) {
       << readFile(dir / "out.err");
 }
 
+// Issue 22, item 15: narrowing an axis leaves the wider sweep's run directories, which the
+// sweep names (and `--prune` removes, with their logs); a finished sweep leaves no sweep.lock.
+TEST(Sweep, NamesRunDirectoriesOfAWiderSweepAndPrunesThemOnRequest) {
+  ScratchDirectory dir;
+  writeFile(dir / "base.toml", "scenario = \"circuit\"\n");
+  const auto sweep = [](const std::string& robots) {
+    return "experiment = \"base.toml\"\n[set]\noutput.trajectory = false\ncircuit.laps = 1\n"
+           "[[vary]]\nkey = \"circuit.robots\"\nvalues = " + robots + "\n";
+  };
+  writeFile(dir / "sweep.toml", sweep("[2, 3, 4]"));
+  ASSERT_EQ(runSweep(dir, "out"), 0) << readFile(dir / "out.err");
+  EXPECT_FALSE(std::filesystem::exists(dir / "out" / "sweep.lock"));
+
+  writeFile(dir / "sweep.toml", sweep("[2]"));
+  ASSERT_EQ(runSweep(dir, "out"), 0) << readFile(dir / "out.err");
+  EXPECT_NE(readFile(dir / "out.err").find("2 directories under runs/ are no run of this sweep (robots=3, robots=4); "
+                                           "not in results.csv, left as they are (--prune removes them)"),
+            std::string::npos)
+      << readFile(dir / "out.err");
+  EXPECT_TRUE(std::filesystem::exists(dir / "out" / "runs" / "robots=3" / "summary.json"));
+  const std::string results = readFile(dir / "out" / "results.csv");
+  EXPECT_EQ(std::count(results.begin(), results.end(), '\n'), 2) << results;
+
+  const std::string prune = std::string(JAMLAB_BINARY) + " sweep " + (dir / "sweep.toml").string() + " --prune --out " +
+                            (dir / "out").string() + " 2> " + (dir / "prune.err").string();
+  ASSERT_EQ(std::system(prune.c_str()), 0) << readFile(dir / "prune.err");
+  EXPECT_NE(readFile(dir / "prune.err").find("removed 2 directories under runs/ are no run of this sweep (robots=3, robots=4)"),
+            std::string::npos)
+      << readFile(dir / "prune.err");
+  EXPECT_FALSE(std::filesystem::exists(dir / "out" / "runs" / "robots=3"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "out" / "logs" / "robots=4.log"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "out" / "runs" / "robots=2" / "summary.json"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "out" / "sweep.lock"));
+}
+
+// Issue 22, item 15: a value that is a path names its run by the file's stem, never with
+// ".." or '/' in the name; two values of one axis the short form cannot tell apart are
+// named in full, and two values that would share a name are bad input.
+TEST(Sweep, RunNamesOfPathValuesAreSafeAndReadable) {
+  ScratchDirectory dir;
+  std::filesystem::create_directories(dir / "study");
+  std::filesystem::create_directories(dir / "lib");
+  std::filesystem::copy_file(JAMLAB_FOLLOWER_STOPPER, dir / "lib" / "follower_stopper.so");
+  writeFile(dir / "study" / "base.toml", "scenario = \"circuit\"\n");
+  writeFile(dir / "sweep.toml",
+            "experiment = \"study/base.toml\"\n[set]\noutput.trajectory = false\ncircuit.laps = 1\ncircuit.robots = 2\n"
+            "[[vary]]\nkey = \"control\"\nvalues = [\"acc1\", \"plugin:study/../lib/follower_stopper.so\"]\n");
+  ASSERT_EQ(runSweep(dir, "out"), 0) << readFile(dir / "out.err");
+  EXPECT_TRUE(std::filesystem::exists(dir / "out" / "runs" / "control=acc1" / "summary.json"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "out" / "runs" / "control=plugin-follower-stopper" / "summary.json"))
+      << readFile(dir / "out" / "results.csv");
+  EXPECT_NE(readFile(dir / "out" / "results.csv").find("\nplugin:study/../lib/follower_stopper.so,completed,"), std::string::npos)
+      << readFile(dir / "out" / "results.csv");
+
+  std::filesystem::create_directories(dir / "other");
+  std::filesystem::copy_file(JAMLAB_FOLLOWER_STOPPER, dir / "other" / "follower_stopper.so");
+  writeFile(dir / "sweep.toml",
+            "experiment = \"study/base.toml\"\n[set]\noutput.trajectory = false\ncircuit.laps = 1\ncircuit.robots = 2\n"
+            "[[vary]]\nkey = \"control\"\nvalues = [\"plugin:lib/follower_stopper.so\", \"plugin:other/follower_stopper.so\"]\n");
+  ASSERT_EQ(runSweep(dir, "full"), 0) << readFile(dir / "full.err");
+  EXPECT_TRUE(std::filesystem::exists(dir / "full" / "runs" / "control=plugin-lib-follower-stopper.so" / "summary.json"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "full" / "runs" / "control=plugin-other-follower-stopper.so" / "summary.json"));
+
+  writeFile(dir / "sweep.toml",
+            "experiment = \"study/base.toml\"\n[[vary]]\nkey = \"control\"\nvalues = [\"plugin:lib/follower_stopper.so\", "
+            "\"plugin:lib/follower-stopper.so\"]\n");
+  EXPECT_EQ(runSweep(dir, "clash"), 2);
+  EXPECT_NE(readFile(dir / "clash.err").find("sweep.toml: control: the values 'plugin:lib/follower_stopper.so' and "
+                                             "'plugin:lib/follower-stopper.so' would share the run directory "
+                                             "control=plugin-lib-follower-stopper.so"),
+            std::string::npos)
+      << readFile(dir / "clash.err");
+  EXPECT_FALSE(std::filesystem::exists(dir / "clash"));
+}
+
 }  // namespace
 }  // namespace jamlab

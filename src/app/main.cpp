@@ -336,6 +336,10 @@ int main(int argc, char** argv) {
   CLI::Option* on_collect = sweep->add_flag(
       "--collect", collect, "Write results.csv from the finished runs of a Slurm sweep and say what is missing");
   on_collect->excludes(on_slurm)->excludes(check);
+  bool prune = false;
+  sweep->add_flag("--prune", prune, "Remove the directories under runs/ that are no run of this sweep (an earlier, wider one's)")
+      ->excludes(check)
+      ->excludes(on_collect);
   sweep->add_option("--slurm-task", slurm_task, "One Slurm array task's runs (what the batch script runs)")
       ->group("")
       ->check(CLI::NonNegativeNumber)
@@ -423,8 +427,9 @@ int main(int argc, char** argv) {
         throw InputError("--runs-per-task: needs --slurm");
       }
       if (slurm.wait && !use_slurm && !collect) throw InputError("--wait: needs --slurm or --collect");
-      const sweep::SweepPlan plan = sweep::loadSweep(
+      sweep::SweepPlan plan = sweep::loadSweep(
           sweep_file, sweep_out, slurm_task >= 0 ? sweep::RunCheck::none : sweep::RunCheck::every_run);
+      plan.prune = prune;
       // Each run in a forked worker, exactly as `jamlab run` would do it.
       const sweep::RunCommand run_in_worker = [](const sweep::RunArguments& a) {
         return withErrorsReported([&] { return runInterruptibly({a.experiment, a.overrides, a.override_base, a.out, {}}); });

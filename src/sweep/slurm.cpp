@@ -518,7 +518,7 @@ int submit(const SweepPlan& plan, const SlurmOptions& options, const fs::path& j
     }
     // The tasks take a summary.json as it is, so stale runs must be gone before they start.
     const StaleRuns stale = clearStaleRuns(plan);
-    if (stale.count > 0) fmt::print(stderr, "sweep {}: {}\n", name, stale.describe());
+    if (!stale.empty()) fmt::print(stderr, "sweep {}: {}\n", name, stale.describe());
     if (tasks.empty()) {
       fmt::print(stderr, "sweep {}: all {} runs finished; nothing to submit\n", name, plan.runs.size());
       return finish(plan, tally(plan, previous, ArrayState{true, "", {}}));

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 #include <fmt/os.h>
+#include <fmt/ranges.h>
 #include <nlohmann/json.hpp>
 #include <sys/prctl.h>
 #include <sys/wait.h>
@@ -15,6 +16,7 @@
 #include <fstream>
 #include <iterator>
 #include <map>
+#include <set>
 #include <sstream>
 
 #include <toml++/toml.h>
@@ -24,6 +26,7 @@
 #include "config/experiment.hpp"
 #include "config/toml_input.hpp"
 #include "laws/make_law.hpp"
+#include "sweep/run_names.hpp"
 
 namespace jamlab::sweep {
 namespace {
@@ -44,19 +47,6 @@ std::string tomlText(const toml::node& node) {
   std::ostringstream text;
   node.visit([&](const auto& value) { text << value; });
   return text.str();
-}
-
-// "circuit.robots" = 12 → "robots=12"; quotes and odd characters dropped so it names a directory.
-std::string runNamePart(const std::string& key, const std::string& value) {
-  std::string name = key.substr(key.rfind('.') + 1) + "=";
-  for (char c : value) {
-    if (std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '-') {
-      name += c;
-    } else if (c != '"' && c != '\'') {
-      name += '-';
-    }
-  }
-  return name;
 }
 
 void flatten(const toml::table& table, const std::string& prefix, std::vector<std::string>& overrides) {
@@ -242,11 +232,20 @@ SweepPlan loadSweep(const fs::path& file, const fs::path& out_override, RunCheck
       if (!axis) fail(file, where, "must be a table with key and values");
       const auto key = (*axis)["key"].value<std::string>();
       if (!key) fail(file, where + ".key", "needs the parameter to vary");
+      if (std::find(plan.axes.begin(), plan.axes.end(), *key) != plan.axes.end()) {
+        fail(file, where + ".key", fmt::format("varies {} already", *key));
+      }
       plan.axes.push_back(*key);
       values.push_back(axisValues(*axis, file, where));
     }
   }
 
+  std::vector<std::vector<std::string>> name_parts;
+  try {
+    name_parts = runNameParts(plan.axes, values);
+  } catch (const InputError& error) {
+    throw InputError(fmt::format("{}: {}", file.string(), error.what()));
+  }
   // The cross product, the first axis outermost.
   std::vector<std::size_t> index(values.size(), 0);
   while (true) {
@@ -257,7 +256,7 @@ SweepPlan loadSweep(const fs::path& file, const fs::path& out_override, RunCheck
       const bool quoted = v.size() >= 2 && (v.front() == '\'' || v.front() == '"');
       run.values.push_back(quoted ? v.substr(1, v.size() - 2) : v);
       run.overrides.push_back(plan.axes[a] + "=" + v);
-      run.name += (run.name.empty() ? "" : "_") + runNamePart(plan.axes[a], v);
+      run.name += (run.name.empty() ? "" : "_") + name_parts[a][index[a]];
     }
     if (run.name.empty()) run.name = "base";
     plan.runs.push_back(std::move(run));
@@ -293,7 +292,9 @@ SweepPlan loadSweep(const fs::path& file, const fs::path& out_override, RunCheck
 
 StaleRuns clearStaleRuns(const SweepPlan& plan) {
   StaleRuns stale;
+  std::set<std::string> names;
   for (std::size_t k = 0; k < plan.runs.size(); ++k) {
+    names.insert(plan.runs[k].name);
     const fs::path directory = plan.out / "runs" / plan.runs[k].name;
     if (!fs::exists(directory)) continue;
     const ReuseVerdict verdict = mayReuse(directory, plan.runs[k].identity);
@@ -303,13 +304,43 @@ StaleRuns clearStaleRuns(const SweepPlan& plan) {
     ++stale.count;
     ++stale.reasons[verdict.reason];
   }
+  std::error_code ec;
+  for (const fs::directory_entry& entry : fs::directory_iterator(plan.out / "runs", ec)) {
+    std::string name = entry.path().filename().string();
+    // A run's own `<run>.partial` is the run's to clear.
+    const std::string partial = ".partial";
+    const bool own_partial = name.size() > partial.size() && name.ends_with(partial) &&
+                             names.count(name.substr(0, name.size() - partial.size())) > 0;
+    if (entry.is_directory() && names.count(name) == 0 && !own_partial) stale.others.push_back(std::move(name));
+  }
+  std::sort(stale.others.begin(), stale.others.end());
+  if (plan.prune) {
+    for (const std::string& name : stale.others) {
+      fs::remove_all(plan.out / "runs" / name);
+      fs::remove(plan.out / "logs" / (name + ".log"));
+    }
+    stale.pruned = true;
+  }
   return stale;
 }
 
 std::string StaleRuns::describe() const {
-  std::string text;
-  for (const auto& [reason, n] : reasons) text += fmt::format("{}{} {}", text.empty() ? "" : "; ", n, reason);
-  return fmt::format("redoing {} finished run{}: {}", count, count == 1 ? "" : "s", text);
+  std::vector<std::string> lines;
+  if (count > 0) {
+    std::string text;
+    for (const auto& [reason, n] : reasons) text += fmt::format("{}{} {}", text.empty() ? "" : "; ", n, reason);
+    lines.push_back(fmt::format("redoing {} finished run{}: {}", count, count == 1 ? "" : "s", text));
+  }
+  if (!others.empty()) {
+    const std::size_t shown = std::min<std::size_t>(others.size(), 3);
+    std::string names = fmt::format("{}", fmt::join(others.begin(), others.begin() + static_cast<std::ptrdiff_t>(shown), ", "));
+    if (others.size() > shown) names += ", ...";
+    const std::string what = fmt::format("{} director{} under runs/ {} no run of this sweep ({})", others.size(),
+                                         others.size() == 1 ? "y" : "ies", others.size() == 1 ? "is" : "are", names);
+    lines.push_back(pruned ? "removed " + what
+                           : what + "; not in results.csv, left as they are (--prune removes them)");
+  }
+  return fmt::format("{}", fmt::join(lines, "\n"));
 }
 
 bool runFinished(const SweepPlan& plan, std::size_t run) {
@@ -383,7 +414,7 @@ WorkerOutcome runWorkers(const SweepPlan& plan, const std::vector<std::size_t>& 
 int runSweep(const SweepPlan& plan, int workers, const RunCommand& run_command) {
   const std::string name = plan.source.stem().string();
   const StaleRuns stale = clearStaleRuns(plan);
-  if (stale.count > 0) fmt::print(stderr, "sweep {}: {}\n", name, stale.describe());
+  if (!stale.empty()) fmt::print(stderr, "sweep {}: {}\n", name, stale.describe());
   std::vector<std::size_t> todo;
   for (std::size_t k = 0; k < plan.runs.size(); ++k) {
     if (!runFinished(plan, k)) todo.push_back(k);

@@ -48,6 +48,9 @@ struct SweepPlan {
   std::filesystem::path override_base;
   std::vector<std::string> axes;  // keys
   std::vector<SweepRun> runs;
+  // `--prune`: remove the directories under runs/ that are no run of this sweep (left by an
+  // earlier, wider sweep in the same directory), and their logs.
+  bool prune = false;
 };
 
 // Which runs' configurations loadSweep checks before anything runs.
@@ -74,11 +77,17 @@ using RunCommand = std::function<int(const RunArguments& arguments)>;
 
 // Finished run directories that may not stand in for their run (sweep::mayReuse: another
 // configuration, jamlab build or SUMO version) are removed before a sweep or a submission
-// runs anything; what was removed and why, counted by reason.
+// runs anything; what was removed and why, counted by reason. Directories under runs/ that
+// are no run of this sweep are named (and removed with SweepPlan::prune): they are never in
+// results.csv, but a reader of runs/ would take them for this sweep's.
 struct StaleRuns {
   std::size_t count = 0;
   std::map<std::string, std::size_t> reasons;
-  std::string describe() const;  // "redoing 4 finished runs: 4 configuration changed: circuit.laps"
+  std::vector<std::string> others;  // directory names under runs/ of no run of this sweep
+  bool pruned = false;              // `others` were removed
+  bool empty() const { return count == 0 && others.empty(); }
+  // "redoing 4 finished runs: 4 configuration changed: circuit.laps", and a line on `others`
+  std::string describe() const;
 };
 StaleRuns clearStaleRuns(const SweepPlan& plan);
 

@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <fmt/format.h>
 #include <sys/file.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <array>
@@ -15,16 +16,26 @@
 
 namespace jamlab::sweep {
 
-SweepLock::SweepLock(const std::filesystem::path& sweep_directory) {
+SweepLock::SweepLock(const std::filesystem::path& sweep_directory) : file_(sweep_directory / "sweep.lock") {
   std::filesystem::create_directories(sweep_directory);
-  const std::filesystem::path file = sweep_directory / "sweep.lock";
-  fd_ = open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-  if (fd_ < 0) throw InputError(fmt::format("{}: cannot open: {}", file.string(), std::strerror(errno)));
-  if (flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+  // The holder removes the file as it ends, so a sweep may lock a file just removed: it holds
+  // the lock only if the file it locked is still the one at the path, else it tries again.
+  while (true) {
+    fd_ = open(file_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd_ < 0) throw InputError(fmt::format("{}: cannot open: {}", file_.string(), std::strerror(errno)));
+    if (flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+      close(fd_);
+      const std::string holder = lastLine(file_);
+      throw InputError(fmt::format("{}: another sweep is running in this directory{}; wait for it to end",
+                                   sweep_directory.string(), holder.empty() ? "" : " (" + holder + ")"));
+    }
+    struct stat locked {};
+    struct stat at_path {};
+    if (fstat(fd_, &locked) == 0 && stat(file_.c_str(), &at_path) == 0 && locked.st_ino == at_path.st_ino &&
+        locked.st_dev == at_path.st_dev) {
+      break;
+    }
     close(fd_);
-    const std::string holder = lastLine(file);
-    throw InputError(fmt::format("{}: another sweep is running in this directory{}; wait for it to end",
-                                 sweep_directory.string(), holder.empty() ? "" : " (" + holder + ")"));
   }
   std::array<char, 256> host{};
   gethostname(host.data(), host.size() - 1);
@@ -35,6 +46,10 @@ SweepLock::SweepLock(const std::filesystem::path& sweep_directory) {
   }
 }
 
-SweepLock::~SweepLock() { close(fd_); }
+// Removed while still held, so that no other sweep can have locked it meanwhile.
+SweepLock::~SweepLock() {
+  unlink(file_.c_str());
+  close(fd_);
+}
 
 }  // namespace jamlab::sweep

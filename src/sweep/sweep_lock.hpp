@@ -2,7 +2,7 @@
 // One sweep at a time per sweep directory: two sweeps (local, or submitting to Slurm) in the
 // same directory would start the same runs into the same `<run>.partial` directories. The
 // lock is flock(2) on `<out>/sweep.lock`, released when the holder exits however it exits,
-// so a killed sweep never leaves a stale lock.
+// so a killed sweep never leaves a stale lock; a sweep that ends removes the file.
 
 #include <filesystem>
 
@@ -18,7 +18,8 @@ class SweepLock {
   SweepLock& operator=(const SweepLock&) = delete;
 
  private:
-  int fd_;
+  std::filesystem::path file_;
+  int fd_ = -1;
 };
 
 }  // namespace jamlab::sweep
