@@ -79,14 +79,9 @@ class PythonPart:
         return f"python:{self.name}"
 
 
-@dataclass
-class SweepPart:
+class SweepPart(PythonPart):
     """A Python objective over a candidate's whole sweep, for claims about many runs at once (a phase
     transition across robot counts): function(sweep_directory, seeds) -> {seed: value}."""
-    script: str  # absolute path
-    function: str
-    weight: float
-    name: str
 
     @property
     def part(self):
