@@ -8,6 +8,7 @@
 
 #include "circuit/scenario_files.hpp"
 #include "common/errors.hpp"
+#include "common/format_time.hpp"
 
 namespace jamlab::sim {
 namespace {
@@ -187,7 +188,10 @@ void CircuitScenario::insertNext(double time) {
   while (next < ring_->size() && ring_->present(next)) ++next;
   if (next == ring_->size() || time < static_cast<double>(next) * c.insert_interval - 1e-9) return;
   const double room = control::interRobotDistance(experiment_.control, ring_->roomAt(c.insert_position, types_.lengths[next]));
-  if (room < config::insertGap(experiment_) - 1e-9) return;
+  if (room < config::insertGap(experiment_) - 1e-9) {
+    failIfNeverEntering(next, time);
+    return;
+  }
   const auto robot = static_cast<std::size_t>(next);
   const network::Where where = c.loop.locate(c.insert_position);
   session_->insert(robot, "loop", "robot", static_cast<int>(where.segment), where.position);
@@ -202,6 +206,22 @@ void CircuitScenario::insertNext(double time) {
   loop_->enter(robot, where.segment, where.position);
   positions_[next] = c.insert_position;
   ring_->enter(next, c.insert_position);
+}
+
+// A robot that has not entered when every robot on the loop has driven all its laps cannot
+// take part in the experiment asked for (the flow left the insert gap free nowhere in that time:
+// a moving flow spaced closer than the gap, say); said then, rather than at max_time.
+void CircuitScenario::failIfNeverEntering(Eigen::Index waiting, double time) const {
+  const auto& c = experiment_.circuit;
+  for (Eigen::Index i = 0; i < ring_->size(); ++i) {
+    if (ring_->present(i) && ring_->laps(i) < c.laps) return;
+  }
+  throw SimulationError(fmt::format(
+      "robot {} of {} had not entered when every robot on the loop had driven its {} laps (t = {} s): "
+      "circuit.insert_gap = {} m was not free ahead of and behind circuit.insert_position = {} m in all that time "
+      "(a smaller insert_gap, or fewer robots)",
+      waiting, ring_->size(), c.laps, formatNumber(time), formatNumber(config::insertGap(experiment_)),
+      formatNumber(c.insert_position)));
 }
 
 void CircuitScenario::sense(const StepContext& step) {

@@ -85,6 +85,7 @@ class CircuitScenario final : public Scenario {
  private:
   void checkLoopMatchesNet(const std::vector<double>& intended_positions);
   void insertNext(double time);
+  void failIfNeverEntering(Eigen::Index waiting, double time) const;
   void extendRoutes();
 
   const config::Experiment& experiment_;
