@@ -1,11 +1,14 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# Unit tests: the pure control library (laws, their readings, the robot's behaviour), the ring geometry, the loop tracker, the experiment
-# loader, the plant's logic, the jam metrics and when a finished run counts as failed.
-add_executable(jamlab_unit_tests test_control_law.cpp test_speed_law.cpp test_law_readings.cpp test_robot_behaviour.cpp test_ring.cpp test_loop_tracker.cpp test_experiment.cpp
-               test_plant_logic.cpp test_analysis.cpp test_run_outcome.cpp test_fleet.cpp test_python_law.cpp
-               test_sim_drivers.cpp)
+# The tests mirror src/: tests/unit/<module> need no SUMO (label unit), tests/sumo/<module>
+# run the real SUMO (label sumo), both with the shared helpers of tests/support. Every
+# test_*.cpp in those folders is built, so a new test file needs no line here.
+file(GLOB unit_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*/test_*.cpp)
+file(GLOB sumo_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/sumo/*/test_*.cpp)
+
+add_executable(jamlab_unit_tests ${unit_test_sources})
+target_include_directories(jamlab_unit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(jamlab_unit_tests PRIVATE jamlab_runner GTest::gtest_main jamlab_settings)
 target_compile_definitions(jamlab_unit_tests PRIVATE JAMLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
@@ -22,7 +25,6 @@ target_compile_definitions(test_law_without_destroy PRIVATE TEST_LAW_WITHOUT_DES
 foreach(law test_law test_law_other_abi test_law_without_destroy)
   target_compile_options(${law} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconversion)
 endforeach()
-target_sources(jamlab_unit_tests PRIVATE test_plugin_law.cpp)
 target_compile_definitions(jamlab_unit_tests PRIVATE
   JAMLAB_FOLLOWER_STOPPER="$<TARGET_FILE:follower_stopper>"
   JAMLAB_PI_SATURATION="$<TARGET_FILE:pi_saturation>"
@@ -32,22 +34,19 @@ target_compile_definitions(jamlab_unit_tests PRIVATE
 add_dependencies(jamlab_unit_tests follower_stopper pi_saturation test_law test_law_other_abi test_law_without_destroy)
 gtest_discover_tests(jamlab_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
-# Tests that run the real SUMO.
 # test_faults removes a robot through libsumo mid-run, hence SUMO::libsumo.
-add_executable(jamlab_sumo_tests test_circuit_sumo.cpp test_cli.cpp test_bad_input.cpp test_faults.cpp
-               test_plant_sumo.cpp test_sweep.cpp test_analyze_cli.cpp test_sumo_models.cpp test_live_view.cpp
-               test_literal_outputs.cpp test_model_options_sumo.cpp test_user_ring.cpp test_fleet_sumo.cpp
-               test_python_law_sumo.cpp)
+add_executable(jamlab_sumo_tests ${sumo_test_sources})
+target_include_directories(jamlab_sumo_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(jamlab_sumo_tests PRIVATE jamlab_runner SUMO::libsumo GTest::gtest_main jamlab_settings)
 target_compile_definitions(jamlab_sumo_tests PRIVATE
   JAMLAB_BINARY="$<TARGET_FILE:jamlab>"
   JAMLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   SUMO_BINARY="${SUMO_BINARY}")
-# A C++ law that throws out through the C ABI (tests/laws/throwing_law.cpp, test_faults.cpp).
+# A C++ law that throws out through the C ABI (tests/laws/throwing_law.cpp, sumo/app/test_faults.cpp).
 jamlab_add_law(throwing_law laws/throwing_law.cpp)
 target_compile_definitions(jamlab_sumo_tests PRIVATE JAMLAB_THROWING_LAW="$<TARGET_FILE:throwing_law>")
 add_dependencies(jamlab_sumo_tests jamlab follower_stopper throwing_law)
-# The one-AV ring's FollowerStopper run (test_fleet_sumo.cpp).
+# The one-AV ring's FollowerStopper run (sumo/sim/test_fleet_sumo.cpp).
 target_compile_definitions(jamlab_sumo_tests PRIVATE JAMLAB_FOLLOWER_STOPPER="$<TARGET_FILE:follower_stopper>")
 gtest_discover_tests(jamlab_sumo_tests PROPERTIES LABELS sumo ENVIRONMENT "SUMO_HOME=${SUMO_HOME}" DISCOVERY_TIMEOUT 60)
 

@@ -17,8 +17,9 @@
 #include <regex>
 #include <thread>
 
-#include "cli_support.hpp"
-#include "test_support.hpp"
+#include "support/csv.hpp"
+#include "support/jamlab_binary.hpp"
+#include "support/files.hpp"
 
 namespace jamlab {
 namespace {
