@@ -25,12 +25,7 @@ namespace jamlab {
 namespace {
 
 namespace fs = std::filesystem;
-using jamlab::testing::Outcome;
-using jamlab::testing::readFile;
-using jamlab::testing::runJamlab;
-using jamlab::testing::ScratchDirectory;
-using jamlab::testing::withoutWallTime;
-using jamlab::testing::writeFile;
+using namespace jamlab::testing;
 
 // The cluster the fixture started; every sbatch, squeue and scancel here and in jamlab finds it so.
 class SlurmCluster : public ::testing::Environment {

@@ -12,9 +12,7 @@
 namespace jamlab {
 namespace {
 
-using jamlab::testing::readFile;
-using jamlab::testing::ScratchDirectory;
-using jamlab::testing::writeFile;
+using namespace jamlab::testing;
 
 int jamlab(const ScratchDirectory& dir, const std::string& arguments) {
   return jamlab::testing::runJamlab(dir, arguments).status;

@@ -18,9 +18,7 @@
 namespace jamlab {
 namespace {
 
-using jamlab::testing::readFile;
-using jamlab::testing::runJamlab;
-using jamlab::testing::ScratchDirectory;
+using namespace jamlab::testing;
 
 // The front speed analyze reports, against an independent measurement on the same
 // trajectory: the shift that best maps the speed profile along the loop at t onto the one at

@@ -9,18 +9,10 @@
 
 #include "support/jamlab_binary.hpp"
 
-#ifndef JAMLAB_SOURCE_DIR
-#error "JAMLAB_SOURCE_DIR must name the source tree"
-#endif
-
 namespace jamlab {
 namespace {
 
-using jamlab::testing::Outcome;
-using jamlab::testing::readFile;
-using jamlab::testing::runJamlab;
-using jamlab::testing::ScratchDirectory;
-using jamlab::testing::writeFile;
+using namespace jamlab::testing;
 
 struct BadInput {
   const char* name;

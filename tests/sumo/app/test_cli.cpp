@@ -13,11 +13,7 @@
 namespace jamlab {
 namespace {
 
-using jamlab::testing::Outcome;
-using jamlab::testing::readFile;
-using jamlab::testing::runJamlab;
-using jamlab::testing::ScratchDirectory;
-using jamlab::testing::writeFile;
+using namespace jamlab::testing;
 
 TEST(Cli, UnknownOptionIsAnInputError) {
   ScratchDirectory dir;

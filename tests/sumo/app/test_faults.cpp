@@ -28,11 +28,7 @@ namespace jamlab {
 namespace {
 
 namespace fs = std::filesystem;
-using jamlab::testing::Outcome;
-using jamlab::testing::readFile;
-using jamlab::testing::runJamlab;
-using jamlab::testing::ScratchDirectory;
-using jamlab::testing::writeFile;
+using namespace jamlab::testing;
 
 nlohmann::json summaryResults(const fs::path& run) {
   return nlohmann::json::parse(readFile(run / "summary.json"))["results"];

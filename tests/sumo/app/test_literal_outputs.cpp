@@ -15,18 +15,10 @@
 #include "support/csv.hpp"
 #include "support/jamlab_binary.hpp"
 
-#ifndef JAMLAB_SOURCE_DIR
-#error "JAMLAB_SOURCE_DIR must name the source tree"
-#endif
-
 namespace jamlab {
 namespace {
 
-using jamlab::testing::readFile;
-using jamlab::testing::runJamlab;
-using jamlab::testing::ScratchDirectory;
-using jamlab::testing::withoutWallTime;
-using jamlab::testing::writeFile;
+using namespace jamlab::testing;
 
 std::string sha256(const std::filesystem::path& file) {
   const std::string command = "sha256sum '" + file.string() + "'";

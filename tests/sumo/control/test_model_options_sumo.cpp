@@ -17,17 +17,10 @@
 #include "support/csv.hpp"
 #include "support/jamlab_binary.hpp"
 
-#ifndef JAMLAB_SOURCE_DIR
-#error "JAMLAB_SOURCE_DIR must name the source tree"
-#endif
-
 namespace jamlab {
 namespace {
 
-using jamlab::testing::readFile;
-using jamlab::testing::runJamlab;
-using jamlab::testing::ScratchDirectory;
-using jamlab::testing::writeFile;
+using namespace jamlab::testing;
 
 constexpr double kStopped = 1e-3;  // m/s, damper.stopped_speed
 constexpr double kDmin = 3.0;      // m

@@ -14,10 +14,7 @@
 namespace {
 
 namespace fs = std::filesystem;
-using jamlab::testing::readFile;
-using jamlab::testing::runJamlab;
-using jamlab::testing::ScratchDirectory;
-using jamlab::testing::writeFile;
+using namespace jamlab::testing;
 
 const std::string kRing = std::string(JAMLAB_SOURCE_DIR) + "/experiments/sugiyama-ring.toml";
 const std::string kLaws = std::string(JAMLAB_SOURCE_DIR) + "/examples/laws/";

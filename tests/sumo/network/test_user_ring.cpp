@@ -26,12 +26,7 @@
 namespace jamlab {
 namespace {
 
-using jamlab::testing::csvCells;
-using jamlab::testing::Outcome;
-using jamlab::testing::readFile;
-using jamlab::testing::runJamlab;
-using jamlab::testing::ScratchDirectory;
-using jamlab::testing::writeFile;
+using namespace jamlab::testing;
 
 constexpr double kPerimeter = 343.86;  // m
 

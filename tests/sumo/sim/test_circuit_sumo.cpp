@@ -19,9 +19,7 @@
 namespace jamlab::circuit {
 namespace {
 
-using jamlab::testing::readFile;
-using jamlab::testing::ScratchDirectory;
-using jamlab::testing::writeFile;
+using namespace jamlab::testing;
 
 using sim::CircuitResults;
 

@@ -20,10 +20,7 @@
 namespace jamlab {
 namespace {
 
-using jamlab::testing::readFile;
-using jamlab::testing::runJamlab;
-using jamlab::testing::ScratchDirectory;
-using jamlab::testing::writeFile;
+using namespace jamlab::testing;
 
 const std::string kPreset = std::string(JAMLAB_SOURCE_DIR) + "/experiments/stern-ring/ring.toml";
 

@@ -19,11 +19,7 @@
 namespace jamlab::plant {
 namespace {
 
-using jamlab::testing::readFile;
-using jamlab::testing::runJamlab;
-using jamlab::testing::ScratchDirectory;
-using jamlab::testing::splitOn;
-using jamlab::testing::writeFile;
+using namespace jamlab::testing;
 
 struct StopRecord {
   int robot;

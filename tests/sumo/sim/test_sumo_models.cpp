@@ -17,10 +17,7 @@
 namespace jamlab {
 namespace {
 
-using jamlab::testing::readFile;
-using jamlab::testing::runJamlab;
-using jamlab::testing::ScratchDirectory;
-using jamlab::testing::writeFile;
+using namespace jamlab::testing;
 
 struct State {
   double s = 0.0;

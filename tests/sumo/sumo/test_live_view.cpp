@@ -26,11 +26,7 @@ namespace jamlab {
 namespace {
 
 namespace fs = std::filesystem;
-using jamlab::testing::Outcome;
-using jamlab::testing::readFile;
-using jamlab::testing::runJamlab;
-using jamlab::testing::ScratchDirectory;
-using jamlab::testing::writeFile;
+using namespace jamlab::testing;
 
 std::string experiment(const char* name) { return std::string(JAMLAB_SOURCE_DIR) + "/experiments/" + name; }
 

@@ -20,11 +20,7 @@
 namespace jamlab {
 namespace {
 
-using jamlab::testing::csvCells;
-using jamlab::testing::readFile;
-using jamlab::testing::withoutWallTime;
-using jamlab::testing::ScratchDirectory;
-using jamlab::testing::writeFile;
+using namespace jamlab::testing;
 
 // 2 controls × 4 robot counts, a few laps each; the second max_time fails every run it applies to.
 std::string sweepFile(const std::string& max_times) {

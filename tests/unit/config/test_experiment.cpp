@@ -12,9 +12,7 @@
 namespace jamlab::config {
 namespace {
 
-using jamlab::testing::loadError;
-using jamlab::testing::ScratchDirectory;
-using jamlab::testing::writeFile;
+using namespace jamlab::testing;
 
 TEST(Experiment, DefaultsAreThoseOfTheDesign) {
   ScratchDirectory dir;

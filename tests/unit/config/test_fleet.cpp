@@ -15,10 +15,7 @@
 namespace jamlab {
 namespace {
 
-using jamlab::testing::loadError;
-using jamlab::testing::loadText;
-using jamlab::testing::ScratchDirectory;
-using jamlab::testing::writeFile;
+using namespace jamlab::testing;
 
 // The one-AV ring's keys, with the fleets given by each test.
 std::string ring(const std::string& fleets, const std::string& extra = "") {
