@@ -65,6 +65,13 @@ add_library(jamlab_core
   sweep/run_reuse.cpp
   sweep/sweep_lock.cpp
   sweep/slurm.cpp
+  sweep/slurm_batch.cpp
+  sweep/slurm_files.cpp
+  sweep/slurm_queue.cpp
+  sweep/slurm_tally.cpp
+  sweep/slurm_wait.cpp
+  sweep/external_program.cpp
+  common/interrupt.cpp
   analysis/jam_metrics.cpp
   output/trajectory.cpp
   output/run_directory.cpp
@@ -79,7 +86,8 @@ add_library(jamlab_runner app/run_experiment.cpp)
 target_include_directories(jamlab_runner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(jamlab_runner PUBLIC jamlab_core PRIVATE fmt::fmt jamlab_settings)
 
-add_executable(jamlab app/main.cpp app/fit_command.cpp)
+add_executable(jamlab app/main.cpp app/run_command.cpp app/analyze_command.cpp app/terminal_progress.cpp
+               app/fit_command.cpp)
 target_link_libraries(jamlab PRIVATE jamlab_runner CLI11::CLI11 fmt::fmt jamlab_settings)
 # `jamlab fit` execs its Python driver (python/, Optuna) with Debian's Python, found beside the
 # binary at ../share/jamlab/python: a link to the checkout's python/ in the build tree, a copy

@@ -13,25 +13,19 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
-#include <unistd.h>
-
 #include <cmath>
-#include <csignal>
-#include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <optional>
 #include <string>
 #include <thread>
-#include <type_traits>
 #include <vector>
 
-#include "analysis/jam_metrics.hpp"
+#include "app/analyze_command.hpp"
 #include "app/fit_command.hpp"
-#include "app/run_experiment.hpp"
+#include "app/report_errors.hpp"
+#include "app/run_command.hpp"
 #include "common/errors.hpp"
 #include "common/parse_number.hpp"
-#include "config/experiment.hpp"
 #include "output/summary.hpp"
 #include "sumo/session.hpp"
 #include "sweep/slurm.hpp"
@@ -43,234 +37,6 @@ namespace {
 namespace fs = std::filesystem;
 using namespace jamlab;
 
-// The signal that asked us to stop, 0 while none has. Set by the handler, read between
-// steps: a flag is all an async-signal-safe handler may touch.
-volatile std::sig_atomic_t interrupt_signal = 0;
-
-extern "C" void onInterrupt(int signal) { interrupt_signal = signal; }
-
-// SA_RESETHAND: a second Ctrl-C kills at once, for a run that no longer gets to its next step.
-// SA_RESTART: a step waiting on sumo-gui's socket (--gui) finishes instead of failing with EINTR.
-void installInterruptHandlers() {
-  struct sigaction action {};
-  action.sa_handler = onInterrupt;
-  sigemptyset(&action.sa_mask);
-  action.sa_flags = SA_RESETHAND | SA_RESTART;
-  sigaction(SIGINT, &action, nullptr);
-  sigaction(SIGTERM, &action, nullptr);
-}
-
-std::string_view signalName(int signal) { return signal == SIGINT ? "SIGINT" : "SIGTERM"; }
-
-struct RunRequest {
-  fs::path experiment;
-  std::vector<std::string> overrides;
-  fs::path override_base;  // relative paths in overrides: the current directory when empty
-  fs::path out;
-  sumo::LiveView live_view;
-};
-
-int interrupted(const fs::path& destination) {
-  fmt::print(stderr, "jamlab: interrupted by {}; nothing written to {}\n", signalName(interrupt_signal),
-             destination.string());
-  return 128 + interrupt_signal;
-}
-
-std::string clockText(double seconds) {
-  const auto whole = static_cast<long long>(std::llround(seconds));
-  if (whole >= 3600) return fmt::format("{} h {:02} min", whole / 3600, whole % 3600 / 60);
-  if (whole >= 60) return fmt::format("{} min {:02} s", whole / 60, whole % 60);
-  return fmt::format("{} s", whole);
-}
-
-// One progress line on stderr, rewritten in place, when stderr is a terminal; nothing
-// otherwise (a pipe, a file, a sweep's worker, whose stderr is its run's log).
-app::ProgressReport terminalProgress() {
-  if (isatty(STDERR_FILENO) == 0) return {};
-  return [](const app::Progress& p) {
-    const std::string eta = p.fraction > 0.0 && p.fraction < 1.0
-                                ? fmt::format(", ETA {}", clockText(p.wall_time * (1.0 - p.fraction) / p.fraction))
-                                : "";
-    fmt::print(stderr, "\r\033[Kjamlab: t = {:.0f} s simulated, {} ({:.1f} %), {} wall{}", p.time, p.done,
-               100.0 * p.fraction, clockText(p.wall_time), eta);
-    std::fflush(stderr);
-  };
-}
-
-int runCommand(const RunRequest& request) {
-  const config::Experiment experiment = config::loadExperiment(request.experiment, request.overrides, request.override_base);
-  if (request.live_view.enabled) sumo::checkLiveViewPossible();
-  const fs::path destination = request.out.empty() ? fs::path("runs") / experiment.name : request.out;
-  if (fs::absolute(destination).string().find(':') != std::string::npos) {
-    throw InputError(fmt::format("--out {}: SUMO reads a ':' in a file name as host:port; choose a directory without one",
-                                 destination.string()));
-  }
-  if (interrupt_signal != 0) return interrupted(destination);
-
-  const app::ProgressReport progress = terminalProgress();
-  const app::RunOutcome outcome = app::runExperiment(
-      experiment, destination, [] { return interrupt_signal != 0; }, request.live_view, progress);
-  if (progress) fmt::print(stderr, "\r\033[K");  // the progress line gives way to the result
-  if (outcome.status != app::RunStatus::interrupted) {
-    for (const std::string& warning : outcome.warnings) fmt::print(stderr, "jamlab: warning: {}\n", warning);
-  }
-  switch (outcome.status) {
-    case app::RunStatus::interrupted: return interrupted(destination);
-    case app::RunStatus::failed:
-      fmt::print(stderr, "jamlab: run failed: {} (see {})\n", outcome.error, (outcome.directory / "summary.json").string());
-      return kExitSimulationError;
-    case app::RunStatus::completed: break;
-  }
-  const bool plant = experiment.run.scenario == config::ScenarioKind::plant;
-  const char* time_key = plant ? "operation_time" : "circulating_time";
-  const auto& r = outcome.results;
-  std::string control = "control " + config::controlName(experiment.run);
-  if (!experiment.fleets.empty()) {
-    control = "fleets";
-    for (const config::FleetSettings& f : experiment.fleets) {
-      control += fmt::format("{} {} x{} {}{}", control == "fleets" ? "" : ",", f.name, f.count,
-                             f.human_until > 0.0 ? fmt::format("{} then ", f.human_model.name()) : "", f.control.name());
-    }
-  }
-  // A circuit run its duration cut short of its laps has no circulating time: it says how far it got.
-  const std::string ended =
-      r[time_key].is_null()
-          ? fmt::format("cut by its duration at {:.0f} s with {} to {} of {} laps done", r["cut_at"].get<double>(),
-                        r["laps"]["min"].get<int>(), r["laps"]["max"].get<int>(), experiment.circuit.laps)
-          : fmt::format("{} {:.0f} s", time_key, r[time_key].get<double>());
-  fmt::print("{}: {} {} robots, {}: {}, mean velocity {:.3f} m/s, {} collisions, {} teleports "
-             "({:.1f} s wall) -> {}\n",
-             experiment.name, config::scenarioName(experiment.run.scenario),
-             plant ? experiment.plant.robots : experiment.circuit.robots, control, ended, r["mean_velocity"].get<double>(),
-             r["collisions"].get<long long>(), r["teleports"].get<long long>(),
-             outcome.wall_time, destination.string());
-  return 0;
-}
-
-// What `jamlab analyze` was told on its command line; unset options come from the run.
-struct AnalyzeRequest {
-  fs::path trajectory;
-  std::optional<double> perimeter;
-  std::optional<double> slow_speed;
-  std::optional<double> cluster_gap;
-  std::optional<double> min_duration;
-  std::optional<int> min_size;
-  std::optional<double> from;   // s, the window's first time
-  std::optional<double> until;  // s, its last
-  std::optional<double> braking;
-  bool as_json = false;
-};
-
-// `jamlab run`, stopping cleanly at the end of a step on SIGINT or SIGTERM.
-int runInterruptibly(const RunRequest& request) {
-  installInterruptHandlers();
-  return runCommand(request);
-}
-
-// Runs a command, turning what it throws into its one-line message and exit status.
-template <class Command>
-int withErrorsReported(Command&& command) {
-  try {
-    return command();
-  } catch (const InputError& e) {
-    fmt::print(stderr, "jamlab: error: {}\n", e.what());
-    return kExitInputError;
-  } catch (const std::exception& e) {
-    // SimulationError outside the run itself (writing the summary, committing the
-    // directory) and anything unforeseen: a failure, never a crash.
-    fmt::print(stderr, "jamlab: failed: {}\n", e.what());
-    return kExitSimulationError;
-  }
-}
-
-// The [jam] table and the loop's perimeter from the summary.json beside a trajectory, if
-// there is one (the run's own definition of a jam); the defaults and no perimeter otherwise.
-struct RunDefinition {
-  analysis::JamParameters jam;
-  std::optional<double> perimeter;  // m
-};
-
-RunDefinition definitionBeside(const fs::path& trajectory) {
-  RunDefinition d;
-  std::ifstream in(trajectory.parent_path() / "summary.json");
-  if (!in) return d;
-  const auto summary = nlohmann::json::parse(in, nullptr, false);
-  if (!summary.is_object() || !summary.contains("configuration") || !summary.at("configuration").is_object()) return d;
-  const auto& configuration = summary.at("configuration");
-  const auto take = [](const nlohmann::json& table, const char* key, auto& field) {
-    if (table.is_object() && table.contains(key) && table[key].is_number()) {
-      field = table[key].get<std::remove_reference_t<decltype(field)>>();
-    }
-  };
-  const auto circuit = configuration.value("circuit", nlohmann::json());
-  if (circuit.is_object() && circuit.contains("perimeter") && circuit["perimeter"].is_number()) {
-    d.perimeter = circuit["perimeter"].get<double>();
-  }
-  const auto jam = configuration.value("jam", nlohmann::json());
-  take(jam, "slow_speed", d.jam.slow_speed);
-  take(jam, "cluster_gap", d.jam.cluster_gap);
-  take(jam, "min_size", d.jam.min_size);
-  take(jam, "min_duration", d.jam.min_duration);
-  take(jam, "stop_speed", d.jam.stop_speed);
-  take(jam, "braking", d.jam.braking);
-  return d;
-}
-
-int analyzeTrajectory(const AnalyzeRequest& request) {
-  const fs::path& trajectory = request.trajectory;
-  const RunDefinition beside = definitionBeside(trajectory);
-  analysis::JamParameters parameters = beside.jam;
-  parameters.slow_speed = request.slow_speed.value_or(parameters.slow_speed);
-  parameters.cluster_gap = request.cluster_gap.value_or(parameters.cluster_gap);
-  parameters.min_duration = request.min_duration.value_or(parameters.min_duration);
-  parameters.min_size = request.min_size.value_or(parameters.min_size);
-  parameters.braking = request.braking.value_or(parameters.braking);
-  if (request.from && request.until && *request.from > *request.until) {
-    throw InputError(fmt::format("--from {} s is after --until {} s", *request.from, *request.until));
-  }
-  const analysis::Trajectory whole = analysis::readTrajectory(trajectory);
-  const std::optional<double> perimeter = request.perimeter ? request.perimeter : beside.perimeter;
-  try {
-    parameters.perimeter = analysis::checkedPerimeter(
-        whole, perimeter, request.perimeter ? "--perimeter" : "circuit.perimeter of the summary.json beside it");
-  } catch (const InputError& error) {
-    throw InputError(fmt::format("{}: {}", trajectory.string(), error.what()));
-  }
-  const analysis::Trajectory data = analysis::timeWindow(whole, request.from, request.until);
-  if (data.steps.empty()) {
-    throw InputError(fmt::format("{}: no rows between {} and {} (the trajectory covers {} to {} s)",
-                                 trajectory.string(), request.from ? fmt::format("{} s", *request.from) : "the start",
-                                 request.until ? fmt::format("{} s", *request.until) : "the end", whole.times.front(),
-                                 whole.times.back()));
-  }
-  const analysis::JamMetrics m = analysis::analyze(data, parameters);
-  const auto groups = analysis::analyzeGroups(data, parameters);
-  if (request.as_json) {
-    nlohmann::ordered_json json = analysis::toJson(m);
-    for (const auto& [group, metrics] : groups) json["groups"][group] = analysis::toJson(metrics);
-    fmt::print("{}\n", json.dump(2));
-    return 0;
-  }
-  fmt::print("{}: loop {} m{}, {:.1f} robots/km\n", trajectory.string(), parameters.perimeter,
-             perimeter ? "" : " (inferred from the robots passing s = 0)", m.density);
-  fmt::print("  jams: {}", m.jams.size());
-  if (m.jam_present) fmt::print(", front speed {:.3f} m/s ({:.2f} km/h)", m.jam_front_speed, m.jam_front_speed * 3.6);
-  fmt::print(", {:.1f}% of robot-steps jammed\n", 100.0 * m.jammed_fraction);
-  for (const analysis::Jam& j : m.jams) {
-    fmt::print("    {:.0f}-{:.0f} s, up to {} robots, front {:.3f} m/s\n", j.start, j.end, j.max_size, j.front_speed);
-  }
-  fmt::print("  speed: mean {:.3f} m/s, standard deviation {:.3f} m/s\n", m.mean_speed, m.speed_stddev);
-  fmt::print("  events: {} stops, {} brakings\n", m.stop_events, m.braking_events);
-  fmt::print("  throughput {:.1f} robots/h past s = 0; flow {:.1f} robots/h at {:.1f} robots/km\n", m.throughput, m.flow,
-             m.density);
-  for (const auto& [group, g] : groups) {
-    fmt::print("  group {}: speed mean {:.3f} m/s, standard deviation {:.3f} m/s; {} stops, {} brakings; throughput "
-               "{:.1f} robots/h\n",
-               group, g.mean_speed, g.speed_stddev, g.stop_events, g.braking_events, g.throughput);
-  }
-  return 0;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -280,7 +46,7 @@ int main(int argc, char** argv) {
     return fmt::format("jamlab {} (build {}), {}", output::jamlabVersion(), output::jamlabBuild(), sumo::version());
   });
 
-  RunRequest request;
+  app::RunRequest request;
   CLI::App* run = app.add_subcommand("run", "Run one experiment file");
   run->add_option("experiment", request.experiment, "Experiment file (TOML)")->required();
   run->add_option("--set", request.overrides, "Override a parameter: key=value (repeatable)")->take_all();
@@ -356,7 +122,7 @@ int main(int argc, char** argv) {
         zero_allowed ? "NONNEGATIVE" : "POSITIVE");
   };
 
-  AnalyzeRequest analysis_request;
+  app::AnalyzeRequest analysis_request;
   CLI::App* analyze = app.add_subcommand("analyze", "Jam metrics of any trajectories.csv");
   analyze->add_option("trajectory", analysis_request.trajectory, "trajectories.csv of a run")
       ->required()
@@ -415,8 +181,8 @@ int main(int argc, char** argv) {
     return kExitInputError;
   }
 
-  return withErrorsReported([&] {
-    if (analyze->parsed()) return analyzeTrajectory(analysis_request);
+  return app::withErrorsReported([&] {
+    if (analyze->parsed()) return app::analyzeTrajectory(analysis_request);
     if (fit->parsed()) return app::runFit(fit_request);
     if (sweep->parsed()) {
       if (runs_per_task->count() > 0 && !use_slurm && slurm_task < 0) {
@@ -427,7 +193,7 @@ int main(int argc, char** argv) {
           sweep_file, sweep_out, slurm_task >= 0 ? sweep::RunCheck::none : sweep::RunCheck::every_run);
       // Each run in a forked worker, exactly as `jamlab run` would do it.
       const sweep::RunCommand run_in_worker = [](const sweep::RunArguments& a) {
-        return withErrorsReported([&] { return runInterruptibly({a.experiment, a.overrides, a.override_base, a.out, {}}); });
+        return app::withErrorsReported([&] { return app::runInterruptibly({a.experiment, a.overrides, a.override_base, a.out, {}}); });
       };
       if (check_only) {
         fmt::print("{}: {} runs, every configuration valid\n", sweep_file.string(), plan.runs.size());
@@ -440,6 +206,6 @@ int main(int argc, char** argv) {
       sweep::slurm::refuseIfArrayActive(plan);
       return sweep::runSweep(plan, workers, run_in_worker);
     }
-    return runInterruptibly(request);
+    return app::runInterruptibly(request);
   });
 }

@@ -53,8 +53,4 @@ int runTask(const SweepPlan& plan, long task, int runs_per_task, int workers, co
 // queued or running (both would write the same run directories).
 void refuseIfArrayActive(const SweepPlan& plan);
 
-// The batch script for the given array tasks (exposed for the tests of its text).
-std::string batchScript(const SweepPlan& plan, const SlurmOptions& options, const std::vector<long>& tasks,
-                        const std::filesystem::path& jamlab_binary);
-
 }  // namespace jamlab::sweep::slurm

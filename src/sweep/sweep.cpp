@@ -20,6 +20,7 @@
 #include <toml++/toml.h>
 
 #include "common/errors.hpp"
+#include "common/interrupt.hpp"
 #include "common/last_line.hpp"
 #include "config/experiment.hpp"
 #include "config/toml_input.hpp"
@@ -106,9 +107,6 @@ struct Worker {
   std::size_t run;
   std::chrono::steady_clock::time_point started;
 };
-
-volatile std::sig_atomic_t interrupted = 0;
-extern "C" void stopSweep(int) { interrupted = 1; }
 
 pid_t startRun(const SweepPlan& plan, const SweepRun& run, const RunCommand& run_command, const fs::path& log) {
   const RunArguments arguments{plan.experiment, run.overrides, plan.override_base, plan.out / "runs" / run.name};
@@ -333,9 +331,7 @@ WorkerOutcome runWorkers(const SweepPlan& plan, const std::vector<std::size_t>& 
                          std::size_t redone, int workers, const RunCommand& run_command) {
   fs::create_directories(plan.out / "logs");
 
-  interrupted = 0;
-  std::signal(SIGINT, stopSweep);
-  std::signal(SIGTERM, stopSweep);
+  interrupt::install(interrupt::SecondSignal::is_caught);
   const std::string name = plan.source.stem().string();
   std::vector<Worker> running;
   WorkerOutcome outcome;
@@ -352,7 +348,7 @@ WorkerOutcome runWorkers(const SweepPlan& plan, const std::vector<std::size_t>& 
                                    skipped, eta, redone}));
   };
   progress();
-  while ((next < todo.size() || !running.empty()) && !interrupted) {
+  while ((next < todo.size() || !running.empty()) && !interrupt::requested()) {
     while (next < todo.size() && static_cast<int>(running.size()) < workers) {
       const std::size_t k = todo[next++];
       running.push_back({startRun(plan, plan.runs[k], run_command, runLog(plan, k)), k, std::chrono::steady_clock::now()});
@@ -372,7 +368,7 @@ WorkerOutcome runWorkers(const SweepPlan& plan, const std::vector<std::size_t>& 
     }
     progress();
   }
-  if (interrupted) {
+  if (interrupt::requested()) {
     for (const Worker& w : running) kill(w.pid, SIGTERM);
     for (const Worker& w : running) waitpid(w.pid, nullptr, 0);
     outcome.interrupted = true;

@@ -1,0 +1,24 @@
+#pragma once
+// The one interrupt flag of a jamlab process: SIGINT and SIGTERM set it, and every loop that
+// may be stopped reads it between its steps (a run after each step, a sweep between its
+// workers' exits, `--slurm --wait` between its queries). A signal handler may safely touch
+// nothing but a sig_atomic_t, so that is all the handler does.
+
+namespace jamlab::interrupt {
+
+// What a second SIGINT or SIGTERM does once the first has set the flag.
+enum class SecondSignal {
+  kills,      // SA_RESETHAND: the signal's default action, at once (a run stuck in a step)
+  is_caught,  // caught as the first was: the loop ends by itself (a sweep stopping its workers)
+};
+
+// Clears the flag and installs the handler for SIGINT and SIGTERM, with SA_RESTART so that a
+// call waiting (a step on sumo-gui's socket, waitpid for a worker) resumes instead of failing
+// with EINTR.
+void install(SecondSignal second);
+
+// The signal that asked to stop (SIGINT or SIGTERM), 0 while none has.
+int signal();
+inline bool requested() { return signal() != 0; }
+
+}  // namespace jamlab::interrupt

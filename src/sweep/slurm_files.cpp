@@ -1,0 +1,60 @@
+#include "sweep/slurm_files.hpp"
+
+#include <fmt/format.h>
+#include <fmt/os.h>
+#include <unistd.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "common/errors.hpp"
+
+namespace jamlab::sweep::slurm {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+fs::path jobFile(const SweepPlan& plan) { return slurmDirectory(plan) / "job.json"; }
+
+}  // namespace
+
+fs::path slurmDirectory(const SweepPlan& plan) { return plan.out / "slurm"; }
+fs::path scriptFile(const SweepPlan& plan) { return slurmDirectory(plan) / "sweep.sbatch"; }
+std::string sweepName(const SweepPlan& plan) { return plan.source.stem().string(); }
+
+std::string collectCommand(const SweepPlan& plan) {
+  return fmt::format("jamlab sweep {} --out {} --collect", fs::absolute(plan.source).lexically_normal().string(),
+                     fs::absolute(plan.out).lexically_normal().string());
+}
+
+void writeAtomically(const fs::path& file, const std::string& text) {
+  fs::path partial = file;
+  partial += fmt::format(".{}.partial", getpid());
+  {
+    auto out = fmt::output_file(partial.string());
+    out.print("{}", text);
+  }
+  fs::rename(partial, file);
+}
+
+std::optional<JobRecord> readJobRecord(const SweepPlan& plan) {
+  std::ifstream in(jobFile(plan));
+  if (!in) return std::nullopt;
+  const auto json = nlohmann::json::parse(in, nullptr, false);
+  if (!json.is_object() || !json.contains("job_id") || !json["job_id"].is_string() ||
+      !json.contains("runs_per_task") || !json["runs_per_task"].is_number_integer() ||
+      json["runs_per_task"].get<long>() < 1) {
+    throw InputError(fmt::format("{}: not a job record jamlab wrote (job_id, runs_per_task)", jobFile(plan).string()));
+  }
+  return JobRecord{json["job_id"].get<std::string>(), json["runs_per_task"].get<long>()};
+}
+
+void writeJobRecord(const SweepPlan& plan, const JobRecord& record) {
+  nlohmann::ordered_json json;
+  json["job_id"] = record.job_id;
+  json["runs_per_task"] = record.runs_per_task;
+  writeAtomically(jobFile(plan), json.dump(2) + "\n");
+}
+
+}  // namespace jamlab::sweep::slurm

@@ -1,0 +1,31 @@
+#pragma once
+// Where a Slurm job array's tasks stand, as squeue (and sacct, where the cluster keeps
+// accounting) reports them.
+
+#include <map>
+#include <string>
+
+namespace jamlab::sweep::slurm {
+
+struct TaskState {
+  std::string state;   // Slurm's: PENDING, RUNNING, COMPLETED, CANCELLED, TIMEOUT, NODE_FAIL, ...
+  std::string reason;  // squeue's reason ("None" when there is none)
+};
+
+struct ArrayState {
+  bool known = false;  // false: Slurm could not be asked (error says why)
+  std::string error;
+  std::map<long, TaskState> tasks;  // by array index; a task neither squeue nor sacct knows is absent
+};
+
+// Waiting for a node (or held for a requeue).
+bool isPending(const std::string& state);
+// Pending or under way: not ended.
+bool isActive(const std::string& state);
+
+// The tasks of array `job_id`. squeue knows the jobs in the controller's memory (ended ones
+// for MinJobAge, 300 s by default); sacct, where the cluster keeps accounting, those that
+// ended before.
+ArrayState queryArray(const std::string& job_id);
+
+}  // namespace jamlab::sweep::slurm

@@ -1,0 +1,107 @@
+#include "sweep/slurm_tally.hpp"
+
+#include <fmt/format.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "common/last_line.hpp"
+
+namespace jamlab::sweep::slurm {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string taskName(const JobRecord& job, long task) { return fmt::format("Slurm task {}_{}", job.job_id, task); }
+
+std::string describe(const JobRecord& job, long task, const TaskState& state) {
+  std::string text = taskName(job, task) + " " + state.state;
+  if (!state.reason.empty() && state.reason != "None") text += " (" + state.reason + ")";
+  return text;
+}
+
+}  // namespace
+
+Tally tally(const SweepPlan& plan, const std::optional<JobRecord>& job, const ArrayState& array) {
+  Tally t;
+  t.progress.total = plan.runs.size();
+  for (std::size_t k = 0; k < plan.runs.size(); ++k) {
+    if (runFinished(plan, k)) {
+      ++t.progress.done;
+      std::ifstream in(plan.out / "runs" / plan.runs[k].name / "summary.json");
+      const auto summary = nlohmann::json::parse(in, nullptr, false);
+      const bool completed = summary.is_object() && summary.contains("results") && summary["results"].is_object() &&
+                             summary["results"].value("status", "") == "completed";
+      if (completed) {
+        ++t.completed;
+      } else {
+        t.failed[k] = summary.is_object() && summary.contains("results") && summary["results"].is_object()
+                          ? summary["results"].value("error", "")
+                          : "its summary.json is not one jamlab wrote";
+      }
+      continue;
+    }
+    const fs::path directory = plan.out / "runs" / plan.runs[k].name;
+    if (fs::exists(directory / "summary.json")) {
+      // Finished under another configuration, build or SUMO: missing, as the sweep would redo it.
+      t.missing[k] = fmt::format("stale ({}); running the sweep redoes it",
+                                 mayReuse(directory, plan.runs[k].identity).reason);
+      continue;
+    }
+    if (!job) {
+      t.missing[k] = "not submitted to Slurm";
+      continue;
+    }
+    const long task = static_cast<long>(k) / job->runs_per_task;
+    if (!array.known) {
+      t.missing[k] = fmt::format("{}: state unknown ({})", taskName(*job, task), array.error);
+      continue;
+    }
+    const auto state = array.tasks.find(task);
+    if (state == array.tasks.end()) {
+      // Slurm keeps no record of a pending array task that is cancelled, and forgets ended
+      // ones after MinJobAge where there is no accounting.
+      const std::string last = lastLine(runLog(plan, k));
+      t.lost[k] = fmt::format("{} has no record in Slurm (cancelled before it started or ended longer ago than "
+                              "Slurm keeps jobs); the run: {}",
+                              taskName(*job, task), last.empty() ? "did not start" : last);
+    } else if (isPending(state->second.state)) {
+      ++t.progress.pending;
+      t.active = true;
+      t.missing[k] = describe(*job, task, state->second);
+    } else if (isActive(state->second.state)) {
+      ++t.progress.running;
+      t.active = true;
+      t.missing[k] = describe(*job, task, state->second);
+    } else {
+      const std::string last = lastLine(runLog(plan, k));
+      t.lost[k] = describe(*job, task, state->second) + "; the run: " + (last.empty() ? "did not start" : last);
+    }
+  }
+  t.progress.failed = t.failed.size() + t.lost.size();
+  return t;
+}
+
+int finish(const SweepPlan& plan, const Tally& t) {
+  fs::create_directories(plan.out);  // --collect before anything ran: every run missing
+  writeResults(plan, t.lost, t.missing);
+  const std::string name = sweepName(plan);
+  for (const auto& failed : {t.failed, t.lost}) {
+    for (const auto& [k, reason] : failed) fmt::print(stderr, "sweep {}: run {} failed: {}\n", name, plan.runs[k].name, reason);
+  }
+  std::map<std::string, std::size_t> why_missing;
+  for (const auto& [k, reason] : t.missing) {
+    // "Slurm task 12_3 PENDING (Priority)" counts as "PENDING (Priority)".
+    const std::string prefix = "Slurm task ";
+    const auto space = reason.find(' ', prefix.size());
+    ++why_missing[reason.rfind(prefix, 0) == 0 && space != std::string::npos ? reason.substr(space + 1) : reason];
+  }
+  for (const auto& [reason, count] : why_missing) fmt::print(stderr, "sweep {}: {} runs missing: {}\n", name, count, reason);
+  fmt::print(stderr, "sweep {}: {} runs, {} completed, {} failed, {} missing -> {}\n", name, plan.runs.size(),
+             t.completed, t.progress.failed, t.missing.size(), (plan.out / "results.csv").string());
+  return t.completed == plan.runs.size() ? 0 : 1;
+}
+
+}  // namespace jamlab::sweep::slurm
