@@ -62,6 +62,7 @@ add_library(jamlab_core
   sim/scenarios.cpp
   scenario/sumo_files.cpp
   sweep/sweep.cpp
+  sweep/results_csv.cpp
   sweep/run_reuse.cpp
   sweep/run_names.cpp
   sweep/sweep_lock.cpp

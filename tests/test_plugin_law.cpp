@@ -324,11 +324,8 @@ TEST(PluginLaw, TheSummaryRecordsTheLibrarySoAChangedOneIsRedone) {
   // A finished run of `before`, as summary.json holds it.
   const sweep::RunIdentity identity{nlohmann::json::parse(configuration.dump()), "0.1.0", "build", "sumo"};
   fs::create_directories(dir / "run");
-  writeFile(dir / "run" / "summary.json", nlohmann::json{{"jamlab_version", identity.jamlab_version},
-                                                         {"jamlab_build", identity.jamlab_build},
-                                                         {"sumo_version", identity.sumo_version},
-                                                         {"configuration", identity.configuration}}
-                                              .dump());
+  output::writeSummary(dir / "run", {identity.jamlab_version, identity.jamlab_build, identity.sumo_version, "libsumo",
+                                     "", 1, nlohmann::ordered_json(identity.configuration), {{"status", "completed"}}});
   EXPECT_TRUE(sweep::mayReuse(dir / "run", identity).reuse);
 
   fs::copy_file(kFollowerStopper, dir / "law.so", fs::copy_options::overwrite_existing);  // rebuilt

@@ -311,7 +311,7 @@ TEST(PythonLaw, TheExperimentResolvesTheScriptBesideItAndRecordsItsHash) {
   EXPECT_NE(makeLaw(e.run.control, e), nullptr);
 
   // A sweep reuses a run only while the script is the same.
-  output::writeJson(dir / "summary.json", output::runSummary(e, sumo::version(), "libsumo", {{"status", "completed"}}));
+  output::writeSummary(dir.path(), output::runSummary(e, sumo::version(), "libsumo", {{"status", "completed"}}));
   EXPECT_TRUE(sweep::mayReuse(dir.path(), sweep::identityNow(config::loadExperiment(dir / "exp.toml"))).reuse);
   writeFile(file, jamlab::testing::readFile(file) + "# changed\n");
   const auto verdict = sweep::mayReuse(dir.path(), sweep::identityNow(config::loadExperiment(dir / "exp.toml")));

@@ -10,6 +10,7 @@
 #include <tuple>
 #include <sstream>
 
+#include "common/csv.hpp"
 #include "common/errors.hpp"
 #include "common/parse_number.hpp"
 
@@ -115,34 +116,6 @@ double slope(const std::vector<std::pair<double, double>>& points) {
 }  // namespace
 
 namespace {
-
-std::vector<std::string> csvCells(const std::string& line) {
-  std::vector<std::string> cells;
-  std::string cell;
-  bool quoted = false;
-  for (std::size_t k = 0; k < line.size(); ++k) {
-    const char c = line[k];
-    if (quoted) {
-      if (c == '"' && k + 1 < line.size() && line[k + 1] == '"') {
-        cell += '"';
-        ++k;
-      } else if (c == '"') {
-        quoted = false;
-      } else {
-        cell += c;
-      }
-    } else if (c == '"') {
-      quoted = true;
-    } else if (c == ',') {
-      cells.push_back(std::move(cell));
-      cell.clear();
-    } else if (c != '\r') {
-      cell += c;
-    }
-  }
-  cells.push_back(std::move(cell));
-  return cells;
-}
 
 double median(std::vector<double> values) {
   const auto middle = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);

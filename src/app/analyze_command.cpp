@@ -2,12 +2,12 @@
 
 #include <fmt/format.h>
 
-#include <fstream>
 #include <nlohmann/json.hpp>
 #include <type_traits>
 
 #include "analysis/jam_metrics.hpp"
 #include "common/errors.hpp"
+#include "output/summary.hpp"
 
 namespace jamlab::app {
 namespace {
@@ -23,11 +23,9 @@ struct RunDefinition {
 
 RunDefinition definitionBeside(const fs::path& trajectory) {
   RunDefinition d;
-  std::ifstream in(trajectory.parent_path() / "summary.json");
-  if (!in) return d;
-  const auto summary = nlohmann::json::parse(in, nullptr, false);
-  if (!summary.is_object() || !summary.contains("configuration") || !summary.at("configuration").is_object()) return d;
-  const auto& configuration = summary.at("configuration");
+  const std::optional<output::RunSummary> summary = output::readSummary(trajectory.parent_path());
+  if (!summary) return d;
+  const nlohmann::json configuration(summary->configuration);
   const auto take = [](const nlohmann::json& table, const char* key, auto& field) {
     if (table.is_object() && table.contains(key) && table[key].is_number()) {
       field = table[key].get<std::remove_reference_t<decltype(field)>>();

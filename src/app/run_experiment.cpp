@@ -123,9 +123,9 @@ RunOutcome runExperiment(const config::Experiment& experiment, const fs::path& d
   }
   outcome.status = outcome.error.empty() ? RunStatus::completed : RunStatus::failed;
   outcome.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-  output::writeJson(directory.path() / "summary.json",
-                    output::runSummary(experiment, sumo::version(), live_view.enabled ? "libtraci/sumo-gui" : "libsumo",
-                                       resultsJson(outcome)));
+  output::writeSummary(directory.path(), output::runSummary(experiment, sumo::version(),
+                                                           live_view.enabled ? "libtraci/sumo-gui" : "libsumo",
+                                                           resultsJson(outcome)));
   directory.commit();
   outcome.directory = directory.finalPath();
   return outcome;

@@ -51,25 +51,56 @@ std::string jamlabBuild() {
   return build;
 }
 
-nlohmann::ordered_json runSummary(const config::Experiment& experiment, const std::string& sumo_version,
-                                  const std::string& sumo_library, nlohmann::ordered_json results) {
-  nlohmann::ordered_json summary;
-  summary["jamlab_version"] = jamlabVersion();
-  summary["jamlab_build"] = jamlabBuild();
-  summary["sumo_version"] = sumo_version;
-  summary["sumo_library"] = sumo_library;
-  summary["experiment"] = experiment.source.string();
-  summary["seed"] = experiment.run.seed;
-  summary["configuration"] = config::resolvedConfiguration(experiment);
-  summary["results"] = std::move(results);
-  return summary;
+bool RunSummary::completed() const {
+  return results.is_object() && results.contains("status") && results["status"] == "completed";
 }
 
-void writeJson(const std::filesystem::path& path, const nlohmann::ordered_json& json) {
+std::string RunSummary::error() const {
+  return results.is_object() && results.contains("error") && results["error"].is_string()
+             ? results["error"].get<std::string>()
+             : std::string();
+}
+
+RunSummary runSummary(const config::Experiment& experiment, const std::string& sumo_version,
+                      const std::string& sumo_library, nlohmann::ordered_json results) {
+  return {jamlabVersion(), jamlabBuild(),      sumo_version, sumo_library, experiment.source.string(),
+          experiment.run.seed, config::resolvedConfiguration(experiment), std::move(results)};
+}
+
+std::filesystem::path summaryPath(const std::filesystem::path& run_directory) { return run_directory / "summary.json"; }
+
+void writeSummary(const std::filesystem::path& run_directory, const RunSummary& summary) {
+  nlohmann::ordered_json json;
+  json["jamlab_version"] = summary.jamlab_version;
+  json["jamlab_build"] = summary.jamlab_build;
+  json["sumo_version"] = summary.sumo_version;
+  json["sumo_library"] = summary.sumo_library;
+  json["experiment"] = summary.experiment;
+  json["seed"] = summary.seed;
+  json["configuration"] = summary.configuration;
+  json["results"] = summary.results;
+  const std::filesystem::path path = summaryPath(run_directory);
   std::ofstream out(path);
   out << json.dump(2) << '\n';
   out.close();
   if (!out) throw SimulationError(fmt::format("cannot write {}", path.string()));
+}
+
+std::optional<RunSummary> readSummary(const std::filesystem::path& run_directory) {
+  std::ifstream in(summaryPath(run_directory));
+  if (!in) return std::nullopt;
+  const auto json = nlohmann::ordered_json::parse(in, nullptr, false);
+  if (!json.is_object() || !json.contains("configuration") || !json["configuration"].is_object() ||
+      !json.contains("results") || !json["results"].is_object()) {
+    return std::nullopt;
+  }
+  const auto text = [&](const char* key) {
+    return json.contains(key) && json[key].is_string() ? json[key].get<std::string>() : std::string();
+  };
+  RunSummary summary{text("jamlab_version"), text("jamlab_build"), text("sumo_version"), text("sumo_library"),
+                     text("experiment"),     0,                    json["configuration"], json["results"]};
+  if (json.contains("seed") && json["seed"].is_number_unsigned()) summary.seed = json["seed"].get<std::uint64_t>();
+  return summary;
 }
 
 }  // namespace jamlab::output

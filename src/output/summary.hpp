@@ -1,10 +1,12 @@
 #pragma once
 // summary.json (docs/file-formats.md): the resolved configuration, the versions, the seed and the
-// results of one run.
+// results of one run. RunSummary is its one writer and its one reader.
 
 #include <nlohmann/json.hpp>
 
+#include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 
 #include "config/experiment.hpp"
@@ -17,10 +19,33 @@ namespace jamlab::output {
 std::string jamlabVersion();
 std::string jamlabBuild();
 
-// sumo_library: how SUMO ran, "libsumo" (in-process) or "libtraci/sumo-gui" (live view).
-nlohmann::ordered_json runSummary(const config::Experiment& experiment, const std::string& sumo_version,
-                                  const std::string& sumo_library, nlohmann::ordered_json results);
+// One run's summary.json, its keys in the file's order.
+struct RunSummary {
+  std::string jamlab_version;
+  std::string jamlab_build;
+  std::string sumo_version;
+  std::string sumo_library;  // how SUMO ran: "libsumo" (in-process) or "libtraci/sumo-gui" (live view)
+  std::string experiment;    // the experiment file as given
+  std::uint64_t seed = 0;
+  nlohmann::ordered_json configuration;  // config::resolvedConfiguration
+  nlohmann::ordered_json results;        // status, error, the scenario's results, warnings, wall_time
 
-void writeJson(const std::filesystem::path& path, const nlohmann::ordered_json& json);
+  // results.status is "completed".
+  bool completed() const;
+  // results.error: why a failed run failed; empty if none.
+  std::string error() const;
+};
+
+// The summary of a run of `experiment` made by this binary.
+RunSummary runSummary(const config::Experiment& experiment, const std::string& sumo_version,
+                      const std::string& sumo_library, nlohmann::ordered_json results);
+
+// `run_directory`/summary.json; throws SimulationError if it cannot be written.
+std::filesystem::path summaryPath(const std::filesystem::path& run_directory);
+void writeSummary(const std::filesystem::path& run_directory, const RunSummary& summary);
+
+// Reads `run_directory`/summary.json: nullopt if there is none, or if it is not one jamlab
+// wrote (not JSON, or without the configuration and results objects).
+std::optional<RunSummary> readSummary(const std::filesystem::path& run_directory);
 
 }  // namespace jamlab::output

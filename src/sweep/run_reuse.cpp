@@ -2,7 +2,7 @@
 
 #include <fmt/format.h>
 
-#include <fstream>
+#include <optional>
 #include <vector>
 
 #include "output/summary.hpp"
@@ -31,10 +31,6 @@ void differingKeys(const nlohmann::json& before, const nlohmann::json& now, cons
   }
 }
 
-std::string text(const nlohmann::json& summary, const char* key) {
-  return summary.contains(key) && summary[key].is_string() ? summary[key].get<std::string>() : std::string();
-}
-
 }  // namespace
 
 RunIdentity identityNow(const config::Experiment& experiment) {
@@ -45,17 +41,14 @@ RunIdentity identityNow(const config::Experiment& experiment) {
 }
 
 ReuseVerdict mayReuse(const std::filesystem::path& run_directory, const RunIdentity& now) {
-  std::ifstream in(run_directory / "summary.json");
-  if (!in) return {false, "not finished"};
-  const auto summary = nlohmann::json::parse(in, nullptr, false);
-  if (!summary.is_object() || !summary.contains("configuration")) return {false, "summary.json unreadable"};
-  if (text(summary, "jamlab_version") != now.jamlab_version) return {false, "jamlab version changed"};
-  if (now.jamlab_build.empty() || text(summary, "jamlab_build") != now.jamlab_build) {
-    return {false, "jamlab rebuilt"};
-  }
-  if (text(summary, "sumo_version") != now.sumo_version) return {false, "SUMO version changed"};
+  if (!std::filesystem::exists(output::summaryPath(run_directory))) return {false, "not finished"};
+  const std::optional<output::RunSummary> summary = output::readSummary(run_directory);
+  if (!summary) return {false, "summary.json unreadable"};
+  if (summary->jamlab_version != now.jamlab_version) return {false, "jamlab version changed"};
+  if (now.jamlab_build.empty() || summary->jamlab_build != now.jamlab_build) return {false, "jamlab rebuilt"};
+  if (summary->sumo_version != now.sumo_version) return {false, "SUMO version changed"};
   std::vector<std::string> keys;
-  differingKeys(summary["configuration"], now.configuration, "", keys);
+  differingKeys(nlohmann::json(summary->configuration), now.configuration, "", keys);
   if (!keys.empty()) {
     std::string listed = keys.front();
     for (std::size_t k = 1; k < keys.size() && k < 3; ++k) listed += ", " + keys[k];

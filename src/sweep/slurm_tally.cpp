@@ -3,10 +3,10 @@
 #include <fmt/format.h>
 
 #include <filesystem>
-#include <fstream>
-#include <nlohmann/json.hpp>
 
 #include "common/last_line.hpp"
+#include "output/summary.hpp"
+#include "sweep/results_csv.hpp"
 
 namespace jamlab::sweep::slurm {
 
@@ -30,21 +30,16 @@ Tally tally(const SweepPlan& plan, const std::optional<JobRecord>& job, const Ar
   for (std::size_t k = 0; k < plan.runs.size(); ++k) {
     if (runFinished(plan, k)) {
       ++t.progress.done;
-      std::ifstream in(plan.out / "runs" / plan.runs[k].name / "summary.json");
-      const auto summary = nlohmann::json::parse(in, nullptr, false);
-      const bool completed = summary.is_object() && summary.contains("results") && summary["results"].is_object() &&
-                             summary["results"].value("status", "") == "completed";
-      if (completed) {
+      const std::optional<output::RunSummary> summary = output::readSummary(plan.out / "runs" / plan.runs[k].name);
+      if (summary && summary->completed()) {
         ++t.completed;
       } else {
-        t.failed[k] = summary.is_object() && summary.contains("results") && summary["results"].is_object()
-                          ? summary["results"].value("error", "")
-                          : "its summary.json is not one jamlab wrote";
+        t.failed[k] = summary ? summary->error() : "its summary.json is not one jamlab wrote";
       }
       continue;
     }
     const fs::path directory = plan.out / "runs" / plan.runs[k].name;
-    if (fs::exists(directory / "summary.json")) {
+    if (fs::exists(output::summaryPath(directory))) {
       // Finished under another configuration, build or SUMO: missing, as the sweep would redo it.
       t.missing[k] = fmt::format("stale ({}); running the sweep redoes it",
                                  mayReuse(directory, plan.runs[k].identity).reason);

@@ -1,9 +1,7 @@
 #include "sweep/sweep.hpp"
 
 #include <fmt/format.h>
-#include <fmt/os.h>
 #include <fmt/ranges.h>
-#include <nlohmann/json.hpp>
 #include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -27,6 +25,8 @@
 #include "config/experiment.hpp"
 #include "config/toml_input.hpp"
 #include "laws/make_law.hpp"
+#include "output/summary.hpp"
+#include "sweep/results_csv.hpp"
 #include "sweep/run_names.hpp"
 
 namespace jamlab::sweep {
@@ -85,13 +85,6 @@ std::vector<std::string> axisValues(const toml::table& axis, const fs::path& fil
   return values;
 }
 
-std::string csvCell(const std::string& text) {
-  if (text.find_first_of(",\"\n") == std::string::npos) return text;
-  std::string quoted = "\"";
-  for (char c : text) quoted += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return quoted + "\"";
-}
-
 struct Worker {
   pid_t pid;
   std::size_t run;
@@ -120,72 +113,6 @@ pid_t startRun(const SweepPlan& plan, const SweepRun& run, const RunCommand& run
 }
 
 }  // namespace
-
-// Collects the finished runs' summaries into results.csv, written whole and renamed into place.
-// Its last column names each run's directory (relative to the sweep's), so that nothing
-// reading it has to know how run names are made.
-void writeResults(const SweepPlan& plan, const std::map<std::size_t, std::string>& errors,
-                  const std::map<std::size_t, std::string>& missing) {
-  std::vector<std::string> columns;
-  std::vector<nlohmann::ordered_json> results(plan.runs.size());
-  for (std::size_t k = 0; k < plan.runs.size(); ++k) {
-    // Only runs the sweep would reuse: a stale one (sweep --collect after an edit) is missing.
-    if (!runFinished(plan, k)) continue;
-    const fs::path summary = plan.out / "runs" / plan.runs[k].name / "summary.json";
-    std::ifstream in(summary);
-    results[k] = nlohmann::ordered_json::parse(in)["results"];
-    // The circuit's jam metrics as columns of their own, "jam_metrics.<name>"; wall time last.
-    if (results[k].contains("jam_metrics")) {
-      const nlohmann::ordered_json jam_metrics = results[k]["jam_metrics"];
-      for (const auto& [key, value] : jam_metrics.items()) {
-        if (value.is_primitive()) results[k]["jam_metrics." + key] = value;
-      }
-    }
-    for (const auto& [key, value] : results[k].items()) {
-      if (value.is_primitive() && key != "status" && key != "error" && key != "wall_time" &&
-          std::find(columns.begin(), columns.end(), key) == columns.end()) {
-        columns.push_back(key);
-      }
-    }
-  }
-  columns.push_back("wall_time");
-  const fs::path final_path = plan.out / "results.csv";
-  fs::path partial = final_path;
-  partial += ".partial";
-  {
-    auto out = fmt::output_file(partial.string());
-    std::string header;
-    for (const auto& axis : plan.axes) header += csvCell(axis) + ",";
-    header += "status";
-    for (const auto& c : columns) {
-      header += ',';
-      header += c;
-    }
-    out.print("{},error,run\n", header);
-    for (std::size_t k = 0; k < plan.runs.size(); ++k) {
-      std::string row;
-      for (const auto& v : plan.runs[k].values) row += csvCell(v) + ",";
-      if (results[k].is_null()) {
-        const auto error = errors.find(k);
-        row += error != errors.end() ? "failed" : "missing";
-        for (std::size_t c = 0; c < columns.size(); ++c) row += ",";
-        row += ',';
-        const auto why_missing = missing.find(k);
-        row += csvCell(error != errors.end() ? error->second : why_missing != missing.end() ? why_missing->second : "");
-      } else {
-        row += results[k].value("status", "completed");
-        for (const auto& c : columns) {
-          row += ',';
-          if (results[k].contains(c) && !results[k][c].is_null()) row += results[k][c].dump();  // null: no value
-        }
-        row += ',';
-        row += csvCell(results[k].value("error", ""));  // a failed run's summary says why
-      }
-      out.print("{},{}\n", row, csvCell("runs/" + plan.runs[k].name));
-    }
-  }
-  fs::rename(partial, final_path);
-}
 
 SweepPlan loadSweep(const fs::path& file, const fs::path& out_override, RunCheck check) {
   std::error_code ec;
@@ -345,7 +272,7 @@ bool runFinished(const SweepPlan& plan, std::size_t run) {
   const fs::path directory = plan.out / "runs" / plan.runs[run].name;
   if (plan.runs[run].identity.configuration.is_null()) {
     // An array task (RunCheck::none): its submission cleared every stale run already.
-    return fs::exists(directory / "summary.json");
+    return fs::exists(output::summaryPath(directory));
   }
   return mayReuse(directory, plan.runs[run].identity).reuse;
 }

@@ -125,13 +125,6 @@ struct WorkerOutcome {
 WorkerOutcome runWorkers(const SweepPlan& plan, const std::vector<std::size_t>& todo, std::size_t skipped,
                          std::size_t redone, int workers, const RunCommand& run_command);
 
-// Collects the finished runs' summaries into results.csv, written whole and renamed into
-// place. Its last column names each run's directory (relative to the sweep's), so that
-// nothing reading it has to know how run names are made. A run without a summary is
-// "failed" with its `errors` entry, else "missing" with its `missing` entry (why) if any.
-void writeResults(const SweepPlan& plan, const std::map<std::size_t, std::string>& errors,
-                  const std::map<std::size_t, std::string>& missing = {});
-
 // Runs what is not finished yet with `workers` worker processes and writes results.csv.
 // Returns 0 if every run succeeded, 1 if any failed, 130 if interrupted.
 int runSweep(const SweepPlan& plan, int workers, const RunCommand& run_command);
