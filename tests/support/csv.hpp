@@ -1,12 +1,15 @@
 #pragma once
-// jamlab's CSV files in tests: the cells of a line, columns by their header names, and
-// results.csv without the column no two sweeps share.
+// jamlab's CSV files in tests, read with the one cell reader (common/csv.hpp): columns by
+// their header names, results.csv without the column no two sweeps share, and splitting a
+// cell that holds a list.
 
 #include <cstddef>
 #include <map>
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include "common/csv.hpp"
 
 namespace jamlab::testing {
 
@@ -20,13 +23,10 @@ inline std::vector<std::string> splitOn(const std::string& text, char separator)
   return parts;
 }
 
-// The cells of one line of jamlab's CSV (trajectories.csv, results.csv: no quoted cells).
-inline std::vector<std::string> csvCells(const std::string& line) { return splitOn(line, ','); }
-
 // Each column's index by its name in a CSV header line.
 inline std::map<std::string, std::size_t> columnsOf(const std::string& header) {
   std::map<std::string, std::size_t> column;
-  const std::vector<std::string> names = csvCells(header);
+  const std::vector<std::string> names = jamlab::csvCells(header);
   for (std::size_t k = 0; k < names.size(); ++k) column[names[k]] = k;
   return column;
 }

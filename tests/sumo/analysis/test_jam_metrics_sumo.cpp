@@ -29,7 +29,7 @@ double waveSpeedByCorrelation(const std::filesystem::path& csv, double perimeter
   std::string line;
   std::getline(in, line);
   for (; std::getline(in, line);) {
-    const std::vector<std::string> cells = jamlab::testing::csvCells(line);
+    const std::vector<std::string> cells = jamlab::csvCells(line);
     steps[std::stod(cells[0])].emplace_back(std::stod(cells[3]), std::stod(cells[8]));  // s, speed
   }
   // Each step's speed profile on 1 m bins, linear between consecutive cars, mean removed.

@@ -44,7 +44,7 @@ RunOutputs readRun(const std::filesystem::path& out) {
   std::string line;
   std::getline(in, line);
   while (std::getline(in, line)) {
-    const std::vector<std::string> c = jamlab::testing::csvCells(line);
+    const std::vector<std::string> c = jamlab::csvCells(line);
     // Empty cells (no D without a damper; no gap, leader or leader speed without a leader in the plant).
     auto number = [](const std::string& cell, double empty) { return cell.empty() ? empty : std::stod(cell); };
     run.rows.push_back({std::stod(c[0]), std::stod(c[8]), number(c[12], 0.0), number(c[13], std::nan("")),

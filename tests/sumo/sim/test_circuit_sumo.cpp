@@ -59,7 +59,7 @@ std::vector<Row> readTrajectory(const std::filesystem::path& path) {
   EXPECT_EQ(line + "\n", output::TrajectoryWriter::kHeader);
   std::vector<Row> rows;
   while (std::getline(in, line)) {
-    const std::vector<std::string> cells = jamlab::testing::csvCells(line);
+    const std::vector<std::string> cells = jamlab::csvCells(line);
     EXPECT_EQ(cells.size(), 17u) << line;
     rows.push_back({std::stod(cells[0]), std::stod(cells[3]), std::stod(cells[4]), std::stod(cells[8]),
                     std::stod(cells[16]), std::stoi(cells[1]), std::stoi(cells[2]),

@@ -41,7 +41,7 @@ std::vector<Row> readRows(const std::filesystem::path& csv, std::string& header)
   std::vector<Row> rows;
   std::string line;
   while (std::getline(in, line)) {
-    const auto c = jamlab::testing::csvCells(line);
+    const auto c = jamlab::csvCells(line);
     const std::string& gap = c.at(column.at("gap"));
     rows.push_back({std::stod(c.at(column.at("time"))), std::stoi(c.at(column.at("robot"))),
                     std::stod(c.at(column.at("speed"))), gap.empty() ? INFINITY : std::stod(gap),

@@ -54,7 +54,7 @@ std::vector<TaskRecord> readTasks(const std::filesystem::path& path) {
   std::getline(in, line);
   EXPECT_EQ(line, "task,robot,stations,station_dwells,discharge_dwell,initial_dwell,assigned_at,discharged_at");
   while (std::getline(in, line)) {
-    const auto cells = splitOn(line, ',');
+    const auto cells = jamlab::csvCells(line);
     EXPECT_EQ(cells.size(), 8u) << line;
     TaskRecord t{std::stoi(cells[0]), std::stoi(cells[1]), {}, {}, std::stod(cells[4]), std::stod(cells[5]),
                  std::stod(cells[6]), std::stod(cells[7])};
@@ -123,7 +123,7 @@ TEST_P(PlantPerControl, EveryProductDischargedEveryStationVisitedWithItsFullDwel
   std::string line;
   std::getline(in, line);
   while (std::getline(in, line)) {
-    const auto cells = splitOn(line, ',');
+    const auto cells = jamlab::csvCells(line);
     edges_by_robot[std::stoi(cells[1])].emplace_back(std::stod(cells[0]), cells[7]);
   }
   int bypasses = 0;
@@ -192,7 +192,7 @@ std::vector<PlantRow> readPlantTrajectory(const std::filesystem::path& path) {
   std::string line;
   std::getline(in, line);
   while (std::getline(in, line)) {
-    const auto c = jamlab::testing::csvCells(line);
+    const auto c = jamlab::csvCells(line);
     rows.push_back({std::stod(c[0]), std::stod(c[3]), std::stod(c[8]), c[13].empty() ? std::nan("") : std::stod(c[13]),
                     std::stod(c[16]), std::stoi(c[1]), c[10].empty() ? 0 : std::stoi(c[10]),
                     c[14].empty() ? -1 : std::stoi(c[14]), c[7]});

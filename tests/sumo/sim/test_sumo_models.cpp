@@ -65,7 +65,7 @@ TEST_P(SumoModel, TrajectoryAgreesWithSumosFcdOutput) {
   std::size_t compared = 0;
   double worst_s = 0.0, worst_speed = 0.0;
   while (std::getline(in, line)) {
-    const std::vector<std::string> cells = jamlab::testing::csvCells(line);
+    const std::vector<std::string> cells = jamlab::csvCells(line);
     ASSERT_EQ(cells.size(), 17u) << line;
     EXPECT_EQ(cells[10] + cells[11] + cells[12] + cells[16], "") << "mode, damper, D and command are ours only: " << line;
     const auto it = fcd.find({std::stod(cells[0]), std::stoi(cells[1])});
@@ -133,7 +133,7 @@ TEST(SumoModelPerturbation, BrakesTheRobotThenHandsItBack) {
   std::string line;
   std::getline(in, line);
   for (; std::getline(in, line);) {
-    const std::vector<std::string> cells = jamlab::testing::csvCells(line);
+    const std::vector<std::string> cells = jamlab::csvCells(line);
     if (cells[1] != "0") continue;
     speed[std::stod(cells[0])] = std::stod(cells[8]);
     command[std::stod(cells[0])] = cells.size() > 16 ? cells[16] : "";
