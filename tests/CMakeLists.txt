@@ -68,7 +68,8 @@ add_test(NAME slurm_cluster_stop COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm/clust
 set_tests_properties(slurm_cluster_start PROPERTIES FIXTURES_SETUP slurm_cluster LABELS slurm)
 set_tests_properties(slurm_cluster_stop PROPERTIES FIXTURES_CLEANUP slurm_cluster LABELS slurm)
 add_executable(jamlab_slurm_tests slurm/test_slurm.cpp)
-target_include_directories(jamlab_slurm_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+# support/csv.hpp reads with common/csv.hpp.
+target_include_directories(jamlab_slurm_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(jamlab_slurm_tests PRIVATE GTest::gtest_main fmt::fmt jamlab_settings)
 target_compile_definitions(jamlab_slurm_tests PRIVATE
   JAMLAB_BINARY="$<TARGET_FILE:jamlab>"
