@@ -7,8 +7,9 @@ Prints a Markdown table and writes it to the output file.
 """
 
 import argparse
-import json
 import pathlib
+
+from jamlab_files import read_summary
 
 # Section IV-B: mean velocity of the 20 robots [m/s].
 PAPER_MEAN_VELOCITY_20 = {"previous": 0.21, "acc1": 0.89, "acc2": 0.75}
@@ -25,7 +26,7 @@ def main():
         "|---|---|---|---|---|---|---|---|",
     ]
     for run in args.runs:
-        summary = json.loads((run / "summary.json").read_text())
+        summary = read_summary(run)
         config, results = summary["configuration"], summary["results"]
         # A fleet run: what drove each group (its configuration has no top-level control).
         control = config.get("control") or ", ".join(f"{f['name']} {f['control']}" for f in config["fleet"])

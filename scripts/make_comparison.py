@@ -7,10 +7,10 @@ ring presets, measured the same way (jam metrics from the trajectory, `jamlab an
 """
 
 import argparse
-import csv
-import json
 import pathlib
 import shutil
+
+from jamlab_files import read_results, read_summary
 
 
 PRESETS = [("comparison-circuit", "The paper's circuit: 20 robots on 120 m (IV-B)"),
@@ -43,8 +43,8 @@ def main():
         noise_free = []  # controls under which sumo.sigma did nothing (the run warned so)
         oscillating = []  # controls whose speeds alternated step to step: Δt too coarse for them
         sigma = 0.0
-        for row in csv.DictReader(open(path, newline="")):
-            summary = json.loads((path.parent / row["run"] / "summary.json").read_text())
+        for row in read_results(path)[1]:
+            summary = read_summary(path.parent / row["run"])
             jam_definition = summary["configuration"]["jam"]
             sigma = summary["configuration"]["sumo"]["sigma"]
             r = summary["results"]

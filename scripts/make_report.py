@@ -17,7 +17,6 @@ the paper's sentences: every number is read from the results.
 """
 
 import argparse
-import csv
 import importlib.util
 import json
 import math
@@ -25,6 +24,8 @@ import pathlib
 import shutil
 import sys
 import tomllib
+
+from jamlab_files import FileProblem, read_results, read_summary
 
 CONTROLS = ["previous", "acc1", "acc2"]
 NAMES = {"previous": "previous", "acc1": "ACC (I)", "acc2": "ACC (II)"}
@@ -136,10 +137,11 @@ def configuration(results):
     path = results / "fig5-fig8-circuit" / "results.csv"
     if not path.is_file():
         return None
-    with path.open(newline="") as f:
-        rows = [r for r in csv.DictReader(f) if r.get("control") == "acc1" and r.get("circuit.robots") == "20"]
-    summary = read_json(results / "fig5-fig8-circuit" / rows[0]["run"] / "summary.json") if rows else None
-    return dict(flatten(summary["configuration"])) if summary else None
+    try:
+        rows = [r for r in read_results(path)[1] if r.get("control") == "acc1" and r.get("circuit.robots") == "20"]
+        return dict(flatten(read_summary(path.parent / rows[0]["run"])["configuration"])) if rows else None
+    except FileProblem:
+        return None
 
 
 def differing_values(preset, literal):
@@ -153,7 +155,10 @@ def build_of(results):
     """The jamlab build (GNU build-id) the main job's sweep of these results ran on, from its first run."""
     sweep = results / "fig5-fig8-circuit"
     for run in sorted((sweep / "runs").glob("*/summary.json")) if (sweep / "runs").is_dir() else []:
-        return (read_json(run) or {}).get("jamlab_build")
+        try:
+            return read_summary(run.parent).get("jamlab_build")
+        except FileProblem:
+            return None
     return None
 
 

@@ -18,8 +18,6 @@ python3-matplotlib.
 """
 
 import argparse
-import csv
-import json
 import math
 import pathlib
 import statistics
@@ -31,6 +29,8 @@ import matplotlib
 matplotlib.use("Agg")
 matplotlib.rcParams["svg.fonttype"] = "none"  # SVG text stays text: searchable, editable
 import matplotlib.pyplot as plt  # noqa: E402
+
+from jamlab_files import FileProblem, read_results, read_summary  # noqa: E402
 
 # The paper's three controls keep their names, markers and colours; any other control
 # (a SUMO model) takes the next free style.
@@ -47,12 +47,10 @@ def fail(message):
 
 
 def read_rows(path):
-    with open(path, newline="") as f:
-        reader = csv.DictReader(f)
-        rows = list(reader)
-        columns = reader.fieldnames or []
-    if "status" not in columns:
-        fail(f"{path}: not a sweep's results.csv (no status column)")
+    try:
+        columns, rows = read_results(path)
+    except FileProblem as problem:
+        fail(str(problem))
     bad = [r for r in rows if r["status"] != "completed"]
     if bad:
         print(f"plot_figures: warning: {len(bad)} runs did not complete; they are left out", file=sys.stderr)
@@ -82,13 +80,9 @@ def summaries(rows, path):
     """Each completed run's summary.json (via the run column), or None where there is none."""
     found = []
     for r in rows:
-        summary_path = path.parent / r.get("run", "") / "summary.json"
-        if r.get("run") and summary_path.is_file():
-            try:
-                found.append(json.loads(summary_path.read_text()).get("configuration", {}))
-            except (json.JSONDecodeError, AttributeError):
-                found.append(None)
-        else:
+        try:
+            found.append(read_summary(path.parent / r["run"])["configuration"] if r.get("run") else None)
+        except FileProblem:
             found.append(None)
     return found
 

@@ -16,9 +16,7 @@ comes first on PATH).
 """
 
 import argparse
-import csv
 import io
-import json
 import math
 import pathlib
 import sys
@@ -30,6 +28,8 @@ matplotlib.rcParams["svg.fonttype"] = "none"  # SVG text stays text: searchable,
 import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.collections import LineCollection  # noqa: E402
 from PIL import Image  # noqa: E402  (Debian's python3-pil, which python3-matplotlib depends on)
+
+from jamlab_files import FileProblem, read_summary, read_trajectory  # noqa: E402
 
 LABELS = {"previous": "Previous control", "acc1": "Proposed ACC (I)", "acc2": "Proposed ACC (II)"}
 COLUMNS = ("time", "robot", "s", "speed")
@@ -51,15 +51,12 @@ def trajectory_file(run):
     return run
 
 
-def read_summary(path):
-    summary_path = path.parent / "summary.json"
-    if not summary_path.is_file():
-        return None
+def summary_beside(path):
+    """The summary.json beside a trajectory, or None where there is none jamlab wrote (as `jamlab analyze` takes it)."""
     try:
-        summary = json.loads(summary_path.read_text())
-    except json.JSONDecodeError as error:
-        fail(f"{summary_path}: not JSON ({error})")
-    return summary if isinstance(summary, dict) and isinstance(summary.get("configuration"), dict) else None
+        return read_summary(path.parent)
+    except FileProblem:
+        return None
 
 
 def number(text, path, line, column):
@@ -75,17 +72,19 @@ def number(text, path, line, column):
 def read_tracks(path, start, until):
     """Per vehicle, its (time, s, speed) rows inside [start, until], in time order."""
     tracks = {}
-    with open(path, newline="") as f:
-        reader = csv.DictReader(f)
-        missing = [c for c in COLUMNS if c not in (reader.fieldnames or [])]
-        if missing:
-            fail(f"{path}: no column {', '.join(missing)} (a trajectory needs {', '.join(COLUMNS)})")
-        for line, row in enumerate(reader, start=2):
-            t = number(row["time"], path, line, "time")
-            if t < start or t > until:
-                continue
-            tracks.setdefault(row["robot"], []).append(
-                (t, number(row["s"], path, line, "s"), number(row["speed"], path, line, "speed")))
+    try:
+        header, rows = read_trajectory(path)
+    except FileProblem as problem:
+        fail(str(problem))
+    missing = [c for c in COLUMNS if c not in header]
+    if missing:
+        fail(f"{path}: no column {', '.join(missing)} (a trajectory needs {', '.join(COLUMNS)})")
+    for line, row in enumerate(rows, start=2):
+        t = number(row["time"], path, line, "time")
+        if t < start or t > until:
+            continue
+        tracks.setdefault(row["robot"], []).append(
+            (t, number(row["s"], path, line, "s"), number(row["speed"], path, line, "speed")))
     for rows in tracks.values():
         rows.sort()
     return tracks
@@ -149,7 +148,7 @@ def main():
     panels = []
     for run in args.runs:
         path = trajectory_file(run)
-        summary = read_summary(path)
+        summary = summary_beside(path)
         perimeter = args.perimeter
         if perimeter is None and summary is not None:
             perimeter = summary["configuration"].get("circuit", {}).get("perimeter")

@@ -29,14 +29,15 @@ one line on stderr, exit 2, nothing written. Uses python3 and numpy only.
 
 import argparse
 import concurrent.futures
-import csv
 import json
 import math
 import pathlib
-import subprocess
 import sys
 
 import numpy as np
+
+import jamlab_files
+from jamlab_files import FileProblem
 
 CONTROLS = ("previous", "acc1", "acc2")
 REQUIRED_AXES = ("control", "circuit.robots")
@@ -151,12 +152,10 @@ def read_sweep(directory):
     results = directory / "results.csv"
     if not results.is_file():
         raise InputProblem(f"{directory}: no results.csv (not a jamlab sweep directory)")
-    with results.open(newline="") as f:
-        reader = csv.reader(f)
-        header = next(reader, None)
-        rows = list(reader)
-    if not header or "status" not in header:
-        raise InputProblem(f"{results}: no 'status' column in the header")
+    try:
+        header, rows = jamlab_files.read_results(results)
+    except FileProblem as problem:
+        raise InputProblem(str(problem)) from None
     axes = header[:header.index("status")]
     for name in REQUIRED_AXES:
         if name not in axes:
@@ -166,10 +165,10 @@ def read_sweep(directory):
             raise InputProblem(f"{results}: no '{name}' column")
     other_axes = [a for a in axes if a not in REQUIRED_AXES + ("seed",)]
     combinations = {}
-    for line, cells in enumerate(rows, start=2):
-        if len(cells) != len(header):
-            raise InputProblem(f"{results}:{line}: {len(cells)} cells, the header has {len(header)}")
-        row = dict(zip(header, cells))
+    for line, row in enumerate(rows, start=2):
+        if None in row or None in row.values():  # more cells than the header (under None), or fewer
+            cells = len(header) + len(row.get(None, [])) - sum(v is None for k, v in row.items() if k is not None)
+            raise InputProblem(f"{results}:{line}: {cells} cells, the header has {len(header)}")
         where = f"{results}:{line}"
         if row["control"] not in CONTROLS:
             raise InputProblem(f"{where}: control '{row['control']}' is none of {', '.join(CONTROLS)}")
@@ -240,14 +239,14 @@ def seed_order(seed):
 def read_configuration(run_directory):
     """(perimeter [m], robots, damper.stopped_speed [m/s]) from the run's summary.json."""
     path = run_directory / "summary.json"
+    if not path.is_file():
+        raise InputProblem(f"{path}: missing")
     try:
-        configuration = json.loads(path.read_text())["configuration"]
+        configuration = jamlab_files.read_summary(run_directory)["configuration"]
         perimeter = float(configuration["circuit"]["perimeter"])
         robots = int(configuration["circuit"]["robots"])
         stopped_speed = float(configuration["damper"]["stopped_speed"])
-    except FileNotFoundError:
-        raise InputProblem(f"{path}: missing") from None
-    except (ValueError, KeyError, TypeError):
+    except (FileProblem, ValueError, KeyError, TypeError):
         raise InputProblem(f"{path}: no configuration with circuit.perimeter, circuit.robots and "
                            f"damper.stopped_speed") from None
     if stopped_speed <= 0.0:
@@ -260,29 +259,28 @@ def read_trajectory(path):
     and the last time of the file."""
     times, robots, positions, speeds, dampers = [], [], [], [], []
     last = -math.inf
-    with path.open(newline="") as f:
-        reader = csv.reader(f)
-        header = next(reader, [])
+    try:
+        header, rows = jamlab_files.read_trajectory(path)
+    except FileProblem as problem:
+        raise InputProblem(str(problem)) from None
+    if any(c not in header for c in ("time", "robot", "s", "speed")):
+        raise InputProblem(f"{path}: the header lacks one of time, robot, s, speed")
+    has_damper = "damper" in header
+    for line, row in enumerate(rows, start=2):
         try:
-            time_at, robot_at, s_at, speed_at = (header.index(c) for c in ("time", "robot", "s", "speed"))
-        except ValueError:
-            raise InputProblem(f"{path}: the header lacks one of time, robot, s, speed") from None
-        damper_at = header.index("damper") if "damper" in header else None
-        for line, cells in enumerate(reader, start=2):
-            try:
-                time = float(cells[time_at])
-                last = max(last, time)
-                if time > WINDOW_END:
-                    continue
-                times.append(time)
-                robots.append(int(cells[robot_at]))
-                positions.append(float(cells[s_at]))
-                speeds.append(float(cells[speed_at]))
-                dampers.append(cells[damper_at] if damper_at is not None else None)
-            except (ValueError, IndexError):
-                raise InputProblem(f"{path}:{line}: not a trajectory row") from None
+            time = float(row["time"])
+            last = max(last, time)
+            if time > WINDOW_END:
+                continue
+            times.append(time)
+            robots.append(int(row["robot"]))
+            positions.append(float(row["s"]))
+            speeds.append(float(row["speed"]))
+            dampers.append(row["damper"] if has_damper else None)
+        except (ValueError, TypeError):
+            raise InputProblem(f"{path}:{line}: not a trajectory row") from None
     return {"time": np.array(times), "robot": np.array(robots, dtype=int), "s": np.array(positions),
-            "speed": np.array(speeds), "damper": dampers if damper_at is not None else None, "last": last}
+            "speed": np.array(speeds), "damper": dampers if has_damper else None, "last": last}
 
 
 def start_up_end(rows, robots, stopped_speed):
@@ -330,14 +328,12 @@ def spacing_cv(rows, perimeter):
 def congestions(jamlab, run_directory, stopped_speed):
     """jamlab's own congestions in the first WINDOW_END s: (jams, duration-weighted front speed or None)."""
     trajectory = run_directory / "trajectories.csv"
-    command = [str(jamlab), "analyze", "--json", str(trajectory), "--until", f"{WINDOW_END:g}",
-               "--slow-speed", repr(stopped_speed), "--min-size", str(CONGESTION_SIZE), "--min-duration", "0"]
-    done = subprocess.run(command, capture_output=True, text=True)
-    if done.returncode != 0:
-        last = (done.stderr.strip().splitlines() or ["no message"])[-1]
-        raise InputProblem(f"{run_directory}: jamlab analyze failed: {last}")
     try:
-        metrics = json.loads(done.stdout)
+        options = ["--slow-speed", repr(stopped_speed), "--min-size", CONGESTION_SIZE, "--min-duration", 0]
+        metrics = jamlab_files.analyze(jamlab, trajectory, None, WINDOW_END, options)
+    except FileProblem as problem:
+        raise InputProblem(f"{run_directory}: jamlab analyze failed: {problem}") from None
+    try:
         jams = [{"start": float(j["start"]), "end": float(j["end"]), "max_size": int(j["max_size"]),
                  "front_speed": float(j["front_speed"])} for j in metrics["jams"]]
         front = metrics["jam_front_speed"]

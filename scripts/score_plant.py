@@ -23,7 +23,6 @@ Bad input: one line on stderr, exit 2, nothing written.
 """
 
 import argparse
-import csv
 import json
 import math
 import pathlib
@@ -31,6 +30,8 @@ import statistics
 import sys
 
 from scipy import stats
+
+from jamlab_files import FileProblem, read_results
 
 CONTROLS = ("previous", "acc1", "acc2")
 NAMES = {"previous": "previous", "acc1": "ACC (I)", "acc2": "ACC (II)"}
@@ -86,8 +87,10 @@ def read_rows(sweep):
     path = sweep / "results.csv"
     if not path.is_file():
         raise BadInput(f"{path}: no such file (not a jamlab sweep directory)")
-    with open(path, newline="") as f:
-        rows = list(csv.DictReader(f))
+    try:
+        rows = read_results(path)[1]
+    except FileProblem as problem:
+        raise BadInput(str(problem)) from None
     if not rows:
         raise BadInput(f"{path}: no runs")
     missing = [c for c in REQUIRED if c not in rows[0]]

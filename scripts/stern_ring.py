@@ -3,28 +3,30 @@
 
 For each run directory (its summary.json and trajectories.csv) it finds the fleet that
 switches from SUMO's human model to a law (`human_until`) and measures the whole flow (every
-vehicle) in two windows of equal length: before the switch, [warm-up, human_until), and at the
+vehicle) in two windows of equal length: before the switch, [warm-up, human_until], and at the
 end of the run, the same length up to its last row (the AV's law has had the time between to
-settle the ring). Per window:
+settle the ring). The metrics are `jamlab analyze --from --until`'s (docs/file-formats.md) over
+each window, with the run's own loop and --braking:
 
 - speed s.d.: the standard deviation of every vehicle's speed over the window's rows [m/s];
-- braking events: a vehicle starting to decelerate harder than --braking [m/s²] (speed drop
-  between consecutive rows / Δt), counted once per braking;
+- braking events: a vehicle starting to decelerate harder than --braking [m/s²], counted once
+  per braking;
 - throughput: vehicles passing s = 0, per hour [vehicles/h].
 
     scripts/stern_ring.py runs/stern-ring-acc1 runs/stern-ring-acc2 ...      # prints a table
     scripts/stern_ring.py --json DIR...                                       # the numbers as JSON
     scripts/stern_ring.py --docs docs DIR...   # (re)writes the section in docs/comparison.md
 
-scripts/run-stern-ring runs the four presets and calls this with --docs.
+jamlab is build/src/jamlab of this checkout unless --jamlab names another. scripts/run-stern-ring
+runs the presets and calls this with --docs.
 """
 
 import argparse
-import csv
 import json
-import math
 import pathlib
 import sys
+
+from jamlab_files import FileProblem, analyze, read_summary, read_trajectory
 
 MARKER = "<!-- one-AV ring: written by scripts/stern_ring.py -->"
 
@@ -36,49 +38,24 @@ def switching_fleet(configuration):
     raise SystemExit("stern_ring: no fleet switches from a human model to a law (human_until) in this run")
 
 
-def window_metrics(rows, start, end, perimeter, braking):
-    """rows: (time, robot, s, speed) sorted by robot, then time."""
-    speeds = []
-    brakings = 0
-    passes = 0
-    last = {}
-    was_braking = {}
-    for time, robot, s, speed in rows:
-        if not (start <= time < end):
-            continue
-        speeds.append(speed)
-        if robot in last:
-            t0, s0, v0 = last[robot]
-            dt = time - t0
-            now = dt > 0 and (v0 - speed) / dt > braking
-            if now and not was_braking.get(robot, False):
-                brakings += 1
-            was_braking[robot] = now
-            if s < s0 - perimeter / 2.0:
-                passes += 1
-        last[robot] = (time, s, speed)
-    mean = sum(speeds) / len(speeds)
-    sd = math.sqrt(max(0.0, sum(v * v for v in speeds) / len(speeds) - mean * mean))
-    return {"speed_mean": mean, "speed_sd": sd, "braking_events": brakings, "throughput": passes / ((end - start) / 3600.0)}
+def window_metrics(jamlab, trajectory, start, end, braking):
+    """The whole flow's metrics over [start, end] s, by `jamlab analyze`."""
+    m = analyze(jamlab, trajectory, start, end, ["--braking", braking])
+    return {"speed_mean": m["mean_speed"], "speed_sd": m["speed_stddev"], "braking_events": m["braking_events"],
+            "throughput": m["throughput"]}
 
 
-def measure(directory, warm_up, braking):
-    summary = json.loads((directory / "summary.json").read_text())
+def measure(jamlab, directory, warm_up, braking):
+    summary = read_summary(directory)
     configuration = summary["configuration"]
     fleet = switching_fleet(configuration)
     switch = fleet["human_until"]
-    perimeter = configuration["circuit"]["perimeter"]
-    rows = []
-    with open(directory / "trajectories.csv", newline="") as f:
-        for row in csv.DictReader(f):
-            rows.append((float(row["time"]), int(row["robot"]), float(row["s"]), float(row["speed"])))
-    rows.sort(key=lambda r: (r[1], r[0]))
-    last_time = max(r[0] for r in rows)
+    trajectory = directory / "trajectories.csv"
+    last_time = max(float(row["time"]) for row in read_trajectory(trajectory)[1])
     length = switch - warm_up
     if length <= 0 or last_time - length < switch:
         raise SystemExit(f"stern_ring: {directory}: the run ({last_time} s) is too short for two windows of "
                          f"{length} s around the switch at {switch} s")
-    # The end window includes the last row.
     control = fleet["control"]
     if control.startswith("plugin:"):
         control = "plugin " + pathlib.Path(control[len("plugin:"):]).stem
@@ -89,8 +66,8 @@ def measure(directory, warm_up, braking):
             "human_model": fleet["human_model"], "others": others, "switch": switch, "windows": [warm_up, switch,
             last_time - length, last_time], "status": summary["results"]["status"],
             "collisions": summary["results"]["collisions"],
-            "before": window_metrics(rows, warm_up, switch, perimeter, braking),
-            "after": window_metrics(rows, last_time - length, last_time + 1e-9, perimeter, braking)}
+            "before": window_metrics(jamlab, trajectory, warm_up, switch, braking),
+            "after": window_metrics(jamlab, trajectory, last_time - length, last_time, braking)}
 
 
 def table(results, braking):
@@ -115,9 +92,9 @@ def section(results, braking, warm_up):
            f"Generated by `scripts/run-stern-ring` (`scripts/stern_ring.py`) from the presets in `experiments/stern-ring/`: "
            f"the human drivers driven by {', '.join(first['others'])}, one AV driven by {first['human_model']} until "
            f"{switch:g} s and by its controller after it. Whole flow (all 22 cars), before the switch [{start:g}, "
-           f"{switch:g}) s against the end of the run [{end_start:g}, {end:g}] s (windows of equal length, the "
+           f"{switch:g}] s against the end of the run [{end_start:g}, {end:g}] s (windows of equal length, the "
            f"first {warm_up:g} s left out as the start from rest). A braking event is a car starting to decelerate "
-           f"harder than {braking:g} m/s².\n"]
+           f"harder than {braking:g} m/s²; the metrics are `jamlab analyze --from --until`'s over each window.\n"]
     out += table(results, braking)
     out.append("")
     out.append("In the field (Stern et al. 2018: 21 human drivers and one AV on a 260 m ring, the AV driving as a "
@@ -136,8 +113,14 @@ def main():
     parser.add_argument("--braking", type=float, default=1.0, help="m/s², deceleration of a braking event (default 1)")
     parser.add_argument("--json", action="store_true", help="print the numbers as JSON")
     parser.add_argument("--docs", type=pathlib.Path, help="(re)write the section in DOCS/comparison.md")
+    parser.add_argument("--jamlab", type=pathlib.Path,
+                        default=pathlib.Path(__file__).resolve().parent.parent / "build" / "src" / "jamlab",
+                        help="the jamlab binary (default: build/src/jamlab of this checkout)")
     args = parser.parse_args()
-    results = [measure(run, args.warm_up, args.braking) for run in args.runs]
+    try:
+        results = [measure(args.jamlab, run, args.warm_up, args.braking) for run in args.runs]
+    except FileProblem as problem:
+        raise SystemExit(f"stern_ring: {problem}") from None
     if args.json:
         print(json.dumps(results, indent=2))
     elif args.docs:

@@ -11,6 +11,7 @@ import importlib.util
 import json
 import pathlib
 import subprocess
+import sys
 import tempfile
 import unittest
 
@@ -24,7 +25,8 @@ def write_main_job(results, configuration, met, seeds=("1", "2", "3")):
     sweep = results / "fig5-fig8-circuit"
     run = sweep / "runs" / "control=acc1_robots=20_seed=1"
     run.mkdir(parents=True)
-    (run / "summary.json").write_text(json.dumps({"jamlab_build": "0123456789abcdef", "configuration": configuration}))
+    (run / "summary.json").write_text(json.dumps({"jamlab_build": "0123456789abcdef", "configuration": configuration,
+                                                 "results": {"status": "completed"}}))
     with (sweep / "results.csv").open("w", newline="") as f:
         out = csv.writer(f, lineterminator="\n")
         out.writerow(["control", "circuit.robots", "seed", "status", "mean_velocity", "collisions", "run"])
@@ -112,6 +114,7 @@ about = "A preset of two values."
                       self.text)
 
     def test_a_move_run_at_a_whole_number_names_its_percentage(self):
+        sys.path.insert(0, str(ROOT / "scripts"))  # its jamlab_files, as when it runs as a script
         spec = importlib.util.spec_from_file_location("make_report", ROOT / "scripts" / "make_report.py")
         report = importlib.util.module_from_spec(spec)
         spec.loader.exec_module(report)

@@ -12,6 +12,7 @@ import importlib.util
 import json
 import pathlib
 import subprocess
+import sys
 import tempfile
 import unittest
 
@@ -107,6 +108,7 @@ def score(directory, *extra):
 def scorer_module():
     """The scorer as a module: the variants are scored in this process (scipy is imported once), the command
     line is run on "meets" and on bad input."""
+    sys.path.insert(0, str(SCORER.parent))  # its jamlab_files, as when it runs as a script
     spec = importlib.util.spec_from_file_location("score_plant", SCORER)
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
