@@ -15,7 +15,18 @@ target_include_directories(jamlab_network PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(jamlab_network PRIVATE LibXml2::LibXml2 fmt::fmt jamlab_settings)
 
 # Experiment files and their parameters.
-add_library(jamlab_config config/experiment.cpp config/law_choice.cpp config/file_digest.cpp)
+add_library(jamlab_config
+  config/read_experiment.cpp
+  config/toml_value.cpp
+  config/key_table.cpp
+  config/fleets.cpp
+  config/checks.cpp
+  config/resolve.cpp
+  config/placement.cpp
+  config/resolved_configuration.cpp
+  config/sumo_vocabulary.cpp
+  config/law_choice.cpp
+  config/file_digest.cpp)
 target_include_directories(jamlab_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(jamlab_config PUBLIC jamlab_control jamlab_plant jamlab_network nlohmann_json::nlohmann_json
                       PRIVATE fmt::fmt tomlplusplus::tomlplusplus OpenSSL::Crypto jamlab_settings)

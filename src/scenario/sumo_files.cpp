@@ -5,6 +5,8 @@
 
 #include <algorithm>
 
+#include "config/sumo_vocabulary.hpp"
+
 namespace jamlab::scenario {
 
 std::string robotVType(const config::Experiment& e) { return robotVType(e, "robot", e.run.control); }

@@ -8,6 +8,7 @@
 
 #include "circuit/scenario_files.hpp"
 #include "common/errors.hpp"
+#include "config/placement.hpp"
 
 namespace jamlab::sim {
 namespace {
@@ -102,7 +103,7 @@ CircuitScenario::CircuitScenario(const config::Experiment& experiment)
 
 void CircuitScenario::open(const std::filesystem::path& directory, const sumo::LiveView& live_view, bool take_control) {
   const config::Experiment& e = experiment_;
-  const auto intended = circuit::initialPositions(e);
+  const auto intended = config::initialPositions(e);
   const auto configuration = circuit::writeScenarioFiles(e, intended, directory);
   try {
     std::vector<std::string> segments;  // edges and internal lanes, so that a place on either resolves

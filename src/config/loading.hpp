@@ -1,0 +1,92 @@
+#pragma once
+// What the loader's parts share (read_experiment.cpp reads the files and overrides,
+// fleets.cpp the [[fleet]] tables, checks.cpp checks across keys, resolve.cpp what the net
+// decides). Internal to the loader.
+
+#include <filesystem>
+#include <functional>
+#include <initializer_list>
+#include <map>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include <toml++/toml.h>
+
+#include "config/experiment.hpp"
+#include "config/toml_value.hpp"
+
+namespace jamlab::config {
+
+// Where each key set so far was last set, so that a check across keys names the override
+// that set a key rather than the file.
+using Origins = std::map<std::string, std::string, std::less<>>;
+
+// The [[fleet]] tables as read (each with where it came from), and `--set fleet.<name>.<key>`
+// overrides; turned into FleetSettings once every other key is known (readFleets).
+struct FleetInput {
+  std::vector<std::pair<toml::table, Origin>> tables;
+  struct Override {
+    std::string fleet;  // its name
+    std::string key;    // within the fleet: "control", "robot.length", ...
+    toml::table value;  // holding the value under "v"
+    Origin origin;
+  };
+  std::vector<Override> overrides;
+};
+
+// Each [[fleet]] table, then the overrides of it, over a copy of the experiment's settings.
+void readFleets(const FleetInput& input, Experiment& e);
+
+// A failed check across keys: InputError "<where>: <key>: <problem>", where naming where the
+// deciding key was set: a `--set` of `key` or of a `related` key (the last word, so the
+// likelier cause) before the file that set `key`.
+class KeyFailure {
+ public:
+  KeyFailure(const std::filesystem::path& source, const Origins& origins) : source_(source), origins_(origins) {}
+  [[noreturn]] void operator()(std::string_view key, const std::string& problem,
+                               std::initializer_list<std::string_view> related = {}) const;
+  bool wasSet(std::string_view key) const { return origins_.count(key) > 0; }
+
+ private:
+  const std::filesystem::path& source_;
+  const Origins& origins_;
+};
+
+// A check across keys that failed: the key at fault, the problem, and the key that decided
+// it with `key` (empty: none).
+struct KeyProblem {
+  std::string_view key;
+  std::string problem;
+  std::string_view related;
+};
+
+// The acceleration profile's rule (IV-A) for a vehicle's parameters, the experiment's or a
+// fleet's: one more acceleration than band speeds (control::AccelerationProfile::wellFormed),
+// every band below robot.speed_limit.
+std::optional<KeyProblem> accelerationProfileProblem(const control::ControlParameters& parameters);
+
+// Every check across keys, and what they decide: the circuit's loop and the fleets' members.
+void validate(Experiment& e, const Origins& origins);
+
+// The fleets against the run (the circuit only, their counts against circuit.robots) and
+// which vehicles each holds: indices, else the next free ones in declaration order.
+void assignFleetMembers(Experiment& e, const KeyFailure& fail);
+
+// Robots queued at rest, d_min apart, must fit on a loop of `loop` m (placement.cpp).
+void requireRobotsFit(const Experiment& e, const KeyFailure& fail, std::string_view key, int robots, double loop);
+
+// The placement's rules before the robots are placed: each placement's own, and with
+// fleets each vehicle at least its own d_min behind the back of the one ahead.
+void checkPlacement(const Experiment& e, const KeyFailure& fail);
+
+// The robots' front-bumper positions at the start [m]; a robot SUMO cannot insert there (a
+// junction lane) or robots closer than d_min on the loop's edges alone fail.
+std::vector<double> placeRobots(const Experiment& e, const KeyFailure& fail);
+
+// The circuit's loop read from its net, and the perimeter derived from it.
+void resolveLoop(Experiment& e, const KeyFailure& fail);
+
+}  // namespace jamlab::config

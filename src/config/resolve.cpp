@@ -1,0 +1,74 @@
+// What the circuit's net decides: its loop (edges in driving order, lengths, junction lanes)
+// and the perimeter, read from the net file when the experiment loads.
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "config/loading.hpp"
+#include "network/loop_network.hpp"
+
+namespace jamlab::config {
+
+// Reads the loop from the net (its edges in driving order, each edge's length, the
+// junction-internal lanes between them) and derives the perimeter from it, so that any
+// closed loop a user has runs as it is: no such file, not a SUMO network, an edge missing,
+// consecutive edges not linked, or (edges not given) a net that is not one loop are errors.
+// Without circuit.edges the loop is top, right, bottom, left where the net has that loop
+// (the circuit's nets: the loop position keeps its origin), else the net's one loop of edges.
+void resolveLoop(Experiment& e, const KeyFailure& fail) {
+  auto& c = e.circuit;
+  try {
+    if (fail.wasSet("circuit.edges")) {
+      c.loop = network::readLoop(c.net, c.edges);
+    } else {
+      try {
+        c.loop = network::readLoop(c.net, c.edges);
+      } catch (const network::LoopError&) {
+        c.loop = network::readLoop(c.net, {});
+      }
+    }
+  } catch (const network::LoopError& error) {
+    fail("circuit.edges", error.what());
+  } catch (const network::NetworkError& error) {
+    fail("circuit.net", error.what());
+  }
+  c.edges = c.loop.edges;
+  c.perimeter = c.loop.perimeter;
+  // netconvert writes lengths to 0.01 m, so their sum is exact to far below a millimetre.
+  if (c.stated_perimeter && std::abs(*c.stated_perimeter - c.perimeter) > 1e-6) {
+    fail("circuit.perimeter",
+         fmt::format("is {} m, but the loop of {} is {} m long ({} edges{})", *c.stated_perimeter, c.net.string(),
+                     c.perimeter, c.edges.size(),
+                     c.loop.internal_lanes ? fmt::format(" and {} junction lanes", c.loop.segments.size() - c.edges.size())
+                                           : ""));
+  }
+  // One speed rule for jamlab's laws and SUMO's models, on every lane of the loop (junction-
+  // internal ones included): robot.speed_limit, which SUMO's models would not reach on a
+  // slower lane while jamlab's laws ignore lanes. netconvert's default turning speed makes
+  // junction lanes slow (3.9-4.2 m/s on a ring of 60-100 m edges).
+  auto refuseSlowLanes = [&](double limit, const std::string& key) {
+    const std::initializer_list<std::string_view> deciding = {"robot.speed_limit"};
+    for (const network::Segment& segment : c.loop.segments) {
+      if (segment.speed >= limit) continue;
+      if (!segment.internal) {
+        fail("circuit.net", fmt::format("edge '{}' of {} allows {} m/s, less than {} = {} m/s: SUMO's models would "
+                                        "keep to the lane and jamlab's laws would not; give the lanes at least {} "
+                                        "(scripts/make-ring --speed)",
+                                        segment.id, c.net.string(), segment.speed, key, limit, key),
+             deciding);
+      }
+      fail("circuit.net", fmt::format("junction lane '{}' of {} allows {} m/s, less than {} = {} m/s: SUMO's models "
+                                      "would keep to the lane and jamlab's laws would not; build the net with "
+                                      "netconvert --junctions.limit-turn-speed -1 (or give its lanes at least {})",
+                                      segment.lane, c.net.string(), segment.speed, key, limit, key),
+           deciding);
+    }
+  };
+  refuseSlowLanes(e.control.speed_limit, "robot.speed_limit");
+  for (std::size_t k = 0; k < e.fleets.size(); ++k) {
+    refuseSlowLanes(e.fleets[k].parameters.speed_limit, fmt::format("fleet[{}].robot.speed_limit", k));
+  }
+}
+
+}  // namespace jamlab::config
