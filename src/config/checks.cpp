@@ -11,11 +11,10 @@
 #include "common/errors.hpp"
 #include "config/key_table.hpp"
 #include "config/loading.hpp"
+#include "plant/geometry.hpp"
 
 namespace jamlab::config {
 namespace fs = std::filesystem;
-
-constexpr double kPlantMainLoop = 120.0;  // m, the plant's main lane (IV-A)
 
 void KeyFailure::operator()(std::string_view key, const std::string& problem,
                             std::initializer_list<std::string_view> related) const {
@@ -110,7 +109,7 @@ void validatePlant(const Experiment& e, const KeyFailure& fail) {
     fail("circuit.placement", "insert is for the circuit; the plant's robots start queued at the initial station and "
                               "leave it one by one with their tasks");
   }
-  requireRobotsFit(e, fail, "plant.robots", e.plant.robots, kPlantMainLoop);
+  requireRobotsFit(e, fail, "plant.robots", e.plant.robots, plant::kMainLoopLength);
   validatePerturbation(e, e.plant.robots, fail);
   if (e.control.trigger == control::DamperTrigger::stopped_ahead) {
     fail("damper.trigger", "stopped_ahead is for the circuit only (the plant senses no path to the first stopped robot ahead)");

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "plant/geometry.hpp"
+
 namespace jamlab::plant {
 namespace {
 
@@ -43,28 +45,30 @@ int sideOfStation(int station) {
 }
 
 const std::vector<EdgeInfo>& plantEdges() {
+  // Loop positions of the main lane's corners [m], clockwise from the north-west one at 0.
+  constexpr double ne = kSideLength, se = 2.0 * kSideLength, sw = 3.0 * kSideLength, nw = kMainLoopLength;
   static const std::vector<EdgeInfo> edges = {
-      {"top", LaneKind::main, 0.0, 30.0},
-      {"right", LaneKind::main, 30.0, 60.0},
-      {"bottom", LaneKind::main, 60.0, 90.0},
-      {"left", LaneKind::main, 90.0, 120.0},
-      {"pass_right", LaneKind::passing, 30.0, 60.0},
-      {"pass_right_corner", LaneKind::passing, 60.0, 60.0},
-      {"pass_bottom_corner", LaneKind::passing, 60.0, 60.0},
-      {"pass_bottom", LaneKind::passing, 60.0, 90.0},
-      {"pass_left_corner_a", LaneKind::passing, 90.0, 90.0},
-      {"pass_left_corner_b", LaneKind::passing, 90.0, 90.0},
-      {"pass_left", LaneKind::passing, 90.0, 120.0},
-      {"link_ne_out", LaneKind::intermediate, 30.0, 30.0},
-      {"link_ne_in", LaneKind::intermediate, 30.0, 30.0},
-      {"link_e_out", LaneKind::intermediate, 60.0, 60.0},
-      {"link_e_in", LaneKind::intermediate, 60.0, 60.0},
-      {"link_s1_out", LaneKind::intermediate, 60.0, 60.0},
-      {"link_s1_in", LaneKind::intermediate, 60.0, 60.0},
-      {"link_s2_out", LaneKind::intermediate, 90.0, 90.0},
-      {"link_s2_in", LaneKind::intermediate, 90.0, 90.0},
-      {"link_w_out", LaneKind::intermediate, 90.0, 90.0},
-      {"link_w_in", LaneKind::intermediate, 90.0, 90.0},
+      {"top", LaneKind::main, 0.0, ne},
+      {"right", LaneKind::main, ne, se},
+      {"bottom", LaneKind::main, se, sw},
+      {"left", LaneKind::main, sw, nw},
+      {"pass_right", LaneKind::passing, ne, se},
+      {"pass_right_corner", LaneKind::passing, se, se},
+      {"pass_bottom_corner", LaneKind::passing, se, se},
+      {"pass_bottom", LaneKind::passing, se, sw},
+      {"pass_left_corner_a", LaneKind::passing, sw, sw},
+      {"pass_left_corner_b", LaneKind::passing, sw, sw},
+      {"pass_left", LaneKind::passing, sw, nw},
+      {"link_ne_out", LaneKind::intermediate, ne, ne},
+      {"link_ne_in", LaneKind::intermediate, ne, ne},
+      {"link_e_out", LaneKind::intermediate, se, se},
+      {"link_e_in", LaneKind::intermediate, se, se},
+      {"link_s1_out", LaneKind::intermediate, se, se},
+      {"link_s1_in", LaneKind::intermediate, se, se},
+      {"link_s2_out", LaneKind::intermediate, sw, sw},
+      {"link_s2_in", LaneKind::intermediate, sw, sw},
+      {"link_w_out", LaneKind::intermediate, sw, sw},
+      {"link_w_in", LaneKind::intermediate, sw, sw},
       {"link_nw_out", LaneKind::intermediate, 0.0, 0.0},
       {"link_nw_in", LaneKind::intermediate, 0.0, 0.0},
   };

@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "common/errors.hpp"
+#include "plant/geometry.hpp"
 #include "scenario/sumo_files.hpp"
 
 namespace jamlab::sim {
@@ -27,8 +28,9 @@ constexpr double kHeldUntilResumed = 1e7;  // s
 constexpr double kMergeHorizon = 30.0;
 constexpr double kEps = 1e-9;
 
-const std::vector<std::string> kMainLoop{"top", "right", "bottom", "left"};
-constexpr double kSideLength = 30.0;  // m
+using plant::kMainLoopEdges;
+using plant::kMainLoopLength;
+using plant::kSideLength;
 
 std::string placeOfStation(int station) { return fmt::format("station_{}", station); }
 
@@ -55,8 +57,7 @@ std::vector<std::string> robotIds(int robots) {
 // Robots start queued at rest behind the initial station, robot 0 standing on it.
 double initialLoopPosition(const config::Experiment& e, std::size_t robot, double initial_target) {
   const double s = initial_target - static_cast<double>(robot) * (e.robot.length + e.control.min_safety_distance);
-  const double loop = kSideLength * static_cast<double>(kMainLoop.size());
-  return std::fmod(std::fmod(s, loop) + loop, loop);
+  return std::fmod(std::fmod(s, kMainLoopLength) + kMainLoopLength, kMainLoopLength);
 }
 
 // Main-lane edges from the one holding loop position s round to `top`, where the initial
@@ -65,7 +66,7 @@ std::vector<std::string> routeToInitial(double s, double initial_target) {
   const auto side = static_cast<std::size_t>(s / kSideLength);
   std::vector<std::string> route;
   if (side == 0 && s <= initial_target + kEps) return {"top"};
-  for (std::size_t k = side; k < kMainLoop.size(); ++k) route.push_back(kMainLoop[k]);
+  for (std::size_t k = side; k < std::size(kMainLoopEdges); ++k) route.emplace_back(kMainLoopEdges[k]);
   route.emplace_back("top");
   return route;
 }
@@ -394,7 +395,7 @@ Whereabouts PlantScenario::whereabouts(std::size_t i) const {
   const EdgeInfo& edge = plantEdges()[static_cast<std::size_t>(edge_index)];
   const double length = edge_length_[static_cast<std::size_t>(edge_index)];
   return {robots_[i].products,
-          std::fmod(edge.loop_start + (edge.loop_end - edge.loop_start) * lane_positions_[i] / length, 120.0),
+          std::fmod(edge.loop_start + (edge.loop_end - edge.loop_start) * lane_positions_[i] / length, kMainLoopLength),
           route_states_[i].odometer, edge.id};
 }
 
