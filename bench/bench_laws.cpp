@@ -9,6 +9,7 @@
 #include <memory>
 
 #include "config/experiment.hpp"
+#include "config/law_contexts.hpp"
 #include "config/file_digest.hpp"
 #include "control/speed_law.hpp"
 #include "laws/make_law.hpp"
@@ -34,7 +35,7 @@ void BM_Law(benchmark::State& state, const LawMaker& make) {
 }
 
 std::unique_ptr<control::SpeedLaw> builtin(const config::Experiment& experiment) {
-  return laws::makeLaw(experiment.run.control, experiment);  // acc1
+  return laws::makeLaw(experiment.run.control, config::lawContext(experiment));  // acc1
 }
 
 // A law library as `control = "plugin:<file>"` makes it.
@@ -44,7 +45,7 @@ LawMaker plugin(const char* library) {
     choice.kind = config::LawChoice::Kind::plugin;
     choice.library = library;
     choice.library_sha256 = config::sha256OfFile(library);
-    return laws::makeLaw(choice, experiment);
+    return laws::makeLaw(choice, config::lawContext(experiment));
   };
 }
 

@@ -39,7 +39,7 @@ if(JAMLAB_FUZZ)
 endif()
 
 # Control choices made into law objects: the built-in laws and the user's.
-add_library(jamlab_laws laws/make_law.cpp laws/plugin_law.cpp)
+add_library(jamlab_laws laws/make_law.cpp laws/law_check.cpp laws/plugin_law.cpp)
 target_include_directories(jamlab_laws PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(jamlab_laws PUBLIC jamlab_control jamlab_config jamlab::law_plugin
                       PRIVATE fmt::fmt ${CMAKE_DL_LIBS} jamlab_settings)

@@ -1,10 +1,12 @@
-// What the circuit's net decides: its loop (edges in driving order, lengths, junction lanes)
-// and the perimeter, read from the net file when the experiment loads.
+// What the loader derives from what the user wrote: the circuit's loop (edges in driving
+// order, lengths, junction lanes) and the perimeter, read from the net file when the
+// experiment loads, and what the laws read.
 
 #include <fmt/format.h>
 
 #include <cmath>
 
+#include "config/law_contexts.hpp"
 #include "config/loading.hpp"
 #include "network/loop_network.hpp"
 
@@ -69,6 +71,14 @@ void resolveLoop(Experiment& e, const KeyFailure& fail) {
   for (std::size_t k = 0; k < e.fleets.size(); ++k) {
     refuseSlowLanes(e.fleets[k].parameters.speed_limit, fmt::format("fleet[{}].robot.speed_limit", k));
   }
+}
+
+LawContext lawContext(const Experiment& experiment) {
+  return {experiment.control, experiment.run.step_length, experiment.run.seed, experiment.source};
+}
+
+LawContext lawContext(const Experiment& experiment, const FleetSettings& fleet) {
+  return {fleet.parameters, experiment.run.step_length, experiment.run.seed, experiment.source};
 }
 
 }  // namespace jamlab::config

@@ -44,7 +44,7 @@ void checkSameAsLoadedBefore(const std::filesystem::path& library, const std::st
 
 }  // namespace
 
-PluginLaw::PluginLaw(const config::LawChoice& choice, const config::Experiment& experiment) : library_(choice.library) {
+PluginLaw::PluginLaw(const config::LawChoice& choice, const config::LawContext& context) : library_(choice.library) {
   const std::string lib = library_.string();
   const auto fail = [&](const std::string& problem) { throw InputError(fmt::format("plugin {}: {}", lib, problem)); };
 
@@ -99,12 +99,12 @@ PluginLaw::PluginLaw(const config::LawChoice& choice, const config::Experiment& 
     for (const auto& [key, value] : choice.parameters) {
       if (std::find(names.begin(), names.end(), key) == names.end()) {
         throw InputError(fmt::format("{}: law.{}: plugin {} declares no parameter '{}' (it declares: {})",
-                                     experiment.source.string(), key, lib, key,
+                                     context.source.string(), key, lib, key,
                                      names.empty() ? std::string("none") : fmt::format("{}", fmt::join(names, ", "))));
       }
     }
 
-    const jamlab_law_setup setup{experiment.run.step_length, experiment.control.speed_limit, values.data(),
+    const jamlab_law_setup setup{context.step_length, context.parameters.speed_limit, values.data(),
                                  values.size()};
     std::array<char, JAMLAB_LAW_MESSAGE_SIZE> message{};
     void* instance = nullptr;

@@ -6,7 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "config/experiment.hpp"
+#include "config/law_choice.hpp"
+#include "config/law_context.hpp"
 #include "control/speed_law.hpp"
 #include "jamlab/law_plugin.h"
 
@@ -15,11 +16,12 @@ namespace jamlab::laws {
 class PluginLaw final : public control::SpeedLaw {
  public:
   // Loads `choice.library` (resolved, with the digest the experiment loader took of it) and
-  // creates an instance with `experiment`'s step length, speed limit and [law] table. Throws InputError, one line naming the library, when the file
+  // creates an instance with the context's step length and speed limit and the choice's
+  // [law] table. Throws InputError, one line naming the library, when the file
   // cannot be loaded, a function is missing, the ABI version differs, the library changed
   // since the experiment was loaded, a [law] key is not a declared parameter, or create
   // returns an error.
-  PluginLaw(const config::LawChoice& choice, const config::Experiment& experiment);
+  PluginLaw(const config::LawChoice& choice, const config::LawContext& context);
   ~PluginLaw() override;
   PluginLaw(const PluginLaw&) = delete;
   PluginLaw& operator=(const PluginLaw&) = delete;

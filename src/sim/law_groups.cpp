@@ -1,11 +1,9 @@
 #include "sim/law_groups.hpp"
 
-#include <fmt/format.h>
-
 #include <algorithm>
 #include <limits>
 
-#include "common/errors.hpp"
+#include "config/law_contexts.hpp"
 #include "laws/make_law.hpp"
 
 namespace jamlab::sim {
@@ -64,24 +62,19 @@ LawGroups::LawGroups(const config::Experiment& experiment, Eigen::Index vehicles
   group_of_.assign(n, 0);
   law_driven_.assign(n, false);
   types_ = vehicleTypes(experiment, vehicles);
-  // In place: a law may keep a reference to the settings it was made from.
   groups_.reserve(std::max<std::size_t>(1, experiment.fleets.size()));
   if (experiment.fleets.empty()) {
     Group& all = groups_.emplace_back();
     for (Eigen::Index i = 0; i < vehicles; ++i) all.members.push_back(i);
-    all.settings = experiment;
-    all.law = laws::makeLaw(experiment.run.control, all.settings);
+    all.control = experiment.run.control;
+    all.law = laws::makeLaw(all.control, config::lawContext(experiment));
     all.driving = all.law != nullptr;  // SUMO hands every vehicle over when it opens (lawDrivesAllFromStart)
   }
   for (const config::FleetSettings& fleet : experiment.fleets) {
     Group& group = groups_.emplace_back();
     group.name = fleet.name;
-    group.settings = config::fleetExperiment(experiment, fleet);
-    try {
-      group.law = laws::makeLaw(group.settings.run.control, group.settings);
-    } catch (const InputError& error) {
-      throw InputError(fmt::format("fleet {}: {}", fleet.name, error.what()));  // a user law refusing the fleet's [law]
-    }
+    group.control = fleet.control;
+    group.law = laws::makeFleetLaw(group.control, config::lawContext(experiment, fleet), fleet.name);
     group.human_until = fleet.human_until;
     for (int i : fleet.members) {
       group.members.push_back(i);
@@ -100,7 +93,7 @@ bool LawGroups::anyLaw() const {
 
 bool LawGroups::anyBuiltin(control::Law law) const {
   return std::any_of(groups_.begin(), groups_.end(), [&](const Group& g) {
-    const config::LawChoice& control = g.settings.run.control;
+    const config::LawChoice& control = g.control;
     return control.kind == config::LawChoice::Kind::builtin && control.law == law;
   });
 }

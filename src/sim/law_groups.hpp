@@ -51,7 +51,7 @@ class LawGroups {
   struct Group {
     std::string name;                        // the fleet's; empty without fleets
     std::vector<Eigen::Index> members;       // vehicle indices, increasing
-    config::Experiment settings;             // the experiment as the group sees it
+    config::LawChoice control;               // what drives it (after human_until)
     std::unique_ptr<control::SpeedLaw> law;  // nullptr: SUMO's model drives it throughout
     double human_until = 0.0;                // s; SUMO's model drives it before
     bool driving = false;                    // its law drives it now (its speed taken from SUMO)

@@ -25,7 +25,7 @@
 #include "common/last_line.hpp"
 #include "config/experiment.hpp"
 #include "config/toml_input.hpp"
-#include "laws/make_law.hpp"
+#include "laws/law_check.hpp"
 #include "sweep/run_names.hpp"
 
 namespace jamlab::sweep {
@@ -268,20 +268,8 @@ SweepPlan loadSweep(const fs::path& file, const fs::path& out_override, RunCheck
   for (SweepRun& run : plan.runs) {
     try {
       const config::Experiment run_experiment = config::loadExperiment(plan.experiment, run.overrides, plan.override_base);
-      // A user law's library is checked as a run would check it (loadable, its ABI, the
-      // [law] table against its parameters, create), so that bad input stops the sweep here.
-      if (run_experiment.run.control.kind == config::LawChoice::Kind::plugin) {
-        laws::makeLaw(run_experiment.run.control, run_experiment);
-      }
-      for (const config::FleetSettings& fleet : run_experiment.fleets) {
-        if (fleet.control.kind != config::LawChoice::Kind::plugin) continue;
-        const config::Experiment settings = config::fleetExperiment(run_experiment, fleet);
-        try {
-          laws::makeLaw(settings.run.control, settings);
-        } catch (const InputError& error) {
-          throw InputError(fmt::format("fleet {}: {}", fleet.name, error.what()));
-        }
-      }
+      // A user law's library is checked as a run would check it, so that bad input stops the sweep here.
+      laws::checkPluginLaws(run_experiment);
       run.identity = identityNow(run_experiment);
     } catch (const InputError& error) {
       throw InputError(fmt::format("{} (run {}): {}", file.string(), run.name, error.what()));
