@@ -197,4 +197,5 @@ void validate(Experiment& e, const Origins& origins) {
     placeRobots(e, fail);  // where SUMO inserts them, last: every other rule holds by then
   }
 }
+
 }  // namespace jamlab::config
