@@ -28,13 +28,19 @@ find_package(OpenSSL REQUIRED COMPONENTS Crypto)  # SHA-256 of a user law's libr
 # by default, the one python3-numpy installs numpy for (a python3 earlier on PATH, pyenv's
 # say, may have no numpy).
 set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The Python whose libpython jamlab embeds for Python laws")
-find_package(Python3 3.9 REQUIRED COMPONENTS Interpreter Development.Embed)
+# The jamlab Python module (src/python) is an extension of the same Python (Development.Module).
+find_package(Python3 3.9 REQUIRED COMPONENTS Interpreter Development.Embed Development.Module)
 find_package(pybind11 2.6 REQUIRED CONFIG)
 
 # Shared compile settings: C++20 and warnings on every jamlab target.
 add_library(jamlab_settings INTERFACE)
 target_compile_features(jamlab_settings INTERFACE cxx_std_20)
 target_compile_options(jamlab_settings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+# Position-independent code in every library, since the Python extension (src/python) links
+# them into a shared object; without semantic interposition, so that GCC still inlines and
+# optimizes within a translation unit as it does for the programs' position-independent executables.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+target_compile_options(jamlab_settings INTERFACE -fno-semantic-interposition)
 # A build-id in every program: summary.json records it, and a sweep reuses a run only if it matches.
 target_link_options(jamlab_settings INTERFACE -Wl,--build-id=sha1)
 if(JAMLAB_SANITIZE)

@@ -32,9 +32,13 @@ add_library(jamlab_laws laws/make_law.cpp laws/plugin_law.cpp)
 target_include_directories(jamlab_laws PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(jamlab_laws PUBLIC jamlab_control jamlab_config jamlab::law_plugin
                       PRIVATE fmt::fmt ${CMAKE_DL_LIBS} jamlab_settings)
-# Python laws: CPython embedded through pybind11, one interpreter per process.
+# Python laws: CPython embedded through pybind11, one interpreter per process. libpython is
+# linked into jamlab's programs, which start the interpreter, but not into the Python module
+# (a MODULE library, src/python), which runs inside a python3 that has the runtime already: a
+# second libpython in that process would be a second runtime, never initialized.
 target_sources(jamlab_laws PRIVATE laws/python_law.cpp)
-target_link_libraries(jamlab_laws PRIVATE pybind11::embed)
+target_link_libraries(jamlab_laws PRIVATE pybind11::pybind11
+                      INTERFACE $<$<NOT:$<STREQUAL:$<TARGET_PROPERTY:TYPE>,MODULE_LIBRARY>>:Python3::Python>)
 
 # The thin adapter over SUMO: session.cpp compiled once for in-process libsumo and once for
 # libtraci (the live view in sumo-gui), whose header renames libsumo's namespace by macro.
@@ -66,6 +70,7 @@ add_library(jamlab_core
   sweep/sweep_lock.cpp
   sweep/slurm.cpp
   analysis/jam_metrics.cpp
+  analysis/analyze_file.cpp
   output/trajectory.cpp
   output/run_directory.cpp
   output/summary.cpp)
@@ -89,6 +94,9 @@ file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/share/jamlab)
 file(CREATE_LINK ${PROJECT_SOURCE_DIR}/python ${PROJECT_BINARY_DIR}/share/jamlab/python SYMBOLIC)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/python/ DESTINATION ${CMAKE_INSTALL_DATADIR}/jamlab/python
         PATTERN __pycache__ EXCLUDE)
+
+# The Python module `jamlab` (docs/python.md).
+add_subdirectory(python)
 
 # `cmake --install`: the program (its data, net/ and the rest, stay in this checkout).
 install(TARGETS jamlab RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

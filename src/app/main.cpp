@@ -19,14 +19,12 @@
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <optional>
 #include <string>
 #include <thread>
-#include <type_traits>
 #include <vector>
 
-#include "analysis/jam_metrics.hpp"
+#include "analysis/analyze_file.hpp"
 #include "app/fit_command.hpp"
 #include "app/run_experiment.hpp"
 #include "common/errors.hpp"
@@ -101,10 +99,7 @@ int runCommand(const RunRequest& request) {
   const config::Experiment experiment = config::loadExperiment(request.experiment, request.overrides, request.override_base);
   if (request.live_view.enabled) sumo::checkLiveViewPossible();
   const fs::path destination = request.out.empty() ? fs::path("runs") / experiment.name : request.out;
-  if (fs::absolute(destination).string().find(':') != std::string::npos) {
-    throw InputError(fmt::format("--out {}: SUMO reads a ':' in a file name as host:port; choose a directory without one",
-                                 destination.string()));
-  }
+  app::checkDestination(destination, "--out");
   if (interrupt_signal != 0) return interrupted(destination);
 
   const app::ProgressReport progress = terminalProgress();
@@ -147,20 +142,6 @@ int runCommand(const RunRequest& request) {
   return 0;
 }
 
-// What `jamlab analyze` was told on its command line; unset options come from the run.
-struct AnalyzeRequest {
-  fs::path trajectory;
-  std::optional<double> perimeter;
-  std::optional<double> slow_speed;
-  std::optional<double> cluster_gap;
-  std::optional<double> min_duration;
-  std::optional<int> min_size;
-  std::optional<double> from;   // s, the window's first time
-  std::optional<double> until;  // s, its last
-  std::optional<double> braking;
-  bool as_json = false;
-};
-
 // `jamlab run`, stopping cleanly at the end of a step on SIGINT or SIGTERM.
 int runInterruptibly(const RunRequest& request) {
   installInterruptHandlers();
@@ -183,76 +164,15 @@ int withErrorsReported(Command&& command) {
   }
 }
 
-// The [jam] table and the loop's perimeter from the summary.json beside a trajectory, if
-// there is one (the run's own definition of a jam); the defaults and no perimeter otherwise.
-struct RunDefinition {
-  analysis::JamParameters jam;
-  std::optional<double> perimeter;  // m
-};
-
-RunDefinition definitionBeside(const fs::path& trajectory) {
-  RunDefinition d;
-  std::ifstream in(trajectory.parent_path() / "summary.json");
-  if (!in) return d;
-  const auto summary = nlohmann::json::parse(in, nullptr, false);
-  if (!summary.is_object() || !summary.contains("configuration") || !summary.at("configuration").is_object()) return d;
-  const auto& configuration = summary.at("configuration");
-  const auto take = [](const nlohmann::json& table, const char* key, auto& field) {
-    if (table.is_object() && table.contains(key) && table[key].is_number()) {
-      field = table[key].get<std::remove_reference_t<decltype(field)>>();
-    }
-  };
-  const auto circuit = configuration.value("circuit", nlohmann::json());
-  if (circuit.is_object() && circuit.contains("perimeter") && circuit["perimeter"].is_number()) {
-    d.perimeter = circuit["perimeter"].get<double>();
-  }
-  const auto jam = configuration.value("jam", nlohmann::json());
-  take(jam, "slow_speed", d.jam.slow_speed);
-  take(jam, "cluster_gap", d.jam.cluster_gap);
-  take(jam, "min_size", d.jam.min_size);
-  take(jam, "min_duration", d.jam.min_duration);
-  take(jam, "stop_speed", d.jam.stop_speed);
-  take(jam, "braking", d.jam.braking);
-  return d;
-}
-
-int analyzeTrajectory(const AnalyzeRequest& request) {
-  const fs::path& trajectory = request.trajectory;
-  const RunDefinition beside = definitionBeside(trajectory);
-  analysis::JamParameters parameters = beside.jam;
-  parameters.slow_speed = request.slow_speed.value_or(parameters.slow_speed);
-  parameters.cluster_gap = request.cluster_gap.value_or(parameters.cluster_gap);
-  parameters.min_duration = request.min_duration.value_or(parameters.min_duration);
-  parameters.min_size = request.min_size.value_or(parameters.min_size);
-  parameters.braking = request.braking.value_or(parameters.braking);
-  if (request.from && request.until && *request.from > *request.until) {
-    throw InputError(fmt::format("--from {} s is after --until {} s", *request.from, *request.until));
-  }
-  const analysis::Trajectory whole = analysis::readTrajectory(trajectory);
-  const std::optional<double> perimeter = request.perimeter ? request.perimeter : beside.perimeter;
-  try {
-    parameters.perimeter = analysis::checkedPerimeter(
-        whole, perimeter, request.perimeter ? "--perimeter" : "circuit.perimeter of the summary.json beside it");
-  } catch (const InputError& error) {
-    throw InputError(fmt::format("{}: {}", trajectory.string(), error.what()));
-  }
-  const analysis::Trajectory data = analysis::timeWindow(whole, request.from, request.until);
-  if (data.steps.empty()) {
-    throw InputError(fmt::format("{}: no rows between {} and {} (the trajectory covers {} to {} s)",
-                                 trajectory.string(), request.from ? fmt::format("{} s", *request.from) : "the start",
-                                 request.until ? fmt::format("{} s", *request.until) : "the end", whole.times.front(),
-                                 whole.times.back()));
-  }
-  const analysis::JamMetrics m = analysis::analyze(data, parameters);
-  const auto groups = analysis::analyzeGroups(data, parameters);
-  if (request.as_json) {
-    nlohmann::ordered_json json = analysis::toJson(m);
-    for (const auto& [group, metrics] : groups) json["groups"][group] = analysis::toJson(metrics);
-    fmt::print("{}\n", json.dump(2));
+int analyzeTrajectory(const analysis::AnalyzeRequest& request, bool as_json) {
+  const analysis::FileAnalysis analyzed = analysis::analyzeFile(request);
+  if (as_json) {
+    fmt::print("{}\n", analysis::toJson(analyzed).dump(2));
     return 0;
   }
-  fmt::print("{}: loop {} m{}, {:.1f} robots/km\n", trajectory.string(), parameters.perimeter,
-             perimeter ? "" : " (inferred from the robots passing s = 0)", m.density);
+  const analysis::JamMetrics& m = analyzed.metrics;
+  fmt::print("{}: loop {} m{}, {:.1f} robots/km\n", request.trajectory.string(), analyzed.parameters.perimeter,
+             analyzed.perimeter_inferred ? " (inferred from the robots passing s = 0)" : "", m.density);
   fmt::print("  jams: {}", m.jams.size());
   if (m.jam_present) fmt::print(", front speed {:.3f} m/s ({:.2f} km/h)", m.jam_front_speed, m.jam_front_speed * 3.6);
   fmt::print(", {:.1f}% of robot-steps jammed\n", 100.0 * m.jammed_fraction);
@@ -263,7 +183,7 @@ int analyzeTrajectory(const AnalyzeRequest& request) {
   fmt::print("  events: {} stops, {} brakings\n", m.stop_events, m.braking_events);
   fmt::print("  throughput {:.1f} robots/h past s = 0; flow {:.1f} robots/h at {:.1f} robots/km\n", m.throughput, m.flow,
              m.density);
-  for (const auto& [group, g] : groups) {
+  for (const auto& [group, g] : analyzed.groups) {
     fmt::print("  group {}: speed mean {:.3f} m/s, standard deviation {:.3f} m/s; {} stops, {} brakings; throughput "
                "{:.1f} robots/h\n",
                group, g.mean_speed, g.speed_stddev, g.stop_events, g.braking_events, g.throughput);
@@ -356,7 +276,8 @@ int main(int argc, char** argv) {
         zero_allowed ? "NONNEGATIVE" : "POSITIVE");
   };
 
-  AnalyzeRequest analysis_request;
+  analysis::AnalyzeRequest analysis_request;
+  bool analysis_as_json = false;
   CLI::App* analyze = app.add_subcommand("analyze", "Jam metrics of any trajectories.csv");
   analyze->add_option("trajectory", analysis_request.trajectory, "trajectories.csv of a run")
       ->required()
@@ -382,7 +303,7 @@ int main(int argc, char** argv) {
       ->check(positive("m/s²"));
   analyze->add_option("--from", analysis_request.from, "s; analyze the rows from this time on (default: the first)");
   analyze->add_option("--until", analysis_request.until, "s; analyze the rows up to this time (default: the last)");
-  analyze->add_flag("--json", analysis_request.as_json, "Print the metrics as JSON");
+  analyze->add_flag("--json", analysis_as_json, "Print the metrics as JSON");
 
   app::FitRequest fit_request;
   CLI::App* fit = app.add_subcommand("fit", "Fit parameters to an objective with Optuna over sweeps (docs/fit.md)");
@@ -416,7 +337,7 @@ int main(int argc, char** argv) {
   }
 
   return withErrorsReported([&] {
-    if (analyze->parsed()) return analyzeTrajectory(analysis_request);
+    if (analyze->parsed()) return analyzeTrajectory(analysis_request, analysis_as_json);
     if (fit->parsed()) return app::runFit(fit_request);
     if (sweep->parsed()) {
       if (runs_per_task->count() > 0 && !use_slurm && slurm_task < 0) {

@@ -2,18 +2,10 @@
 
 #include <fmt/format.h>
 
-#include <chrono>
-#include <memory>
-#include <optional>
-
 #include "analysis/jam_metrics.hpp"
-#include "common/errors.hpp"
-#include "output/run_directory.hpp"
 #include "output/summary.hpp"
 #include "scenario/sumo_files.hpp"
-#include "sim/run.hpp"
 #include "sim/scenarios.hpp"
-#include "sumo/session.hpp"
 
 namespace jamlab::app {
 namespace {
@@ -73,62 +65,110 @@ std::string disallowedEvents(const config::RunSettings& settings, const SafetyEv
   return {};
 }
 
+void checkDestination(const fs::path& destination, std::string_view given_by) {
+  if (fs::absolute(destination).string().find(':') != std::string::npos) {
+    throw InputError(fmt::format("{} {}: SUMO reads a ':' in a file name as host:port; choose a directory without one",
+                                 given_by, destination.string()));
+  }
+}
+
+ExperimentRun::ExperimentRun(const config::Experiment& experiment, const fs::path& destination,
+                             const sumo::LiveView& live_view)
+    : started_(std::chrono::steady_clock::now()),
+      experiment_(experiment),
+      live_view_(live_view.enabled),
+      directory_(destination),
+      scenario_(sim::makeScenario(experiment)) {
+  outcome_.warnings = config::ineffectiveSettings(experiment);
+  sumo::LiveView view = live_view;
+  if (view.enabled) {
+    view.view_settings = directory_.path() / "sumo-gui.view.xml";
+    scenario::writeGuiSettings(view.view_settings, experiment);
+  }
+  try {
+    run_.emplace(experiment, *scenario_, directory_.path(), view);
+  } catch (const SimulationError& error) {
+    fail(error);
+  }
+}
+
+ExperimentRun::~ExperimentRun() = default;
+
+void ExperimentRun::fail(const SimulationError& error) {
+  outcome_.error = error.what();
+  ended_ = true;
+  if (run_) {
+    finishAfterFailure(*run_);
+    outcome_.results = scenarioResults(*scenario_, *run_, experiment_, directory_.path(), false);
+  }
+}
+
+bool ExperimentRun::decideStep() {
+  if (ended_) return false;
+  try {
+    run_->decideStep();
+    return true;
+  } catch (const SimulationError& error) {
+    fail(error);
+    return false;
+  }
+}
+
+bool ExperimentRun::completeStep() {
+  if (ended_) return false;
+  try {
+    if (run_->completeStep()) return true;
+    ended_ = true;
+    run_->finish();
+    outcome_.results = scenarioResults(*scenario_, *run_, experiment_, directory_.path(), true);
+    outcome_.error = disallowedEvents(experiment_.run, {outcome_.results["collisions"].get<long long>(),
+                                                       outcome_.results["teleports"].get<long long>()});
+  } catch (const SimulationError& error) {
+    fail(error);
+  }
+  return false;
+}
+
+RunOutcome ExperimentRun::finish() {
+  if (run_) {
+    for (std::string& warning : scenario_->warnings(run_->step())) outcome_.warnings.push_back(std::move(warning));
+  }
+  outcome_.status = outcome_.error.empty() ? RunStatus::completed : RunStatus::failed;
+  outcome_.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
+  output::writeJson(directory_.path() / "summary.json",
+                    output::runSummary(experiment_, sumo::version(), live_view_ ? "libtraci/sumo-gui" : "libsumo",
+                                       resultsJson(outcome_)));
+  directory_.commit();
+  outcome_.directory = directory_.finalPath();
+  return outcome_;
+}
+
+RunOutcome ExperimentRun::interrupt() {
+  outcome_.status = RunStatus::interrupted;
+  if (run_) outcome_.results = scenario_->results(run_->step());
+  return outcome_;
+}
+
 RunOutcome runExperiment(const config::Experiment& experiment, const fs::path& destination,
                          const StopRequest& stop_requested, const sumo::LiveView& live_view,
                          const ProgressReport& progress) {
   const auto started = std::chrono::steady_clock::now();
-  RunOutcome outcome;
-  outcome.warnings = config::ineffectiveSettings(experiment);
-  output::RunDirectory directory(destination);
-  // Declared after the directory, so that SUMO is closed before the partial files are removed.
-  const std::unique_ptr<sim::Scenario> scenario = sim::makeScenario(experiment);
-  std::optional<sim::Run> run;
-  sumo::LiveView view = live_view;
-  if (view.enabled) {
-    view.view_settings = directory.path() / "sumo-gui.view.xml";
-    scenario::writeGuiSettings(view.view_settings, experiment);
-  }
-  try {
-    run.emplace(experiment, *scenario, directory.path(), view);
-    auto last_report = std::chrono::steady_clock::time_point{};
-    while (run->advance()) {
-      if (progress) {
-        const auto now = std::chrono::steady_clock::now();
-        if (now - last_report >= std::chrono::duration<double>(kProgressInterval)) {
-          last_report = now;
-          Progress report = scenario->progress(run->step());
-          report.wall_time = std::chrono::duration<double>(now - started).count();
-          progress(report);
-        }
-      }
-      if (stop_requested && stop_requested()) {
-        outcome.status = RunStatus::interrupted;
-        outcome.results = scenario->results(run->step());
-        return outcome;  // the scenario's destructor closes SUMO, then the directory's removes the partial files
+  ExperimentRun run(experiment, destination, live_view);
+  auto last_report = std::chrono::steady_clock::time_point{};
+  while (run.advance()) {
+    if (progress) {
+      const auto now = std::chrono::steady_clock::now();
+      if (now - last_report >= std::chrono::duration<double>(kProgressInterval)) {
+        last_report = now;
+        Progress report = run.scenario().progress(run.run().step());
+        report.wall_time = std::chrono::duration<double>(now - started).count();
+        progress(report);
       }
     }
-    run->finish();
-    outcome.results = scenarioResults(*scenario, *run, experiment, directory.path(), true);
-    outcome.error = disallowedEvents(experiment.run, {outcome.results["collisions"].get<long long>(),
-                                                      outcome.results["teleports"].get<long long>()});
-  } catch (const SimulationError& error) {
-    outcome.error = error.what();
-    if (run) {
-      finishAfterFailure(*run);
-      outcome.results = scenarioResults(*scenario, *run, experiment, directory.path(), false);
-    }
+    // The scenario's destructor closes SUMO, then the directory's removes the partial files.
+    if (stop_requested && stop_requested()) return run.interrupt();
   }
-  if (run) {
-    for (std::string& warning : scenario->warnings(run->step())) outcome.warnings.push_back(std::move(warning));
-  }
-  outcome.status = outcome.error.empty() ? RunStatus::completed : RunStatus::failed;
-  outcome.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-  output::writeJson(directory.path() / "summary.json",
-                    output::runSummary(experiment, sumo::version(), live_view.enabled ? "libtraci/sumo-gui" : "libsumo",
-                                       resultsJson(outcome)));
-  directory.commit();
-  outcome.directory = directory.finalPath();
-  return outcome;
+  return run.finish();
 }
 
 }  // namespace jamlab::app

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cctype>
 #include <iterator>
+#include <memory>
 #include <set>
 
 #include "common/errors.hpp"
@@ -53,14 +54,20 @@ def describe(exception, trace, path):
     return text
 )py";
 
-// The interpreter, started on first use and held until the process ends, and the helpers.
-// Python's own signal handlers stay off: jamlab's SIGINT/SIGTERM handling stops a run cleanly.
+// The interpreter and the helpers. In jamlab's programs the interpreter is started on first
+// use and held until the process ends, with Python's own signal handlers off (jamlab's
+// SIGINT/SIGTERM handling stops a run cleanly); inside the jamlab Python module it is the one
+// already running. The helpers are never freed: in the module, Python finalizes before this
+// library's static objects would be destroyed.
 py::dict& helpers() {
-  static py::scoped_interpreter interpreter{/*init_signals=*/false, 0, nullptr, /*add_program_dir_to_path=*/false};
-  static py::dict scope = [] {
-    py::dict d;
-    d["__builtins__"] = py::module_::import("builtins");
-    py::exec(kHelpers, d);
+  static const std::unique_ptr<py::scoped_interpreter> interpreter =
+      Py_IsInitialized() ? nullptr
+                         : std::make_unique<py::scoped_interpreter>(/*init_signals=*/false, 0, nullptr,
+                                                                    /*add_program_dir_to_path=*/false);
+  static py::dict& scope = *[] {
+    auto* d = new py::dict();
+    (*d)["__builtins__"] = py::module_::import("builtins");
+    py::exec(kHelpers, *d);
     return d;
   }();
   return scope;

@@ -5,6 +5,7 @@
 #include <elf.h>
 #include <link.h>
 
+#include <cstdint>
 #include <cstring>
 #include <fstream>
 
@@ -18,35 +19,61 @@ namespace jamlab::output {
 
 std::string jamlabVersion() { return JAMLAB_VERSION; }
 
+namespace {
+
+// The GNU build-id among an object's mapped notes, in hex; empty if it has none.
+std::string buildIdOf(const dl_phdr_info& object) {
+  std::string hex;
+  for (int k = 0; k < object.dlpi_phnum; ++k) {
+    const auto& segment = object.dlpi_phdr[k];
+    if (segment.p_type != PT_NOTE) continue;
+    const auto* at = reinterpret_cast<const unsigned char*>(object.dlpi_addr + segment.p_vaddr);
+    const auto* end = at + segment.p_memsz;
+    while (at + sizeof(ElfW(Nhdr)) <= end) {
+      ElfW(Nhdr) note;
+      std::memcpy(&note, at, sizeof note);
+      const auto* name = at + sizeof note;
+      const auto* desc = name + ((note.n_namesz + 3) & ~3u);
+      if (note.n_type == NT_GNU_BUILD_ID && note.n_namesz == 4 && std::memcmp(name, "GNU", 4) == 0) {
+        for (std::size_t b = 0; b < note.n_descsz; ++b) hex += fmt::format("{:02x}", desc[b]);
+        return hex;
+      }
+      at = desc + ((note.n_descsz + 3) & ~3u);
+    }
+  }
+  return hex;
+}
+
+// Whether `address` lies in one of the object's loaded segments.
+bool holds(const dl_phdr_info& object, std::uintptr_t address) {
+  for (int k = 0; k < object.dlpi_phnum; ++k) {
+    const auto& segment = object.dlpi_phdr[k];
+    const std::uintptr_t start = object.dlpi_addr + segment.p_vaddr;
+    if (segment.p_type == PT_LOAD && address >= start && address < start + segment.p_memsz) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
 std::string jamlabBuild() {
   static const std::string build = [] {
-    std::string id;
-    // The first object dl_iterate_phdr reports is the program itself; its notes are mapped
-    // in memory, so this holds even once the file on disk is replaced by a rebuild.
+    // The object this code is linked into: the jamlab program, or the jamlab Python module
+    // inside python3. Its notes are mapped in memory, so this holds even once the file on
+    // disk is replaced by a rebuild.
+    struct Search {
+      std::uintptr_t address;
+      std::string id;
+    } search{reinterpret_cast<std::uintptr_t>(&buildIdOf), {}};
     dl_iterate_phdr(
         [](dl_phdr_info* info, std::size_t, void* out) {
-          auto& hex = *static_cast<std::string*>(out);
-          for (int k = 0; k < info->dlpi_phnum; ++k) {
-            const auto& segment = info->dlpi_phdr[k];
-            if (segment.p_type != PT_NOTE) continue;
-            const auto* at = reinterpret_cast<const unsigned char*>(info->dlpi_addr + segment.p_vaddr);
-            const auto* end = at + segment.p_memsz;
-            while (at + sizeof(ElfW(Nhdr)) <= end) {
-              ElfW(Nhdr) note;
-              std::memcpy(&note, at, sizeof note);
-              const auto* name = at + sizeof note;
-              const auto* desc = name + ((note.n_namesz + 3) & ~3u);
-              if (note.n_type == NT_GNU_BUILD_ID && note.n_namesz == 4 && std::memcmp(name, "GNU", 4) == 0) {
-                for (std::size_t b = 0; b < note.n_descsz; ++b) hex += fmt::format("{:02x}", desc[b]);
-                return 1;
-              }
-              at = desc + ((note.n_descsz + 3) & ~3u);
-            }
-          }
-          return 1;  // only the program itself
+          auto& s = *static_cast<Search*>(out);
+          if (!holds(*info, s.address)) return 0;
+          s.id = buildIdOf(*info);
+          return 1;
         },
-        &id);
-    return id;
+        &search);
+    return search.id;
   }();
   return build;
 }

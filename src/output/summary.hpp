@@ -11,9 +11,9 @@
 
 namespace jamlab::output {
 
-// jamlab's version (the project's), and its build: the running binary's GNU build-id in
-// hex, a hash the linker takes over the whole program, so any rebuilt code changes it
-// (empty if the binary carries none).
+// jamlab's version (the project's), and its build: the GNU build-id in hex of the binary this
+// code is linked into (the jamlab program, or the Python module), a hash the linker takes over
+// the whole binary, so any rebuilt code changes it (empty if the binary carries none).
 std::string jamlabVersion();
 std::string jamlabBuild();
 

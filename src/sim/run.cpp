@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
+
 #include "common/errors.hpp"
 #include "common/format_time.hpp"
 
@@ -35,9 +37,35 @@ Run::Run(const config::Experiment& experiment, Scenario& scenario, const std::fi
   scenario_.sense(step_);
 }
 
-bool Run::advance() {
+void Run::decideStep() {
   observe();
   decide();
+}
+
+void Run::command(const std::vector<int>& vehicles, const std::vector<double>& speeds) {
+  if (vehicles.size() != speeds.size()) {
+    throw InputError(fmt::format("{} vehicles but {} speeds", vehicles.size(), speeds.size()));
+  }
+  control::Decisions& d = step_.decisions;
+  for (std::size_t k = 0; k < vehicles.size(); ++k) {
+    const int vehicle = vehicles[k];
+    if (vehicle < 0 || static_cast<std::size_t>(vehicle) >= present_.size()) {
+      throw InputError(fmt::format("vehicle {}: the run holds vehicles 0 to {}", vehicle, present_.size() - 1));
+    }
+    if (!present_[static_cast<std::size_t>(vehicle)]) {
+      throw InputError(fmt::format("vehicle {} is not on the road at t = {} s", vehicle, formatNumber(time())));
+    }
+    if (!std::isfinite(speeds[k]) || speeds[k] < 0.0) {
+      throw InputError(fmt::format("vehicle {}: speed {} is not a finite speed >= 0 m/s", vehicle, speeds[k]));
+    }
+    d.command[vehicle] = speeds[k];
+    d.mode[vehicle] = 0;
+    d.damper[vehicle] = -1;
+    d.stickiness[vehicle] = 0.0;
+  }
+}
+
+bool Run::completeStep() {
   record();
   const double t = time();
   const auto& run = experiment_.run;

@@ -30,13 +30,30 @@ class Run {
   // One step. Returns false, after recording the final state, once the scenario's goal is
   // reached or run.duration is; throws SimulationError past run.max_time, or once every
   // vehicle has stood still for run.stall_time (a deadlock).
-  bool advance();
+  bool advance() {
+    decideStep();
+    return completeStep();
+  }
   void run();
+
+  // The step in two halves, for a caller that acts between them (app::ExperimentRun, the
+  // Python session): decideStep observes and decides; completeStep records, actuates and
+  // senses, returning as advance() does.
+  void decideStep();
+  bool completeStep();
+  // Between the halves: the caller drives `vehicles` this step at `speeds` [m/s], in place
+  // of their law's decision or SUMO's model (mode 0, no damper in the trajectory). A vehicle
+  // a law drives goes at exactly that speed; one SUMO's model drives keeps SUMO's own
+  // limits on it, as under the perturbation. InputError for an index out of range, a
+  // vehicle not present, or a speed that is not finite and >= 0.
+  void command(const std::vector<int>& vehicles, const std::vector<double>& speeds);
   // Flushes the trajectory; the scenario writes its own files and closes SUMO.
   void finish();
 
   const StepContext& step() const { return step_; }
   double time() const { return step_.time(); }
+  const std::vector<bool>& present() const { return present_; }  // per vehicle, this step
+  const LawGroups& groups() const { return groups_; }
 
  private:
   void observe();
