@@ -82,15 +82,39 @@ def measure(directory, warm_up, braking):
     control = fleet["control"]
     if control.startswith("plugin:"):
         control = "plugin " + pathlib.Path(control[len("plugin:"):]).stem
-    parameters = ", ".join(f"{k} = {v:g}" if isinstance(v, (int, float)) else f"{k} = {v}"
-                           for k, v in fleet.get("law", {}).items())
+    if control.startswith("python:"):
+        script, class_name = control[len("python:"):].rsplit(":", 1)
+        control = f"python {pathlib.Path(script).stem}:{class_name}"
+    law = fleet.get("law", {})
+    # A law of many parameters (a trained policy's weights) is named by their number: its preset holds them.
+    parameters = (f"{len(law)} parameters, in the preset" if len(law) > 6 else
+                  ", ".join(f"{k} = {v:g}" if isinstance(v, (int, float)) else f"{k} = {v}" for k, v in law.items()))
     others = sorted({f["control"] for f in configuration["fleet"] if f is not fleet})
     return {"run": directory.name, "controller": control + (f" ({parameters})" if parameters else ""),
+            "note": preset_note(summary["experiment"]),
             "human_model": fleet["human_model"], "others": others, "switch": switch, "windows": [warm_up, switch,
             last_time - length, last_time], "status": summary["results"]["status"],
             "collisions": summary["results"]["collisions"],
             "before": window_metrics(rows, warm_up, switch, perimeter, braking),
             "after": window_metrics(rows, last_time - length, last_time + 1e-9, perimeter, braking)}
+
+
+def preset_note(experiment):
+    """What a preset says of itself for this comparison: its comment lines from one starting
+    `# comparison:` to the next blank comment (how a trained controller was trained, say)."""
+    path = pathlib.Path(experiment)
+    if not path.is_file():
+        return ""
+    note, inside = [], False
+    for line in path.read_text().splitlines():
+        text = line[1:].strip() if line.startswith("#") else None
+        if text is not None and text.startswith("comparison:"):
+            inside, text = True, text[len("comparison:"):].strip()
+        if inside and not text:
+            break
+        if inside:
+            note.append(text)
+    return " ".join(note)
 
 
 def table(results, braking):
@@ -120,6 +144,11 @@ def section(results, braking, warm_up):
            f"harder than {braking:g} m/s².\n"]
     out += table(results, braking)
     out.append("")
+    for r in results:
+        if r["note"]:
+            out.append(f"- {r['run']}: {r['note']}")
+    if any(r["note"] for r in results):
+        out.append("")
     out.append("In the field (Stern et al. 2018: 21 human drivers and one AV on a 260 m ring, the AV driving as a "
                "human first and then by FollowerStopper or PI with saturation) the waves formed by themselves at "
                "0 to about 8 m/s, and once the AV's controller was on the standard deviation of the speed of all "

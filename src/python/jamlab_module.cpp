@@ -135,6 +135,7 @@ class Session {
     result["present"] = on_road;
     result["law_driven"] = law_driven;
     result["command"] = copy(d.command);
+    result["collisions"] = run.step().collisions;  // so far, as SUMO counts them
     return result;
   }
 

@@ -11,16 +11,11 @@ SOURCE = os.path.dirname(os.path.dirname(HERE))
 RING = os.path.join(HERE, "ring.toml")
 
 
-@pytest.fixture
-def jamlab_binary():
-    binary = os.environ.get("JAMLAB_BINARY")
-    if not binary:
+def cli(*arguments, check=True):
+    """The jamlab program under test, run with `arguments`."""
+    if not os.environ.get("JAMLAB_BINARY"):
         pytest.fail("JAMLAB_BINARY is not set (CTest sets it to the jamlab under test)")
-    return binary
-
-
-def cli(binary, *arguments, check=True):
-    return subprocess.run([binary, *arguments], capture_output=True, text=True, check=check)
+    return subprocess.run([os.environ["JAMLAB_BINARY"], *arguments], capture_output=True, text=True, check=check)
 
 
 def summary_without_run_facts(summary):

@@ -26,10 +26,10 @@ def summary(directory):
 
 
 @pytest.mark.parametrize("experiment, overrides", [(RING, {}), (SUGIYAMA, SHORT)])
-def test_run_writes_what_the_program_writes(tmp_path, jamlab_binary, experiment, overrides):
+def test_run_writes_what_the_program_writes(tmp_path, experiment, overrides):
     by_program = tmp_path / "program"
     sets = [f"--set={key}={value}" for key, value in overrides.items()]
-    cli(jamlab_binary, "run", experiment, *sets, "--out", str(by_program))
+    cli("run", experiment, *sets, "--out", str(by_program))
     result = jamlab.run(jamlab.load(experiment, set=overrides), out=tmp_path / "module")
     assert result.status == "completed"
     assert read(result.trajectory_path) == read(by_program / "trajectories.csv")
@@ -67,11 +67,11 @@ def test_a_temporary_run_directory_goes_with_its_result():
     assert not os.path.exists(directory)
 
 
-def test_jam_metrics_and_analyze_agree_with_the_program(tmp_path, jamlab_binary):
+def test_jam_metrics_and_analyze_agree_with_the_program(tmp_path):
     result = jamlab.run(jamlab.load(SUGIYAMA, set=SHORT), out=tmp_path / "run")
     assert result.jam_metrics() == result.summary["results"]["jam_metrics"]
     options = ["--slow-speed", "3", "--from", "10", "--until", "35", "--json"]
-    by_program = json.loads(cli(jamlab_binary, "analyze", result.trajectory_path, *options).stdout)
+    by_program = json.loads(cli("analyze", result.trajectory_path, *options).stdout)
     assert jamlab.analyze(result.trajectory_path, slow_speed=3, window=(10, 35)) == by_program
     assert result.jam_metrics(slow_speed=3, window=(10, 35)) == by_program
     # A DataFrame alone carries no run definition: the perimeter and [jam] table are given.
@@ -92,8 +92,8 @@ def test_load_errors_are_exceptions_naming_the_key():
         jamlab.load("no_such_file.toml")
 
 
-def test_load_errors_match_the_program(tmp_path, jamlab_binary):
-    by_program = cli(jamlab_binary, "run", RING, "--set", "step_length=-1", "--out", str(tmp_path / "x"), check=False)
+def test_load_errors_match_the_program(tmp_path):
+    by_program = cli("run", RING, "--set", "step_length=-1", "--out", str(tmp_path / "x"), check=False)
     assert by_program.returncode == 2
     with pytest.raises(jamlab.InputError) as error:
         jamlab.load(RING, set={"step_length": -1})

@@ -71,6 +71,17 @@ class Experiment:
         return f"<jamlab.Experiment {self.name} from {self.source}>"
 
 
+def _destination(experiment, out):
+    """The experiment (loaded if a path), the run directory and the temporary directory that
+    holds it when `out` is None (removed with the Result), for a run or a session."""
+    if not isinstance(experiment, Experiment):
+        experiment = load(experiment)
+    if out is not None:
+        return experiment, _os.fspath(out), None
+    scratch = _tempfile.TemporaryDirectory(prefix="jamlab-run-")
+    return experiment, _os.path.join(scratch.name, experiment.name), scratch
+
+
 def load(path, set=None):
     """Loads an experiment file, as `jamlab run PATH --set key=value ...` does.
 
@@ -89,13 +100,8 @@ def run(experiment, out=None):
     (collisions it does not allow, SUMO failing mid-run, max_time) raises jamlab.RunFailed,
     which holds the Result (its directory kept). Ctrl-C stops it between two steps with
     nothing written, raising KeyboardInterrupt."""
-    if not isinstance(experiment, Experiment):
-        experiment = load(experiment)
-    scratch = None
-    if out is None:
-        scratch = _tempfile.TemporaryDirectory(prefix="jamlab-run-")
-        out = _os.path.join(scratch.name, experiment.name)
-    outcome = _jamlab.run(experiment._handle, _os.fspath(out))
+    experiment, out, scratch = _destination(experiment, out)
+    outcome = _jamlab.run(experiment._handle, out)
     result = Result(outcome, scratch)
     if outcome["status"] == "failed":
         raise RunFailed(result)

@@ -5,7 +5,7 @@ depending on gymnasium. docs/python.md, "The environment".
 An episode: the humans warm up alone (the AV driven as a human by SUMO's model until the AV
 fleet's human_until, as in the field experiment), then each env step the agent's action
 drives the AV for `control_step` s; the episode is truncated at the run's duration and
-terminated if the run fails (a collision, say).
+terminated at the first collision, or if the run fails otherwise.
 
 Observation (float64, shape (3,)): the AV's speed [m/s], its leader's speed [m/s] and the
 bumper gap to it [m], as a law would see them (after any robot.sensing_delay).
@@ -16,7 +16,8 @@ Reward per env step, the mean over its simulation steps of
 
     speed_weight * mean(v) - spread_weight * std(v)        (v: the speeds of all cars, m/s)
 
-so the agent is paid for a fast flow without waves; a failed run adds failure_reward.
+so the agent is paid for a fast flow without waves; a collision (or another failure) adds
+failure_reward and ends the episode.
 """
 
 import math
@@ -61,7 +62,7 @@ class RingEnv:
     """The one-AV ring as an environment; `set` overrides experiment keys as jamlab.load's."""
 
     def __init__(self, experiment=None, set=None, fleet="av", action="acceleration", control_step=0.5,
-                 speed_weight=1.0, spread_weight=1.0, failure_reward=-100.0):
+                 speed_weight=1.0, spread_weight=0.5, failure_reward=-100.0):
         from . import load
         if action not in ("acceleration", "speed"):
             raise ValueError(f"action={action!r}: 'acceleration' or 'speed'")
@@ -105,7 +106,7 @@ class RingEnv:
         i = self.vehicle
         gap = o["gap"][i]
         leader_speed = o["leader_speed"][i] if math.isfinite(gap) else o["speed"][i]  # no leader: free road
-        return numpy.array([o["speed"][i], leader_speed, min(gap, self.perimeter)], dtype=numpy.float64)
+        return numpy.array([o["speed"][i], leader_speed, min(max(gap, 0.0), self.perimeter)], dtype=numpy.float64)
 
     def reset(self, seed=None, options=None):
         """A new episode after the warm-up: (observation, info). `seed` is the run's seed (SUMO's
@@ -144,7 +145,7 @@ class RingEnv:
                 try:
                     self._session.close()
                     truncated = True
-                except RunFailed as failed:
+                except RunFailed as failed:  # SUMO failed, say
                     terminated = True
                     reward += self.failure_reward
                     info["error"] = failed.result.error
@@ -152,6 +153,16 @@ class RingEnv:
             observation = self._observe()
             speeds = self._observations["speed"]
             reward += (self.speed_weight * speeds.mean() - self.spread_weight * speeds.std()) / self.substeps
+            if self._observations["collisions"] > 0:
+                terminated = True
+                reward += self.failure_reward
+                info["error"] = f"a collision at t = {self._observations['time']} s"
+                self.close()
+                break
+            if self._observations["time"] >= self.duration - 1e-9:  # the run's last state: nothing left to act on
+                truncated = True
+                self.close()
+                break
         if observation is None:  # the run ended at once: the last observation stands
             observation = self._observation_vector
         self._observation_vector = observation

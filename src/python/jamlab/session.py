@@ -1,8 +1,5 @@
 """Step-wise runs: the user's own loop holds the simulation (docs/python.md)."""
 
-import os
-import tempfile
-
 import numpy
 
 from . import _jamlab
@@ -27,15 +24,9 @@ class Session:
     a second session, or calling jamlab.run, while one is open raises jamlab.SimulationError."""
 
     def __init__(self, experiment, out=None):
-        from . import Experiment, load
-        if not isinstance(experiment, Experiment):
-            experiment = load(experiment)
-        self.experiment = experiment
-        self._scratch = None
-        if out is None:
-            self._scratch = tempfile.TemporaryDirectory(prefix="jamlab-session-")
-            out = os.path.join(self._scratch.name, experiment.name)
-        self._session = _jamlab.Session(experiment._handle, os.fspath(out))
+        from . import _destination
+        self.experiment, out, self._scratch = _destination(experiment, out)
+        self._session = _jamlab.Session(self.experiment._handle, out)
         self.result = None
 
     def step(self, steps=1):
@@ -59,7 +50,8 @@ class Session:
         speed [m/s], gap to the leader [m, inf without one], leader_speed [m/s], leader (index,
         -1 without one), destination [m], group (its [[fleet]] name), present (on the road),
         law_driven (a law drives it now, not SUMO's model) and command (the speed its law
-        decided, NaN where SUMO's model drives), with time [s]. Copies, the caller's to keep."""
+        decided, NaN where SUMO's model drives), with time [s] and collisions (SUMO's count so
+        far; a run that does not allow them fails at its end). Copies, the caller's to keep."""
         return self._session.observations()
 
     def command(self, vehicles, speeds):

@@ -1,0 +1,58 @@
+"""examples/learning: the ARS training improves on the untrained policy on a short budget,
+and the trained policy as a python: law drives an ordinary run exactly as the agent drove
+in the environment."""
+
+import json
+import os
+import subprocess
+import sys
+
+import numpy
+import pytest
+
+import jamlab
+from conftest import SOURCE
+
+LEARNING = os.path.join(SOURCE, "examples", "learning")
+sys.path.insert(0, LEARNING)
+from linear_policy import LinearPolicy  # noqa: E402
+
+
+def test_a_short_training_improves_on_the_untrained_policy(tmp_path):
+    out = tmp_path / "ars"
+    # The shipped settings but for 3 of the 20 iterations and episodes of 120 s of the 300.
+    subprocess.run([sys.executable, os.path.join(LEARNING, "train_ars.py"), "--out", str(out), "--iterations", "3",
+                    "--horizon", "120"], check=True, capture_output=True, text=True)
+    policy = json.loads((out / "policy.json").read_text())
+    assert policy["final_return"] > policy["untrained_return"]
+    assert policy["episodes"] == 1 + 3 * (2 * 6 + 1)  # the evaluation of each iteration's policy, the pairs
+    rows = (out / "training.csv").read_text().splitlines()
+    assert rows[0].startswith("iteration,") and len(rows) == 1 + 4
+
+
+def test_the_policy_as_a_law_drives_as_the_agent_did(tmp_path):
+    law = {"w_v": -0.5, "w_lead": 0.1, "w_gap": 0.05, "w_bias": 0.3, "mu_v": 1.2, "mu_lead": 1.5, "mu_gap": 40.0,
+           "sd_v": 1.6, "sd_lead": 2.6, "sd_gap": 30.0, "a_min": -4.5, "a_max": 1.0, "control_step": 0.5,
+           "perimeter": 260.0}
+    short = {"duration": 90.0, "fleet.av.human_until": 60.0, "seed": 5}
+    env = jamlab.RingEnv(set=short, control_step=0.5)
+    agent = LinearPolicy(law, {"speed_limit": env.speed_limit, "step_length": env.step_length})
+    state, info = env.reset(seed=5)
+    speeds = {info["time"]: state[0]}
+    while True:
+        state, _, terminated, truncated, info = env.step(agent.act(state[None, :]))
+        speeds[round(info["time"], 6)] = state[0]
+        if terminated or truncated:
+            break
+    assert not terminated
+    overrides = {**short, "fleet.av.control": f"python:{os.path.join(LEARNING, 'linear_policy.py')}:LinearPolicy"}
+    overrides.update({f"fleet.av.law.{key}": value for key, value in law.items()})
+    result = jamlab.run(jamlab.load(os.path.join(SOURCE, "experiments", "stern-ring", "ring.toml"), set=overrides),
+                        out=tmp_path / "run")
+    frame = result.trajectory
+    av = frame[frame["robot"] == env.vehicle].set_index("time")["speed"]
+    times = sorted(speeds)
+    assert len(times) == 61
+    # The trajectory holds speeds to 6 decimals; the two runs agree to that, step for step.
+    assert numpy.abs(numpy.array([av[t] for t in times]) - [speeds[t] for t in times]).max() <= 5e-7
+    assert numpy.ptp([speeds[t] for t in times]) > 0.5  # the policy did drive: its speed changed
