@@ -135,9 +135,9 @@ RunOutcome ExperimentRun::finish() {
   }
   outcome_.status = outcome_.error.empty() ? RunStatus::completed : RunStatus::failed;
   outcome_.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
-  output::writeJson(directory_.path() / "summary.json",
-                    output::runSummary(experiment_, sumo::version(), live_view_ ? "libtraci/sumo-gui" : "libsumo",
-                                       resultsJson(outcome_)));
+  output::writeSummary(directory_.path(), output::runSummary(experiment_, sumo::version(),
+                                                             live_view_ ? "libtraci/sumo-gui" : "libsumo",
+                                                             resultsJson(outcome_)));
   directory_.commit();
   outcome_.directory = directory_.finalPath();
   return outcome_;

@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "analysis/analyze_file.hpp"
+#include "app/analyze_command.hpp"
 #include "app/run_experiment.hpp"
 #include "common/errors.hpp"
 #include "config/experiment.hpp"
@@ -222,9 +222,17 @@ PYBIND11_MODULE(_jamlab, m) {
       [](const std::string& trajectory, std::optional<double> perimeter, std::optional<double> slow_speed,
          std::optional<double> cluster_gap, std::optional<double> min_duration, std::optional<int> min_size,
          std::optional<double> braking, std::optional<double> from, std::optional<double> until) {
-        analysis::AnalyzeRequest request{trajectory, perimeter, slow_speed, cluster_gap, min_duration,
-                                         min_size,   braking,   from,       until};
-        return analysis::toJson(analysis::analyzeFile(request)).dump(2);
+        app::AnalyzeRequest request;
+        request.trajectory = trajectory;
+        request.perimeter = perimeter;
+        request.slow_speed = slow_speed;
+        request.cluster_gap = cluster_gap;
+        request.min_duration = min_duration;
+        request.min_size = min_size;
+        request.braking = braking;
+        request.from = from;
+        request.until = until;
+        return app::toJson(app::analyzeFile(request)).dump(2);
       },
       py::arg("trajectory"), py::arg("perimeter") = py::none(), py::arg("slow_speed") = py::none(),
       py::arg("cluster_gap") = py::none(), py::arg("min_duration") = py::none(), py::arg("min_size") = py::none(),

@@ -1,13 +1,15 @@
-#include "analysis/analyze_file.hpp"
+#include "app/analyze_command.hpp"
 
 #include <fmt/format.h>
 
-#include <fstream>
+#include <nlohmann/json.hpp>
 #include <type_traits>
 
+#include "analysis/jam_metrics.hpp"
 #include "common/errors.hpp"
+#include "output/summary.hpp"
 
-namespace jamlab::analysis {
+namespace jamlab::app {
 namespace {
 
 namespace fs = std::filesystem;
@@ -15,17 +17,15 @@ namespace fs = std::filesystem;
 // The [jam] table and the loop's perimeter from the summary.json beside a trajectory, if
 // there is one (the run's own definition of a jam); the defaults and no perimeter otherwise.
 struct RunDefinition {
-  JamParameters jam;
+  analysis::JamParameters jam;
   std::optional<double> perimeter;  // m
 };
 
 RunDefinition definitionBeside(const fs::path& trajectory) {
   RunDefinition d;
-  std::ifstream in(trajectory.parent_path() / "summary.json");
-  if (!in) return d;
-  const auto summary = nlohmann::json::parse(in, nullptr, false);
-  if (!summary.is_object() || !summary.contains("configuration") || !summary.at("configuration").is_object()) return d;
-  const auto& configuration = summary.at("configuration");
+  const std::optional<output::RunSummary> summary = output::readSummary(trajectory.parent_path());
+  if (!summary) return d;
+  const nlohmann::json configuration(summary->configuration);
   const auto take = [](const nlohmann::json& table, const char* key, auto& field) {
     if (table.is_object() && table.contains(key) && table[key].is_number()) {
       field = table[key].get<std::remove_reference_t<decltype(field)>>();
@@ -51,7 +51,7 @@ FileAnalysis analyzeFile(const AnalyzeRequest& request) {
   const fs::path& trajectory = request.trajectory;
   const RunDefinition beside = definitionBeside(trajectory);
   FileAnalysis result;
-  JamParameters& parameters = result.parameters;
+  analysis::JamParameters& parameters = result.parameters;
   parameters = beside.jam;
   parameters.slow_speed = request.slow_speed.value_or(parameters.slow_speed);
   parameters.cluster_gap = request.cluster_gap.value_or(parameters.cluster_gap);
@@ -61,31 +61,58 @@ FileAnalysis analyzeFile(const AnalyzeRequest& request) {
   if (request.from && request.until && *request.from > *request.until) {
     throw InputError(fmt::format("--from {} s is after --until {} s", *request.from, *request.until));
   }
-  const Trajectory whole = readTrajectory(trajectory);
+  const analysis::Trajectory whole = analysis::readTrajectory(trajectory);
   const std::optional<double> perimeter = request.perimeter ? request.perimeter : beside.perimeter;
   result.perimeter_inferred = !perimeter;
   try {
-    parameters.perimeter = checkedPerimeter(
+    parameters.perimeter = analysis::checkedPerimeter(
         whole, perimeter, request.perimeter ? "--perimeter" : "circuit.perimeter of the summary.json beside it");
   } catch (const InputError& error) {
     throw InputError(fmt::format("{}: {}", trajectory.string(), error.what()));
   }
-  const Trajectory data = timeWindow(whole, request.from, request.until);
+  const analysis::Trajectory data = analysis::timeWindow(whole, request.from, request.until);
   if (data.steps.empty()) {
     throw InputError(fmt::format("{}: no rows between {} and {} (the trajectory covers {} to {} s)",
                                  trajectory.string(), request.from ? fmt::format("{} s", *request.from) : "the start",
                                  request.until ? fmt::format("{} s", *request.until) : "the end", whole.times.front(),
                                  whole.times.back()));
   }
-  result.metrics = analyze(data, parameters);
-  result.groups = analyzeGroups(data, parameters);
+  result.metrics = analysis::analyze(data, parameters);
+  result.groups = analysis::analyzeGroups(data, parameters);
   return result;
 }
 
 nlohmann::ordered_json toJson(const FileAnalysis& analysis) {
-  nlohmann::ordered_json json = toJson(analysis.metrics);
-  for (const auto& [group, metrics] : analysis.groups) json["groups"][group] = toJson(metrics);
+  nlohmann::ordered_json json = analysis::toJson(analysis.metrics);
+  for (const auto& [group, metrics] : analysis.groups) json["groups"][group] = analysis::toJson(metrics);
   return json;
 }
 
-}  // namespace jamlab::analysis
+int analyzeTrajectory(const AnalyzeRequest& request) {
+  const FileAnalysis analyzed = analyzeFile(request);
+  if (request.as_json) {
+    fmt::print("{}\n", toJson(analyzed).dump(2));
+    return 0;
+  }
+  const analysis::JamMetrics& m = analyzed.metrics;
+  fmt::print("{}: loop {} m{}, {:.1f} robots/km\n", request.trajectory.string(), analyzed.parameters.perimeter,
+             analyzed.perimeter_inferred ? " (inferred from the robots passing s = 0)" : "", m.density);
+  fmt::print("  jams: {}", m.jams.size());
+  if (m.jam_present) fmt::print(", front speed {:.3f} m/s ({:.2f} km/h)", m.jam_front_speed, m.jam_front_speed * 3.6);
+  fmt::print(", {:.1f}% of robot-steps jammed\n", 100.0 * m.jammed_fraction);
+  for (const analysis::Jam& j : m.jams) {
+    fmt::print("    {:.0f}-{:.0f} s, up to {} robots, front {:.3f} m/s\n", j.start, j.end, j.max_size, j.front_speed);
+  }
+  fmt::print("  speed: mean {:.3f} m/s, standard deviation {:.3f} m/s\n", m.mean_speed, m.speed_stddev);
+  fmt::print("  events: {} stops, {} brakings\n", m.stop_events, m.braking_events);
+  fmt::print("  throughput {:.1f} robots/h past s = 0; flow {:.1f} robots/h at {:.1f} robots/km\n", m.throughput, m.flow,
+             m.density);
+  for (const auto& [group, g] : analyzed.groups) {
+    fmt::print("  group {}: speed mean {:.3f} m/s, standard deviation {:.3f} m/s; {} stops, {} brakings; throughput "
+               "{:.1f} robots/h\n",
+               group, g.mean_speed, g.speed_stddev, g.stop_events, g.braking_events, g.throughput);
+  }
+  return 0;
+}
+
+}  // namespace jamlab::app
