@@ -32,9 +32,13 @@ add_library(jamlab_laws laws/make_law.cpp laws/plugin_law.cpp)
 target_include_directories(jamlab_laws PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(jamlab_laws PUBLIC jamlab_control jamlab_config jamlab::law_plugin
                       PRIVATE fmt::fmt ${CMAKE_DL_LIBS} jamlab_settings)
-# Python laws: CPython embedded through pybind11, one interpreter per process.
+# Python laws: CPython embedded through pybind11, one interpreter per process. libpython is
+# linked into jamlab's programs, which start the interpreter, but not into the Python module
+# (a MODULE library, src/python), which runs inside a python3 that has the runtime already: a
+# second libpython in that process would be a second runtime, never initialized.
 target_sources(jamlab_laws PRIVATE laws/python_law.cpp)
-target_link_libraries(jamlab_laws PRIVATE pybind11::embed)
+target_link_libraries(jamlab_laws PRIVATE pybind11::pybind11
+                      INTERFACE $<$<NOT:$<STREQUAL:$<TARGET_PROPERTY:TYPE>,MODULE_LIBRARY>>:Python3::Python>)
 
 # The thin adapter over SUMO: session.cpp compiled once for in-process libsumo and once for
 # libtraci (the live view in sumo-gui), whose header renames libsumo's namespace by macro.
@@ -83,12 +87,13 @@ target_link_libraries(jamlab_core PUBLIC jamlab_control jamlab_config jamlab_law
                       PRIVATE tomlplusplus::tomlplusplus jamlab_settings)
 target_compile_definitions(jamlab_core PRIVATE JAMLAB_VERSION="${PROJECT_VERSION}")
 
-# A run into its run directory, and how it ends (completed, failed, interrupted).
-add_library(jamlab_runner app/run_experiment.cpp)
+# A run into its run directory, and how it ends (completed, failed, interrupted); the jam
+# metrics of a trajectory file (`jamlab analyze`, also the Python module's).
+add_library(jamlab_runner app/run_experiment.cpp app/analyze_command.cpp)
 target_include_directories(jamlab_runner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(jamlab_runner PUBLIC jamlab_core PRIVATE fmt::fmt jamlab_settings)
 
-add_executable(jamlab app/main.cpp app/run_command.cpp app/analyze_command.cpp app/terminal_progress.cpp
+add_executable(jamlab app/main.cpp app/run_command.cpp app/terminal_progress.cpp
                app/fit_command.cpp)
 target_link_libraries(jamlab PRIVATE jamlab_runner CLI11::CLI11 fmt::fmt jamlab_settings)
 # `jamlab fit` execs its Python driver (python/, Optuna) with Debian's Python, found beside the
@@ -99,6 +104,9 @@ file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/share/jamlab)
 file(CREATE_LINK ${PROJECT_SOURCE_DIR}/python ${PROJECT_BINARY_DIR}/share/jamlab/python SYMBOLIC)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/python/ DESTINATION ${CMAKE_INSTALL_DATADIR}/jamlab/python
         PATTERN __pycache__ EXCLUDE)
+
+# The Python module `jamlab` (docs/python.md).
+add_subdirectory(python)
 
 # `cmake --install`: the program (its data, net/ and the rest, stay in this checkout).
 install(TARGETS jamlab RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -47,10 +47,12 @@ RunDefinition definitionBeside(const fs::path& trajectory) {
 
 }  // namespace
 
-int analyzeTrajectory(const AnalyzeRequest& request) {
+FileAnalysis analyzeFile(const AnalyzeRequest& request) {
   const fs::path& trajectory = request.trajectory;
   const RunDefinition beside = definitionBeside(trajectory);
-  analysis::JamParameters parameters = beside.jam;
+  FileAnalysis result;
+  analysis::JamParameters& parameters = result.parameters;
+  parameters = beside.jam;
   parameters.slow_speed = request.slow_speed.value_or(parameters.slow_speed);
   parameters.cluster_gap = request.cluster_gap.value_or(parameters.cluster_gap);
   parameters.min_duration = request.min_duration.value_or(parameters.min_duration);
@@ -61,6 +63,7 @@ int analyzeTrajectory(const AnalyzeRequest& request) {
   }
   const analysis::Trajectory whole = analysis::readTrajectory(trajectory);
   const std::optional<double> perimeter = request.perimeter ? request.perimeter : beside.perimeter;
+  result.perimeter_inferred = !perimeter;
   try {
     parameters.perimeter = analysis::checkedPerimeter(
         whole, perimeter, request.perimeter ? "--perimeter" : "circuit.perimeter of the summary.json beside it");
@@ -74,16 +77,26 @@ int analyzeTrajectory(const AnalyzeRequest& request) {
                                  request.until ? fmt::format("{} s", *request.until) : "the end", whole.times.front(),
                                  whole.times.back()));
   }
-  const analysis::JamMetrics m = analysis::analyze(data, parameters);
-  const auto groups = analysis::analyzeGroups(data, parameters);
+  result.metrics = analysis::analyze(data, parameters);
+  result.groups = analysis::analyzeGroups(data, parameters);
+  return result;
+}
+
+nlohmann::ordered_json toJson(const FileAnalysis& analysis) {
+  nlohmann::ordered_json json = analysis::toJson(analysis.metrics);
+  for (const auto& [group, metrics] : analysis.groups) json["groups"][group] = analysis::toJson(metrics);
+  return json;
+}
+
+int analyzeTrajectory(const AnalyzeRequest& request) {
+  const FileAnalysis analyzed = analyzeFile(request);
   if (request.as_json) {
-    nlohmann::ordered_json json = analysis::toJson(m);
-    for (const auto& [group, metrics] : groups) json["groups"][group] = analysis::toJson(metrics);
-    fmt::print("{}\n", json.dump(2));
+    fmt::print("{}\n", toJson(analyzed).dump(2));
     return 0;
   }
-  fmt::print("{}: loop {} m{}, {:.1f} robots/km\n", trajectory.string(), parameters.perimeter,
-             perimeter ? "" : " (inferred from the robots passing s = 0)", m.density);
+  const analysis::JamMetrics& m = analyzed.metrics;
+  fmt::print("{}: loop {} m{}, {:.1f} robots/km\n", request.trajectory.string(), analyzed.parameters.perimeter,
+             analyzed.perimeter_inferred ? " (inferred from the robots passing s = 0)" : "", m.density);
   fmt::print("  jams: {}", m.jams.size());
   if (m.jam_present) fmt::print(", front speed {:.3f} m/s ({:.2f} km/h)", m.jam_front_speed, m.jam_front_speed * 3.6);
   fmt::print(", {:.1f}% of robot-steps jammed\n", 100.0 * m.jammed_fraction);
@@ -94,7 +107,7 @@ int analyzeTrajectory(const AnalyzeRequest& request) {
   fmt::print("  events: {} stops, {} brakings\n", m.stop_events, m.braking_events);
   fmt::print("  throughput {:.1f} robots/h past s = 0; flow {:.1f} robots/h at {:.1f} robots/km\n", m.throughput, m.flow,
              m.density);
-  for (const auto& [group, g] : groups) {
+  for (const auto& [group, g] : analyzed.groups) {
     fmt::print("  group {}: speed mean {:.3f} m/s, standard deviation {:.3f} m/s; {} stops, {} brakings; throughput "
                "{:.1f} robots/h\n",
                group, g.mean_speed, g.speed_stddev, g.stop_events, g.braking_events, g.throughput);

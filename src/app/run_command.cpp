@@ -29,10 +29,7 @@ int runCommand(const RunRequest& request) {
   const config::Experiment experiment = config::loadExperiment(request.experiment, request.overrides, request.override_base);
   if (request.live_view.enabled) sumo::checkLiveViewPossible();
   const fs::path destination = request.out.empty() ? fs::path("runs") / experiment.name : request.out;
-  if (fs::absolute(destination).string().find(':') != std::string::npos) {
-    throw InputError(fmt::format("--out {}: SUMO reads a ':' in a file name as host:port; choose a directory without one",
-                                 destination.string()));
-  }
+  checkDestination(destination, "--out");
   if (interrupt::requested()) return interrupted(destination);
 
   const ProgressReport progress = terminalProgress();
