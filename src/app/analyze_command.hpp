@@ -1,9 +1,17 @@
 #pragma once
-// `jamlab analyze TRAJECTORY`: the jam metrics of any trajectories.csv, in a time window, with
-// the run's own definition of a jam (from the summary.json beside it) unless told otherwise.
+// `jamlab analyze TRAJECTORY` and the Python module's jamlab.analyze: the jam metrics of any
+// trajectories.csv, in a time window, with the run's own definition of a jam (from the
+// summary.json beside it) unless told otherwise.
+
+#include <nlohmann/json.hpp>
 
 #include <filesystem>
 #include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "analysis/jam_metrics.hpp"
 
 namespace jamlab::app {
 
@@ -21,8 +29,21 @@ struct AnalyzeRequest {
   bool as_json = false;
 };
 
-// Prints the metrics (as text, or as JSON); 0. Throws InputError for a trajectory it cannot
-// read or a window without rows.
+struct FileAnalysis {
+  analysis::JamParameters parameters;  // as applied, the perimeter checked against the data
+  bool perimeter_inferred = false;     // neither given nor beside the file: implied by the data
+  analysis::JamMetrics metrics;
+  std::vector<std::pair<std::string, analysis::JamMetrics>> groups;
+};
+
+// The metrics (as_json aside). Throws InputError naming the file for a trajectory it cannot
+// read, a perimeter the data contradict, or a window after its end or without rows.
+FileAnalysis analyzeFile(const AnalyzeRequest& request);
+
+// The metrics as `jamlab analyze --json` prints them, groups included.
+nlohmann::ordered_json toJson(const FileAnalysis& analysis);
+
+// Prints the metrics (as text, or as JSON); 0. Throws as analyzeFile.
 int analyzeTrajectory(const AnalyzeRequest& request);
 
 }  // namespace jamlab::app
