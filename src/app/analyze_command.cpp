@@ -91,7 +91,9 @@ nlohmann::ordered_json toJson(const FileAnalysis& analysis) {
 int analyzeTrajectory(const AnalyzeRequest& request) {
   const FileAnalysis analyzed = analyzeFile(request);
   if (request.as_json) {
-    fmt::print("{}\n", toJson(analyzed).dump(2));
+    nlohmann::ordered_json json = toJson(analyzed);
+    json["perimeter"] = analyzed.parameters.perimeter;  // m: as given, or inferred (scripts/plot_tracks.py reads it)
+    fmt::print("{}\n", json.dump(2));
     return 0;
   }
   const analysis::JamMetrics& m = analyzed.metrics;
