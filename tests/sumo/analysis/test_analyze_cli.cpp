@@ -32,7 +32,11 @@ TEST(AnalyzeCli, AJamSeededByADelayIsFoundMovingUpstream) {
   EXPECT_NEAR(jam["jam_front_speed_kmh"].get<double>(), 3.6 * jam["jam_front_speed"].get<double>(), 1e-9);
 
   ASSERT_EQ(jamlab(dir, "analyze " + (dir / "run" / "trajectories.csv").string() + " --json"), 0);
-  const auto standalone = nlohmann::json::parse(readFile(dir / "stdout"));
+  auto standalone = nlohmann::json::parse(readFile(dir / "stdout"));
+  // --json adds the loop length it used (the 120 m of the summary beside the file); the
+  // metrics themselves are the run's own.
+  EXPECT_EQ(standalone["perimeter"].get<double>(), 120.0);
+  standalone.erase("perimeter");
   EXPECT_EQ(standalone, jam);
   ASSERT_EQ(jamlab(dir, "analyze " + (dir / "run" / "trajectories.csv").string()), 0);
   EXPECT_NE(readFile(dir / "stdout").find("front speed -"), std::string::npos) << readFile(dir / "stdout");
