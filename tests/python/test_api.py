@@ -72,6 +72,8 @@ def test_jam_metrics_and_analyze_agree_with_the_program(tmp_path):
     assert result.jam_metrics() == result.summary["results"]["jam_metrics"]
     options = ["--slow-speed", "3", "--from", "10", "--until", "35", "--json"]
     by_program = json.loads(cli("analyze", result.trajectory_path, *options).stdout)
+    # The program's --json also gives the loop length it used; the metrics are what analyze() returns.
+    assert by_program.pop("perimeter") == 230.0
     assert jamlab.analyze(result.trajectory_path, slow_speed=3, window=(10, 35)) == by_program
     assert result.jam_metrics(slow_speed=3, window=(10, 35)) == by_program
     # A DataFrame alone carries no run definition: the perimeter and [jam] table are given.
