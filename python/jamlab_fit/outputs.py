@@ -61,9 +61,7 @@ def _mean_of_known(values):
     """A field's value in one seed: the run's own, or with several runs a seed (the study's axes) the mean of
     the runs that have one (None when none has)."""
     known = [v for v in values if v is not None]
-    if not known:
-        return None
-    return known[0] if len(values) == 1 else sum(known) / len(known)
+    return sum(known) / len(known) if known else None
 
 
 def finished(stored):
