@@ -116,8 +116,13 @@ file(CREATE_LINK ${PROJECT_SOURCE_DIR}/python ${PROJECT_BINARY_DIR}/share/jamlab
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/python/ DESTINATION ${CMAKE_INSTALL_DATADIR}/jamlab/python
         PATTERN __pycache__ EXCLUDE)
 
-# The Python module `jamlab` (docs/python.md).
-add_subdirectory(python)
+# The Python module `jamlab` (docs/python.md). It is an extension loaded into Debian's python3,
+# which carries no sanitizer runtime: a module built with JAMLAB_SANITIZE cannot load there
+# (undefined __ubsan_*/__asan_* symbols), so the sanitized tree builds neither it nor its tests;
+# scripts/run-tests runs them in the ordinary build.
+if(NOT JAMLAB_SANITIZE)
+  add_subdirectory(python)
+endif()
 
 # `cmake --install`: the program (its data, net/ and the rest, stay in this checkout).
 install(TARGETS jamlab RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

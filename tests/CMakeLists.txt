@@ -129,9 +129,12 @@ set_tests_properties(fit_slurm PROPERTIES LABELS "fit;slurm" FIXTURES_REQUIRED s
 # The Python module (tests/python, pytest through tests/fit/run-pytest): load, run and
 # analyze against the jamlab program on the same experiments; step-wise sessions; the one-AV
 # ring environment; the ARS example (examples/learning).
-foreach(suite api session ring_env learning)
-  add_test(NAME python_${suite} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fit/run-pytest
-                                        ${CMAKE_CURRENT_SOURCE_DIR}/python/test_${suite}.py)
-  set_tests_properties(python_${suite} PROPERTIES LABELS "python;sumo" ENVIRONMENT
-                       "SUMO_HOME=${SUMO_HOME};JAMLAB_BINARY=$<TARGET_FILE:jamlab>;PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1")
-endforeach()
+# Not in the sanitized tree, which does not build the module (src/CMakeLists.txt).
+if(NOT JAMLAB_SANITIZE)
+  foreach(suite api session ring_env learning)
+    add_test(NAME python_${suite} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fit/run-pytest
+                                          ${CMAKE_CURRENT_SOURCE_DIR}/python/test_${suite}.py)
+    set_tests_properties(python_${suite} PROPERTIES LABELS "python;sumo" ENVIRONMENT
+                         "SUMO_HOME=${SUMO_HOME};JAMLAB_BINARY=$<TARGET_FILE:jamlab>;PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1")
+  endforeach()
+endif()
