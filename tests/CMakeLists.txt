@@ -9,7 +9,7 @@ file(GLOB sumo_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/sumo/*
 
 add_executable(jamlab_unit_tests ${unit_test_sources})
 target_include_directories(jamlab_unit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(jamlab_unit_tests PRIVATE jamlab_runner GTest::gtest_main jamlab_settings)
+target_link_libraries(jamlab_unit_tests PRIVATE jamlab_app jamlab_laws jamlab_sweep GTest::gtest_main jamlab_settings)
 target_compile_definitions(jamlab_unit_tests PRIVATE JAMLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # User laws through the C ABI: the example laws and a law in plain C (tests/laws/test_law.c),
@@ -37,7 +37,7 @@ gtest_discover_tests(jamlab_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 
 # test_faults removes a robot through libsumo mid-run, hence SUMO::libsumo.
 add_executable(jamlab_sumo_tests ${sumo_test_sources})
 target_include_directories(jamlab_sumo_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(jamlab_sumo_tests PRIVATE jamlab_runner SUMO::libsumo GTest::gtest_main jamlab_settings)
+target_link_libraries(jamlab_sumo_tests PRIVATE jamlab_app jamlab_laws jamlab_sweep SUMO::libsumo GTest::gtest_main jamlab_settings)
 target_compile_definitions(jamlab_sumo_tests PRIVATE
   JAMLAB_BINARY="$<TARGET_FILE:jamlab>"
   JAMLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -49,6 +49,14 @@ add_dependencies(jamlab_sumo_tests jamlab follower_stopper throwing_law)
 # The one-AV ring's FollowerStopper run (sumo/sim/test_fleet_sumo.cpp).
 target_compile_definitions(jamlab_sumo_tests PRIVATE JAMLAB_FOLLOWER_STOPPER="$<TARGET_FILE:follower_stopper>")
 gtest_discover_tests(jamlab_sumo_tests PROPERTIES LABELS sumo ENVIRONMENT "SUMO_HOME=${SUMO_HOME}" DISCOVERY_TIMEOUT 60)
+
+# Each folder of src/ is one library, and its includes and links point one way (down the rows
+# of docs/architecture.md; nothing below sim reaches SUMO): the check on this tree, from what
+# src/CMakeLists.txt configured, and the check itself on hand-made trees that break each rule.
+add_test(NAME folder_dependencies COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/folder_dependencies.py
+                                          ${PROJECT_SOURCE_DIR}/src ${PROJECT_BINARY_DIR}/folder_manifest.tsv)
+add_test(NAME folder_dependencies_rules COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_folder_dependencies.py)
+set_tests_properties(folder_dependencies folder_dependencies_rules PROPERTIES LABELS unit)
 
 # The committed networks are what netconvert makes of their plain XML; the check leaves no
 # scratch directory behind (rmdir fails on a TMPDIR that is not empty).

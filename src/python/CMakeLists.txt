@@ -6,7 +6,8 @@
 set(JAMLAB_PYTHON_PACKAGE ${PROJECT_BINARY_DIR}/python/jamlab)
 pybind11_add_module(jamlab_python MODULE NO_EXTRAS jamlab_module.cpp)
 set_target_properties(jamlab_python PROPERTIES OUTPUT_NAME _jamlab LIBRARY_OUTPUT_DIRECTORY ${JAMLAB_PYTHON_PACKAGE})
-target_link_libraries(jamlab_python PRIVATE jamlab_runner fmt::fmt jamlab_settings)
+target_link_libraries(jamlab_python PRIVATE jamlab_app jamlab_common jamlab_config jamlab_output jamlab_sim jamlab_sumo fmt::fmt
+                      jamlab_settings)
 target_compile_definitions(jamlab_python PRIVATE JAMLAB_DATA_DIR="${PROJECT_SOURCE_DIR}")
 
 # The package's Python files, copied beside the extension (CMake copies them again when they change).
