@@ -88,10 +88,12 @@ target_sources(jamlab_laws PRIVATE laws/python_law.cpp)
 target_link_libraries(jamlab_laws PRIVATE pybind11::pybind11
                       INTERFACE $<$<NOT:$<STREQUAL:$<TARGET_PROPERTY:TYPE>,MODULE_LIBRARY>>:Python3::Python>)
 
-# trajectories.csv, summary.json and the run directory.
-add_library(jamlab_output output/trajectory.cpp output/run_directory.cpp output/summary.cpp)
+# trajectories.csv, summary.json and the run directory; the jam metrics of a run's trajectory
+# with the definition of a jam from its summary.json (`jamlab analyze`, jamlab.analyze), which
+# therefore needs no SUMO.
+add_library(jamlab_output output/trajectory.cpp output/run_directory.cpp output/summary.cpp output/file_analysis.cpp)
 target_include_directories(jamlab_output PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(jamlab_output PUBLIC jamlab_config fmt::fmt nlohmann_json::nlohmann_json
+target_link_libraries(jamlab_output PUBLIC jamlab_analysis jamlab_config fmt::fmt nlohmann_json::nlohmann_json
                       PRIVATE jamlab_common jamlab_settings)
 target_compile_definitions(jamlab_output PRIVATE JAMLAB_VERSION="${PROJECT_VERSION}")
 
@@ -139,8 +141,8 @@ target_link_libraries(jamlab_sweep PUBLIC jamlab_config nlohmann_json::nlohmann_
                               jamlab_settings)
 
 # The commands: one run (any scenario, through sim::Run) into its run directory and how it
-# ends, `jamlab run`'s result line and progress, `jamlab analyze` (also the Python module's),
-# `jamlab fit`; the program itself is main.cpp over them.
+# ends, `jamlab run`'s result line and progress, `jamlab analyze`'s output, `jamlab fit`; the
+# program itself is main.cpp over them.
 add_library(jamlab_app
   app/run_experiment.cpp
   app/analyze_command.cpp

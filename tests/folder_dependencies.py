@@ -10,7 +10,8 @@ its sources and the libraries it links. Prints one line per problem and exits 1 
 - a file includes a header of a folder of its own row or a higher one (a dependency pointing
   sideways or up), or a target links such a folder's library;
 - a file includes a header of a folder its folder's targets do not link (the link would then
-  hold only through another library, by accident);
+  hold only through another library, by accident), or a target links a folder no file of its
+  folder includes (a dependency the code does not have);
 - a target outside src/sumo links SUMO, or a folder below sim's row reaches src/sumo through
   its links (SUMO sits behind the one adapter, and only the kernel and what runs it use it).
 """
@@ -91,15 +92,19 @@ def problems(src, manifest_text):
                     found.append(f"{name} links {item}: only src/sumo/ may")
 
     for folder in folders:
+        includes = set()
         for path in sorted(p for p in (src / folder).rglob("*") if p.suffix in CODE):
             for included in sorted(set(INCLUDE.findall(path.read_text()))):
                 if included == folder or included not in ROWS:
                     continue
+                includes.add(included)
                 where = path.relative_to(src.parent).as_posix()
                 if folder in ROWS and ROWS[included] >= ROWS[folder]:
                     found.append(f"{where} includes {included}/, of a row not below src/{folder}/'s")
                 elif included not in links.get(folder, ()):
                     found.append(f"{where} includes {included}/, but no target of src/{folder}/ links jamlab_{included}")
+        for unused in sorted(links.get(folder, set()) - includes):
+            found.append(f"src/{folder}/ links jamlab_{unused}, but none of its files includes {unused}/")
 
     def reaches_sumo(folder, seen):
         if folder == "sumo" or sumo_links.get(folder):

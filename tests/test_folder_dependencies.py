@@ -64,9 +64,14 @@ class FolderDependencies(unittest.TestCase):
         found = self.check(files={"sim/drivers.hpp": '#include "analysis/jam_metrics.hpp"\n'})
         self.assertEqual(found, ["src/sim/drivers.hpp includes analysis/, but no target of src/sim/ links jamlab_analysis"])
 
+    def test_link_the_code_does_not_use(self):
+        found = self.check(targets={"jamlab_sim": (["sim/run.cpp"], ["jamlab_config", "jamlab_sumo", "jamlab_analysis"])})
+        self.assertEqual(found, ["src/sim/ links jamlab_analysis, but none of its files includes analysis/"])
+
     def test_link_pointing_up(self):
         found = self.check(targets={"jamlab_analysis": (["analysis/jam_metrics.cpp"], ["jamlab_common", "jamlab_config"])})
-        self.assertEqual(found, ["jamlab_analysis links jamlab_config, of a row not below src/analysis/'s"])
+        self.assertEqual(found, ["jamlab_analysis links jamlab_config, of a row not below src/analysis/'s",
+                                 "src/analysis/ links jamlab_config, but none of its files includes config/"])
 
     def test_sumo_linked_outside_the_adapter(self):
         found = self.check(targets={"jamlab_analysis": (["analysis/jam_metrics.cpp"], ["jamlab_common", "SUMO::libsumo"])})
@@ -76,7 +81,9 @@ class FolderDependencies(unittest.TestCase):
 
     def test_sumo_reached_below_sim(self):
         # Rows alone allow config (row 2) on sumo (row 1); the adapter is for the kernel and up.
-        found = self.check(targets={"jamlab_config": (["config/read_experiment.cpp"], ["jamlab_analysis", "jamlab_sumo"])})
+        found = self.check(files={"config/resolve.cpp": '#include "sumo/session.hpp"\n'},
+                           targets={"jamlab_config": (["config/read_experiment.cpp", "config/resolve.cpp"],
+                                                      ["jamlab_analysis", "jamlab_sumo"])})
         self.assertEqual(found, ["src/config/ reaches SUMO through its links; folders below sim's row build without it"])
 
     def test_file_in_no_target(self):

@@ -126,7 +126,8 @@ int main(int argc, char** argv) {
         zero_allowed ? "NONNEGATIVE" : "POSITIVE");
   };
 
-  app::AnalyzeRequest analysis_request;
+  output::AnalyzeRequest analysis_request;
+  bool analysis_as_json = false;
   CLI::App* analyze = app.add_subcommand("analyze", "Jam metrics of any trajectories.csv");
   analyze->add_option("trajectory", analysis_request.trajectory, "trajectories.csv of a run")
       ->required()
@@ -152,7 +153,7 @@ int main(int argc, char** argv) {
       ->check(positive("m/s²"));
   analyze->add_option("--from", analysis_request.from, "s; analyze the rows from this time on (default: the first)");
   analyze->add_option("--until", analysis_request.until, "s; analyze the rows up to this time (default: the last)");
-  analyze->add_flag("--json", analysis_request.as_json, "Print the metrics as JSON");
+  analyze->add_flag("--json", analysis_as_json, "Print the metrics as JSON");
 
   app::FitRequest fit_request;
   CLI::App* fit = app.add_subcommand("fit", "Fit parameters to an objective with Optuna over sweeps (docs/fit.md)");
@@ -186,7 +187,7 @@ int main(int argc, char** argv) {
   }
 
   return app::withErrorsReported([&] {
-    if (analyze->parsed()) return app::analyzeTrajectory(analysis_request);
+    if (analyze->parsed()) return app::analyzeTrajectory(analysis_request, analysis_as_json);
     if (fit->parsed()) return app::runFit(fit_request);
     if (sweep->parsed()) {
       if (runs_per_task->count() > 0 && !use_slurm && slurm_task < 0) {

@@ -13,11 +13,11 @@
 #include <string>
 #include <vector>
 
-#include "app/analyze_command.hpp"
 #include "app/run_experiment.hpp"
 #include "common/errors.hpp"
 #include "config/experiment.hpp"
 #include "sim/run.hpp"
+#include "output/file_analysis.hpp"
 #include "output/summary.hpp"
 #include "sumo/session.hpp"
 
@@ -222,7 +222,7 @@ PYBIND11_MODULE(_jamlab, m) {
       [](const std::string& trajectory, std::optional<double> perimeter, std::optional<double> slow_speed,
          std::optional<double> cluster_gap, std::optional<double> min_duration, std::optional<int> min_size,
          std::optional<double> braking, std::optional<double> from, std::optional<double> until) {
-        app::AnalyzeRequest request;
+        output::AnalyzeRequest request;
         request.trajectory = trajectory;
         request.perimeter = perimeter;
         request.slow_speed = slow_speed;
@@ -232,7 +232,7 @@ PYBIND11_MODULE(_jamlab, m) {
         request.braking = braking;
         request.from = from;
         request.until = until;
-        return app::toJson(app::analyzeFile(request)).dump(2);
+        return output::toJson(output::analyzeFile(request)).dump(2);
       },
       py::arg("trajectory"), py::arg("perimeter") = py::none(), py::arg("slow_speed") = py::none(),
       py::arg("cluster_gap") = py::none(), py::arg("min_duration") = py::none(), py::arg("min_size") = py::none(),
