@@ -98,14 +98,15 @@ target_link_libraries(jamlab_core PUBLIC jamlab_control jamlab_config jamlab_law
                       PRIVATE tomlplusplus::tomlplusplus jamlab_settings)
 target_compile_definitions(jamlab_core PRIVATE JAMLAB_VERSION="${PROJECT_VERSION}")
 
-# A run into its run directory, and how it ends (completed, failed, interrupted); the jam
-# metrics of a trajectory file (`jamlab analyze`, also the Python module's).
-add_library(jamlab_runner app/run_experiment.cpp app/analyze_command.cpp)
+# A run into its run directory, and how it ends (completed, failed, interrupted); `jamlab run`
+# and `jamlab sweep` on this machine; the jam metrics of a trajectory file (`jamlab analyze`):
+# the program's commands the Python module runs as well.
+add_library(jamlab_runner app/run_experiment.cpp app/run_command.cpp app/terminal_progress.cpp app/sweep_command.cpp
+            app/analyze_command.cpp)
 target_include_directories(jamlab_runner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(jamlab_runner PUBLIC jamlab_core PRIVATE fmt::fmt jamlab_settings)
 
-add_executable(jamlab app/main.cpp app/run_command.cpp app/terminal_progress.cpp
-               app/fit_command.cpp)
+add_executable(jamlab app/main.cpp app/fit_command.cpp)
 target_link_libraries(jamlab PRIVATE jamlab_runner CLI11::CLI11 fmt::fmt jamlab_settings)
 # `jamlab fit` execs its Python driver (python/, Optuna) with Debian's Python, found beside the
 # binary at ../share/jamlab/python: a link to the checkout's python/ in the build tree, a copy

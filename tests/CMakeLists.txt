@@ -127,11 +127,11 @@ set_tests_properties(fit_slurm PROPERTIES LABELS "fit;slurm" FIXTURES_REQUIRED s
                      "SUMO_HOME=${SUMO_HOME};JAMLAB_BINARY=$<TARGET_FILE:jamlab>;PYTHONDONTWRITEBYTECODE=1;SLURM_CONF=${JAMLAB_SLURM_CLUSTER}/slurm.conf")
 
 # The Python module (tests/python, pytest through tests/fit/run-pytest): load, run and
-# analyze against the jamlab program on the same experiments; step-wise sessions; the one-AV
+# analyze and sweep against the jamlab program on the same experiments; step-wise sessions; the one-AV
 # ring environment; the ARS example (examples/learning).
 # Not in the sanitized tree, which does not build the module (src/CMakeLists.txt).
 if(NOT JAMLAB_SANITIZE)
-  foreach(suite api session ring_env learning)
+  foreach(suite api session ring_env learning sweep)
     add_test(NAME python_${suite} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fit/run-pytest
                                           ${CMAKE_CURRENT_SOURCE_DIR}/python/test_${suite}.py)
     set_tests_properties(python_${suite} PROPERTIES LABELS "python;sumo" ENVIRONMENT

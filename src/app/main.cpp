@@ -24,13 +24,13 @@
 #include "app/fit_command.hpp"
 #include "app/report_errors.hpp"
 #include "app/run_command.hpp"
+#include "app/sweep_command.hpp"
 #include "common/errors.hpp"
 #include "common/parse_number.hpp"
 #include "output/summary.hpp"
 #include "sumo/session.hpp"
 #include "sweep/slurm.hpp"
 #include "sweep/sweep.hpp"
-#include "sweep/sweep_lock.hpp"
 
 namespace {
 
@@ -196,20 +196,14 @@ int main(int argc, char** argv) {
       sweep::SweepPlan plan = sweep::loadSweep(
           sweep_file, sweep_out, slurm_task >= 0 ? sweep::RunCheck::none : sweep::RunCheck::every_run);
       plan.prune = prune;
-      // Each run in a forked worker, exactly as `jamlab run` would do it.
-      const sweep::RunCommand run_in_worker = [](const sweep::RunArguments& a) {
-        return app::withErrorsReported([&] { return app::runInterruptibly({a.experiment, a.overrides, a.override_base, a.out, {}}); });
-      };
       if (check_only) {
         fmt::print("{}: {} runs, every configuration valid\n", sweep_file.string(), plan.runs.size());
         return 0;
       }
       if (use_slurm) return sweep::slurm::submit(plan, slurm, fs::read_symlink("/proc/self/exe"));
       if (collect) return sweep::slurm::collect(plan, slurm.wait, slurm.poll_seconds);
-      if (slurm_task >= 0) return sweep::slurm::runTask(plan, slurm_task, slurm.runs_per_task, workers, run_in_worker);
-      const sweep::SweepLock lock(plan.out);
-      sweep::slurm::refuseIfArrayActive(plan);
-      return sweep::runSweep(plan, workers, run_in_worker);
+      if (slurm_task >= 0) return sweep::slurm::runTask(plan, slurm_task, slurm.runs_per_task, workers, app::runInWorker);
+      return app::sweepHere(plan, workers);
     }
     return app::runInterruptibly(request);
   });

@@ -16,7 +16,7 @@ void install(SecondSignal second) {
   struct sigaction action {};
   action.sa_handler = onInterrupt;
   sigemptyset(&action.sa_mask);
-  action.sa_flags = SA_RESTART | (second == SecondSignal::kills ? SA_RESETHAND : 0);
+  action.sa_flags = second == SecondSignal::kills ? SA_RESTART | SA_RESETHAND : 0;
   sigaction(SIGINT, &action, nullptr);
   sigaction(SIGTERM, &action, nullptr);
 }

@@ -6,15 +6,20 @@
 
 namespace jamlab::interrupt {
 
-// What a second SIGINT or SIGTERM does once the first has set the flag.
+// What a second SIGINT or SIGTERM does once the first has set the flag, and what a call
+// waiting when one comes does.
 enum class SecondSignal {
-  kills,      // SA_RESETHAND: the signal's default action, at once (a run stuck in a step)
-  is_caught,  // caught as the first was: the loop ends by itself (a sweep stopping its workers)
+  // SA_RESETHAND: the signal's default action, at once (a run stuck in a step). SA_RESTART:
+  // a call waiting (a step on sumo-gui's socket) resumes, the run stopping after its step.
+  kills,
+  // Caught as the first was: the loop ends by itself (a sweep stopping its workers). No
+  // SA_RESTART: a call waiting (waitpid for a worker) fails with EINTR, so that the loop sees
+  // the flag at once, not when a worker next ends (a signal to the sweep alone, as a
+  // notebook's interrupt sends it to the Python module's).
+  is_caught,
 };
 
-// Clears the flag and installs the handler for SIGINT and SIGTERM, with SA_RESTART so that a
-// call waiting (a step on sumo-gui's socket, waitpid for a worker) resumes instead of failing
-// with EINTR.
+// Clears the flag and installs the handler for SIGINT and SIGTERM.
 void install(SecondSignal second);
 
 // The signal that asked to stop (SIGINT or SIGTERM), 0 while none has.

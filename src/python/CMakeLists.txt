@@ -10,7 +10,10 @@ target_link_libraries(jamlab_python PRIVATE jamlab_runner fmt::fmt jamlab_settin
 target_compile_definitions(jamlab_python PRIVATE JAMLAB_DATA_DIR="${PROJECT_SOURCE_DIR}")
 
 # The package's Python files, copied beside the extension (CMake copies them again when they change).
-set(JAMLAB_PYTHON_SOURCES __init__.py results.py session.py ring_env.py)
+set(JAMLAB_PYTHON_SOURCES __init__.py results.py session.py ring_env.py sweep.py)
 foreach(source ${JAMLAB_PYTHON_SOURCES})
   configure_file(jamlab/${source} ${JAMLAB_PYTHON_PACKAGE}/${source} COPYONLY)
 endforeach()
+# The scripts' readers of jamlab's files (scripts/jamlab_files.py), one per format, are the
+# package's too: results.csv is read by that one reader, copied in, not by a second one.
+configure_file(${PROJECT_SOURCE_DIR}/scripts/jamlab_files.py ${JAMLAB_PYTHON_PACKAGE}/jamlab_files.py COPYONLY)

@@ -6,20 +6,24 @@
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
 
+#include <csignal>
 #include <filesystem>
 #include <algorithm>
 #include <memory>
 #include <optional>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "app/analyze_command.hpp"
 #include "app/run_experiment.hpp"
+#include "app/sweep_command.hpp"
 #include "common/errors.hpp"
 #include "config/experiment.hpp"
 #include "sim/run.hpp"
 #include "output/summary.hpp"
 #include "sumo/session.hpp"
+#include "sweep/sweep.hpp"
 
 namespace {
 
@@ -76,6 +80,35 @@ app::RunOutcome runWhole(const config::Experiment& experiment, const fs::path& d
   const app::RunOutcome outcome = app::runExperiment(experiment, destination, [] { return PyErr_CheckSignals() != 0; });
   if (outcome.status == app::RunStatus::interrupted) throw py::error_already_set();
   return outcome;
+}
+
+// The interpreter's SIGINT and SIGTERM handlers, put back when a sweep ends: while it runs,
+// the sweep's own (common/interrupt) stop its workers and it.
+class InterpreterSignals {
+ public:
+  InterpreterSignals() {
+    sigaction(SIGINT, nullptr, &interrupt_);
+    sigaction(SIGTERM, nullptr, &terminate_);
+  }
+  ~InterpreterSignals() {
+    sigaction(SIGINT, &interrupt_, nullptr);
+    sigaction(SIGTERM, &terminate_, nullptr);
+  }
+  InterpreterSignals(const InterpreterSignals&) = delete;
+  InterpreterSignals& operator=(const InterpreterSignals&) = delete;
+
+ private:
+  struct sigaction interrupt_ {};
+  struct sigaction terminate_ {};
+};
+
+// `jamlab sweep` in this process (app::sweepHere): its workers are forked from the interpreter,
+// which keeps the GIL meanwhile, so that a worker's `python:` law finds it held by its thread.
+// They inherit this process's libsumo, so no simulation may be open. Returns runSweep's status.
+int sweepHere(const sweep::SweepPlan& plan, int jobs) {
+  const SimulationSlot slot;
+  const InterpreterSignals kept;
+  return app::sweepHere(plan, jobs > 0 ? jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
 }
 
 // A run driven step by step from Python (the package's jamlab.Session). Each step is the
@@ -237,6 +270,24 @@ PYBIND11_MODULE(_jamlab, m) {
       py::arg("trajectory"), py::arg("perimeter") = py::none(), py::arg("slow_speed") = py::none(),
       py::arg("cluster_gap") = py::none(), py::arg("min_duration") = py::none(), py::arg("min_size") = py::none(),
       py::arg("braking") = py::none(), py::arg("from_time") = py::none(), py::arg("until") = py::none());
+
+  m.def(
+      "sweep",
+      [](const std::string& file, const std::optional<std::string>& text, const std::string& out, int jobs,
+         const std::vector<std::string>& set) {
+        const sweep::SweepPlan plan = text ? sweep::loadSweepText(*text, file, out, sweep::RunCheck::every_run, set)
+                                           : sweep::loadSweep(file, out, sweep::RunCheck::every_run, set);
+        const int status = sweepHere(plan, jobs);
+        if (status == 130) {  // interrupted: the runs under way stopped, the finished ones kept
+          PyErr_SetNone(PyExc_KeyboardInterrupt);
+          throw py::error_already_set();
+        }
+        py::dict d;
+        d["directory"] = plan.out.string();
+        d["status"] = status;
+        return d;
+      },
+      py::arg("file"), py::arg("text"), py::arg("out"), py::arg("jobs"), py::arg("set"));
 
   py::class_<Session>(m, "Session")
       .def(py::init<std::shared_ptr<config::Experiment>, const std::string&>(), py::arg("experiment"), py::arg("destination"))

@@ -6,6 +6,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
@@ -114,11 +116,16 @@ pid_t startRun(const SweepPlan& plan, const SweepRun& run, const RunCommand& run
 
 }  // namespace
 
-SweepPlan loadSweep(const fs::path& file, const fs::path& out_override, RunCheck check) {
+SweepPlan loadSweep(const fs::path& file, const fs::path& out_override, RunCheck check, const std::vector<std::string>& extra_set) {
   std::error_code ec;
   if (!fs::is_regular_file(file, ec)) throw InputError(fmt::format("{}: no such sweep file", file.string()));
   std::ifstream in(file, std::ios::binary);
   const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  return loadSweepText(text, file, out_override, check, extra_set);
+}
+
+SweepPlan loadSweepText(std::string_view text, const fs::path& file, const fs::path& out_override, RunCheck check,
+                        const std::vector<std::string>& extra_set) {
   const toml::table table = config::parseToml(text, file);
   SweepPlan plan;
   plan.source = file;
@@ -163,6 +170,15 @@ SweepPlan loadSweep(const fs::path& file, const fs::path& out_override, RunCheck
       plan.axes.push_back(*key);
       values.push_back(axisValues(*axis, file, where));
     }
+  }
+  for (const std::string& assignment : extra_set) {
+    const std::string key = assignment.substr(0, assignment.find('='));
+    const auto axis = std::find(plan.axes.begin(), plan.axes.end(), key);
+    if (axis != plan.axes.end()) {
+      fail(file, "set " + key, fmt::format("varied by vary[{}]; set only keys the sweep does not vary", axis - plan.axes.begin()));
+    }
+    std::erase_if(fixed, [&key](const std::string& f) { return f.compare(0, key.size() + 1, key + "=") == 0; });
+    fixed.push_back(assignment);
   }
 
   std::vector<std::vector<std::string>> name_parts;
@@ -316,7 +332,11 @@ WorkerOutcome runWorkers(const SweepPlan& plan, const std::vector<std::size_t>& 
   }
   if (interrupt::requested()) {
     for (const Worker& w : running) kill(w.pid, SIGTERM);
-    for (const Worker& w : running) waitpid(w.pid, nullptr, 0);
+    // Each has removed its partial directory once it has ended; a second signal does not stop the waiting.
+    for (const Worker& w : running) {
+      while (waitpid(w.pid, nullptr, 0) < 0 && errno == EINTR) {
+      }
+    }
     outcome.interrupted = true;
   }
   return outcome;

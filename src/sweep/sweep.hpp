@@ -26,6 +26,7 @@
 #include <functional>
 #include <map>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "sweep/run_reuse.hpp"
@@ -59,9 +60,15 @@ enum class RunCheck {
   none,       // a Slurm array task: the sweep was checked when submitted, and each run checks its own
 };
 
-// Reads a sweep file and checks the runs' configurations; throws InputError.
+// Reads a sweep file and checks the runs' configurations; throws InputError. `extra_set` (key=value,
+// as --set takes them) adds to the file's [set] table, replacing a key it sets; an axis's key
+// is refused there. Relative paths in it resolve against the sweep file's directory, as in [set].
 SweepPlan loadSweep(const std::filesystem::path& file, const std::filesystem::path& out_override = {},
-                    RunCheck check = RunCheck::every_run);
+                    RunCheck check = RunCheck::every_run, const std::vector<std::string>& extra_set = {});
+// The same from a sweep file's text: `file` names it (in messages, as the sweep's name and as
+// what relative paths resolve against) and need not exist (the Python module's sweep of a dict).
+SweepPlan loadSweepText(std::string_view text, const std::filesystem::path& file,
+                        const std::filesystem::path& out_override, RunCheck check, const std::vector<std::string>& extra_set);
 
 // One run of a sweep, as `jamlab run <experiment> --set <override>... --out <out>` gets it.
 struct RunArguments {

@@ -7,6 +7,7 @@ jamlab program, in this process.
     result.summary["results"]["mean_velocity"]
     result.trajectory                  # a pandas DataFrame (a dict of numpy arrays without pandas)
     result.jam_metrics(slow_speed=1.0)
+    jamlab.sweep("experiments/fundamental-diagram.toml", jobs=2).results   # `jamlab sweep`; results.csv
 """
 
 import json as _json
@@ -19,9 +20,10 @@ from ._jamlab import InputError, SimulationError
 from .results import Result, RunFailed, read_trajectory
 from .session import Session
 from .ring_env import RingEnv
+from .sweep import SweepFailed, SweepResult, read_results, sweep
 
-__all__ = ["Experiment", "InputError", "Result", "RunFailed", "SimulationError", "analyze", "load",
-           "read_trajectory", "RingEnv", "run", "Session", "version"]
+__all__ = ["Experiment", "InputError", "Result", "RunFailed", "SimulationError", "SweepFailed", "SweepResult",
+           "analyze", "load", "read_results", "read_trajectory", "RingEnv", "run", "Session", "sweep", "version"]
 
 __version__ = _jamlab.version()
 
@@ -46,6 +48,11 @@ def _toml(value):
     if isinstance(value, (list, tuple)):
         return "[" + ", ".join(_toml(v) for v in value) + "]"
     raise InputError(f"{value!r}: a --set value is a bool, number, string or list of them, not {type(value).__name__}")
+
+
+def _overrides(set):
+    """A `set` dict as --set's key=value overrides."""
+    return [] if set is None else [f"{key}={_toml(value)}" for key, value in dict(set).items()]
 
 
 class Experiment:
@@ -88,8 +95,7 @@ def load(path, set=None):
     `set` maps keys to values ({"circuit.robots": 12, "control": "acc2"}); a value is a bool,
     number, string or list. Bad input raises jamlab.InputError (a ValueError) with the
     file, the key and the problem in its message."""
-    overrides = [] if set is None else [f"{key}={_toml(value)}" for key, value in dict(set).items()]
-    return Experiment(_jamlab.load(_os.fspath(path), overrides))
+    return Experiment(_jamlab.load(_os.fspath(path), _overrides(set)))
 
 
 def run(experiment, out=None):

@@ -1,0 +1,20 @@
+#include "app/sweep_command.hpp"
+
+#include "app/report_errors.hpp"
+#include "app/run_command.hpp"
+#include "sweep/slurm.hpp"
+#include "sweep/sweep_lock.hpp"
+
+namespace jamlab::app {
+
+int runInWorker(const sweep::RunArguments& a) {
+  return withErrorsReported([&] { return runInterruptibly({a.experiment, a.overrides, a.override_base, a.out, {}}); });
+}
+
+int sweepHere(const sweep::SweepPlan& plan, int workers) {
+  const sweep::SweepLock lock(plan.out);
+  sweep::slurm::refuseIfArrayActive(plan);
+  return sweep::runSweep(plan, workers, runInWorker);
+}
+
+}  // namespace jamlab::app
