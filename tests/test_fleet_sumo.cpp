@@ -154,6 +154,46 @@ TEST(FleetSumo, FollowerStopperDissipatesTheWave) {
   EXPECT_LT(after, 0.3 * before) << "before " << before << " m/s, after " << after << " m/s";
 }
 
+// Issue 22, item 11: FollowerStopper switched in at speed commands the target speed at
+// once, braking harder than the car's 4.5 m/s²; SUMO drives it as given and the run says so
+// (stderr, summary). robot.max_deceleration = 4.5 for the AV's fleet bounds it: its speed
+// never falls by more than 4.5 · 0.1 m/s a step, and there is no warning.
+double largestDrop(const std::vector<Row>& rows, const std::string& group) {
+  std::map<int, double> last;
+  double largest = 0.0;
+  for (const Row& r : rows) {
+    if (r.group != group) continue;
+    if (last.count(r.robot) > 0) largest = std::max(largest, last[r.robot] - r.speed);
+    last[r.robot] = r.speed;
+  }
+  return largest;
+}
+
+TEST(FleetSumo, ALawBrakingHarderThanItsCarWarnsAndMaxDecelerationBoundsIt) {
+  ScratchDirectory dir;
+  const std::string preset = std::string(JAMLAB_SOURCE_DIR) + "/experiments/stern-ring/follower-stopper.toml";
+  const std::string run = "run " + preset + " --set duration=60 --set fleet.av.human_until=40 " +
+                          "--set fleet.av.control=plugin:" + JAMLAB_FOLLOWER_STOPPER + " --out ";
+  const auto free = runJamlab(dir, run + (dir / "free").string());
+  ASSERT_EQ(free.status, 0) << free.stderr_text;
+  const std::string warning = "a law braked harder than robot.braking_rate in ";
+  EXPECT_NE(free.stderr_text.find("jamlab: warning: " + warning), std::string::npos) << free.stderr_text;
+  const auto free_summary = nlohmann::json::parse(readFile(dir / "free" / "summary.json"));
+  ASSERT_EQ(free_summary["results"]["warnings"].size(), 1u) << free_summary["results"]["warnings"].dump();
+  EXPECT_EQ(free_summary["results"]["warnings"][0].get<std::string>().rfind(warning, 0), 0u);
+  std::string header;
+  EXPECT_GT(largestDrop(readRows(dir / "free" / "trajectories.csv", header), "av"), 4.5 * 0.1 + 0.1);
+
+  const auto bounded = runJamlab(dir, run + (dir / "bounded").string() + " --set fleet.av.robot.max_deceleration=4.5");
+  ASSERT_EQ(bounded.status, 0) << bounded.stderr_text;
+  EXPECT_EQ(bounded.stderr_text.find(warning), std::string::npos) << bounded.stderr_text;
+  const auto summary = nlohmann::json::parse(readFile(dir / "bounded" / "summary.json"));
+  EXPECT_TRUE(summary["results"]["warnings"].empty()) << summary["results"]["warnings"].dump();
+  EXPECT_EQ(summary["configuration"]["fleet"][1]["robot"]["max_deceleration"], 4.5);
+  EXPECT_EQ(summary["results"]["collisions"], 0);
+  EXPECT_LE(largestDrop(readRows(dir / "bounded" / "trajectories.csv", header), "av"), 4.5 * 0.1 + 1e-9);
+}
+
 // Two law-driven vehicles apart on the ring: each gets its own observations; the run's
 // summary and the trajectory name both groups, and the humans stay SUMO's, speed noise and
 // sporadic braking notwithstanding.

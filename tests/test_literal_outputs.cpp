@@ -65,6 +65,9 @@ constexpr const char* kKeysAddedSinceTheRecord[] = {
     "/configuration/circuit/insert_interval",
     "/configuration/circuit/insert_gap",
     "/configuration/circuit/insert_position",
+    "/configuration/robot/max_deceleration",
+    "/configuration/fleet/0/robot/max_deceleration",
+    "/configuration/fleet/1/robot/max_deceleration",
 };
 
 // summary.json as two builds and two runs of the same experiment write it alike: without the

@@ -119,6 +119,7 @@ RunOutcome runExperiment(const config::Experiment& experiment, const fs::path& d
     }
   }
   if (run) {
+    for (std::string& warning : run->warnings()) outcome.warnings.push_back(std::move(warning));
     for (std::string& warning : scenario->warnings(run->step())) outcome.warnings.push_back(std::move(warning));
   }
   outcome.status = outcome.error.empty() ? RunStatus::completed : RunStatus::failed;

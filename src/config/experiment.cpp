@@ -416,6 +416,12 @@ const std::vector<Binding>& bindings() {
 
       bind("robot.length", JAMLAB_FIELD(robot.length), positiveReal),
       bind("robot.sensing_delay", JAMLAB_FIELD(robot.sensing_delay), nonNegativeReal),
+      bind("robot.max_deceleration", JAMLAB_FIELD(robot.max_deceleration),
+           [](const Value& v) {
+             const double x = v.real();
+             if (!(x > 0.0)) v.fail(fmt::format("must be positive (inf: as the law commands), got {}", x));
+             return x;
+           }),
       bind("robot.sensing_range", JAMLAB_FIELD(control.sensing_range),
            [](const Value& v) {
              const double x = v.real();
@@ -706,7 +712,7 @@ toml::table parseOverride(const std::string& assignment, const Origin& origin) {
 bool fleetMaySet(std::string_view key) {
   static constexpr std::string_view kRobotKeys[] = {
       "robot.length",        "robot.speed_limit",          "robot.accelerations",   "robot.acceleration_band_speeds",
-      "robot.braking_rate",  "robot.min_safety_distance",  "robot.response_time"};
+      "robot.braking_rate",  "robot.min_safety_distance",  "robot.response_time", "robot.max_deceleration"};
   if (std::find(std::begin(kRobotKeys), std::end(kRobotKeys), key) != std::end(kRobotKeys)) return true;
   if (key == "sumo.sigma" || key.rfind(kSumoParameterPrefix, 0) == 0 || key.rfind(kLawParameterPrefix, 0) == 0) return true;
   return key.rfind("damper.", 0) == 0 && key != "damper.trigger";
@@ -737,7 +743,7 @@ void applyFleetKey(const std::string& key, const Value& value, const Origin& ori
   } else {
     value.fail("is not a fleet setting (name, count, control, human_until, human_model, indices, robot.length, "
                "robot.speed_limit, robot.accelerations, robot.acceleration_band_speeds, robot.braking_rate, "
-               "robot.min_safety_distance, robot.response_time, damper.* but damper.trigger, sumo.sigma, "
+               "robot.min_safety_distance, robot.response_time, robot.max_deceleration, damper.* but damper.trigger, sumo.sigma, "
                "sumo.parameters.*, law.*)");
   }
 }
@@ -1127,6 +1133,7 @@ void validatePlant(const Experiment& e, Fail fail) {
   if (e.control.trigger == control::DamperTrigger::stopped_ahead) {
     fail("damper.trigger", "stopped_ahead is for the circuit only (the plant senses no path to the first stopped robot ahead)");
   }
+  if (!std::isinf(e.robot.max_deceleration)) fail("robot.max_deceleration", "applies to jamlab's controls only");
   requireReadable(fail, "plant.net", e.plant.net);
   requireReadable(fail, "plant.stations_file", e.plant.stations);
 }

@@ -99,6 +99,9 @@ struct RobotSettings {
   // s; the law sees the gap and the leader's speed as they were this long ago (a whole
   // number of steps). 0: the current state, as docs/model.md reads the paper.
   double sensing_delay = 0.0;
+  // m/s²; a law's command is raised to at least speed − max_deceleration · Δt (sim::
+  // DecelerationBound). inf: as the law commands it.
+  double max_deceleration = std::numeric_limits<double>::infinity();
 };
 
 // Brakes one robot at b for a while, overriding its control, to seed a jam.

@@ -1,7 +1,11 @@
 #include "sim/drivers.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
+
+#include "common/format_time.hpp"
 
 namespace jamlab::sim {
 
@@ -40,6 +44,37 @@ void LeaderReadings::apply(const control::Decisions& last_decisions, control::Ob
     o.leader_speed_drop[i] = !first && leader >= 0 && leader == leader_[i] ? leader_speed_[i] - o.leader_speed[i] : 0.0;
     o.leader_mode[i] = modes && leader >= 0 ? last_decisions.mode[leader] : 0;
   }
+}
+
+void DecelerationBound::apply(const LawGroups& groups, const std::vector<bool>& present, StepContext& step) {
+  const double dt = step.step_length;
+  Eigen::ArrayXd& command = step.decisions.command;
+  const Eigen::ArrayXd& speed = step.observations.speed;
+  for (std::size_t vehicle = 0; vehicle < present.size(); ++vehicle) {
+    if (!groups.lawDriven(vehicle) || !present[vehicle]) continue;
+    const auto i = static_cast<Eigen::Index>(vehicle);
+    command[i] = std::max(command[i], speed[i] - types_.max_decelerations[i] * dt);
+    const double deceleration = (speed[i] - command[i]) / dt;
+    // The built-in laws brake at b exactly (modes 1 and 2); a rounding error is not braking harder.
+    if (deceleration > types_.braking_rates[i] * (1.0 + 1e-9)) {
+      ++over_steps_;
+      if (deceleration > strongest_) {
+        strongest_ = deceleration;
+        strongest_vehicle_ = i;
+        strongest_time_ = step.time();
+      }
+    }
+  }
+}
+
+std::vector<std::string> DecelerationBound::warnings() const {
+  if (over_steps_ == 0) return {};
+  const auto i = strongest_vehicle_;
+  return {fmt::format("a law braked harder than robot.braking_rate in {} vehicle-step{}, the strongest {:.1f} m/s² "
+                      "(robot {}, braking rate {} m/s²) at t = {} s; SUMO drives a law's command as given, and "
+                      "robot.max_deceleration bounds it (docs/experiments.md)",
+                      over_steps_, over_steps_ == 1 ? "" : "s", strongest_, i, types_.braking_rates[i],
+                      formatNumber(strongest_time_))};
 }
 
 SpeedNoise::SpeedNoise(double sigma, std::uint64_t seed) : sigma_(sigma), source_(seed), noise_(0.0, sigma > 0.0 ? sigma : 1.0) {}

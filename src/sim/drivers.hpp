@@ -8,6 +8,7 @@
 
 #include <cstdint>
 #include <random>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -51,6 +52,26 @@ class LeaderReadings {
   control::DamperTrigger trigger_;
   Eigen::ArrayXi leader_;  // last step's; empty before the first
   Eigen::ArrayXd leader_speed_;
+};
+
+// What a law asks of a vehicle's brakes, speed − command per Δt, checked against the vehicle's
+// robot.braking_rate: SUMO drives a law's command as given (speed mode 0), so a law switched
+// in at speed (a fleet's human_until) or with gains too high for Δt brakes harder than the
+// vehicle can, and the run says so (warnings). Where robot.max_deceleration is set, the
+// command is first raised to speed − max_deceleration · Δt. Only the laws' commands: never a
+// vehicle SUMO drives, nor what noise, perturbation and behaviour add later.
+class DecelerationBound {
+ public:
+  explicit DecelerationBound(const VehicleTypes& types) : types_(types) {}
+  void apply(const LawGroups& groups, const std::vector<bool>& present, StepContext& step);
+  std::vector<std::string> warnings() const;  // one sentence, or none
+
+ private:
+  const VehicleTypes& types_;
+  long long over_steps_ = 0;  // vehicle-steps with a command beyond the braking rate
+  double strongest_ = 0.0;    // m/s², the strongest such deceleration
+  Eigen::Index strongest_vehicle_ = -1;
+  double strongest_time_ = 0.0;  // s
 };
 
 // Gaussian noise on the commanded speed in free driving (mode 3), never in modes 1 and 2, so

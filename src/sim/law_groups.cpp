@@ -48,11 +48,13 @@ VehicleTypes vehicleTypes(const config::Experiment& experiment, Eigen::Index veh
   types.lengths.setConstant(vehicles, experiment.robot.length);
   types.speed_limits.setConstant(vehicles, experiment.control.speed_limit);
   types.braking_rates.setConstant(vehicles, experiment.control.braking_rate);
+  types.max_decelerations.setConstant(vehicles, experiment.robot.max_deceleration);
   for (const config::FleetSettings& fleet : experiment.fleets) {
     for (int i : fleet.members) {
       types.lengths[i] = fleet.robot.length;
       types.speed_limits[i] = fleet.parameters.speed_limit;
       types.braking_rates[i] = fleet.parameters.braking_rate;
+      types.max_decelerations[i] = fleet.robot.max_deceleration;
     }
   }
   return types;

@@ -24,6 +24,7 @@ struct VehicleTypes {
   Eigen::ArrayXd lengths;        // m
   Eigen::ArrayXd speed_limits;   // m/s
   Eigen::ArrayXd braking_rates;  // m/s²
+  Eigen::ArrayXd max_decelerations;  // m/s², robot.max_deceleration (inf: none)
 };
 VehicleTypes vehicleTypes(const config::Experiment& experiment, Eigen::Index vehicles);
 

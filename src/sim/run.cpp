@@ -24,6 +24,7 @@ Run::Run(const config::Experiment& experiment, Scenario& scenario, const std::fi
       groups_(experiment, scenario.vehicles()),
       sensing_delay_(experiment.robot.sensing_delay, experiment.run.step_length, readsStoppedAhead(experiment, groups_)),
       leader_readings_(experiment.control.trigger),
+      deceleration_(groups_.types()),
       noise_(experiment.noise.sigma, experiment.run.seed),
       perturbation_(experiment.perturbation),
       behaviour_(experiment, scenario.vehicles()),
@@ -94,6 +95,7 @@ void Run::observe() {
 
 void Run::decide() {
   groups_.decide(step_, scenario_.session());
+  deceleration_.apply(groups_, present_, step_);
   noise_.apply(groups_, present_, step_.decisions);
   perturbation_.apply(groups_, present_, step_);
   behaviour_.apply(groups_, present_, step_);

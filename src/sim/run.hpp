@@ -1,14 +1,15 @@
 #pragma once
 // The stepping kernel: the one run loop every scenario runs in. Each step reads like a table of
 // contents: observe (the scenario's sensing as the law sees it: delayed, with the readings of
-// the leader), decide (the law groups, then speed noise, perturbation and the robots' own
-// behaviour), record (a trajectory row per present vehicle), actuate (command every speed,
+// the leader), decide (the law groups, the bound on their braking, then speed noise,
+// perturbation and the robots' own behaviour), record (a trajectory row per present vehicle), actuate (command every speed,
 // let SUMO advance one step), sense (the scenario reads the new state), after-step (the
 // scenario's own events). A vehicle not present in SUMO (not inserted yet, or gone) is
 // skipped: neutral observations, its command held, no row.
 
 #include <filesystem>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "config/experiment.hpp"
@@ -36,6 +37,8 @@ class Run {
   void finish();
 
   const StepContext& step() const { return step_; }
+  // What a reader of the results must know that the kernel saw (DecelerationBound).
+  std::vector<std::string> warnings() const { return deceleration_.warnings(); }
   double time() const { return step_.time(); }
 
  private:
@@ -50,6 +53,7 @@ class Run {
   LawGroups groups_;
   SensingDelay sensing_delay_;
   LeaderReadings leader_readings_;
+  DecelerationBound deceleration_;
   SpeedNoise noise_;
   Perturbation perturbation_;
   Behaviour behaviour_;
