@@ -403,5 +403,39 @@ TEST(Sweep, RunNamesOfPathValuesAreSafeAndReadable) {
   EXPECT_FALSE(std::filesystem::exists(dir / "clash"));
 }
 
+// Issue 22, item 12: a fleet's control swept between a user law with a [law] table and
+// acc1, over one experiment file: the acc1 run leaves the table out, with a warning, and
+// records none; the user law's run has it. A top-level control axis beside the fleet's
+// gives run names apart (`control=...` and `av.control=...`).
+TEST(Sweep, AFleetsControlIsSweptBetweenAUserLawWithParametersAndAcc1) {
+  ScratchDirectory dir;
+  const std::string law = std::string("plugin:") + JAMLAB_FOLLOWER_STOPPER;
+  writeFile(dir / "base.toml", "include = \"" + std::string(JAMLAB_SOURCE_DIR) + "/experiments/stern-ring/ring.toml\"\n"
+            "duration = 4.0\noutput.trajectory = false\n"
+            "[[fleet]]\nname = \"human\"\ncount = 21\ncontrol = \"sumo:IDM\"\n"
+            "[[fleet]]\nname = \"av\"\ncount = 1\ncontrol = \"" + law + "\"\n[fleet.law]\nv_des = 3.0\n");
+  writeFile(dir / "sweep.toml", "experiment = \"base.toml\"\n"
+            "[[vary]]\nkey = \"control\"\nvalues = [\"acc1\"]\n"
+            "[[vary]]\nkey = \"fleet.av.control\"\nvalues = [\"acc1\", \"" + law + "\"]\n");
+  ASSERT_EQ(runSweep(dir, "out"), 0) << readFile(dir / "out.err");
+  const auto acc1 = nlohmann::json::parse(readFile(dir / "out" / "runs" / "control=acc1_av.control=acc1" / "summary.json"));
+  EXPECT_EQ(acc1["configuration"]["fleet"][1]["control"], "acc1");
+  EXPECT_FALSE(acc1["configuration"]["fleet"][1].contains("law")) << acc1["configuration"]["fleet"][1].dump();
+  ASSERT_EQ(acc1["results"]["warnings"].size(), 1u) << acc1["results"]["warnings"].dump();
+  EXPECT_EQ(acc1["results"]["warnings"][0], "fleet av: law.v_des left out: control acc1, named by an override, takes no "
+                                            "[law] parameters (the file's are for its own control)");
+  const auto user = nlohmann::json::parse(
+      readFile(dir / "out" / "runs" / "control=acc1_av.control=plugin-follower-stopper" / "summary.json"));
+  EXPECT_EQ(user["configuration"]["fleet"][1]["law"]["v_des"], 3.0);
+  EXPECT_TRUE(user["results"]["warnings"].empty()) << user["results"]["warnings"].dump();
+
+  // Given by an override itself, a [law] parameter for a control that takes none is still refused.
+  writeFile(dir / "sweep.toml", "experiment = \"base.toml\"\n[set]\n\"fleet.av.law.v_des\" = 4.0\n"
+            "[[vary]]\nkey = \"fleet.av.control\"\nvalues = [\"acc1\", \"" + law + "\"]\n");
+  EXPECT_EQ(runSweep(dir, "refused"), 2);
+  EXPECT_NE(readFile(dir / "refused.err").find("law.v_des: the control acc1 takes no [law] parameters"), std::string::npos)
+      << readFile(dir / "refused.err");
+}
+
 }  // namespace
 }  // namespace jamlab

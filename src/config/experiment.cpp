@@ -574,6 +574,21 @@ const Binding& findBinding(std::string_view key, const Origin& origin) {
 // that set a key rather than the file.
 using Origins = std::map<std::string, std::string, std::less<>>;
 
+// Where a key was set, as Origin::where writes it: an override (`--set`, a sweep's axis or [set]).
+bool byOverride(std::string_view where) { return where.find(" (--set ") != std::string_view::npos; }
+
+// A control that takes no [law] table: jamlab's built-in laws and SUMO's models.
+bool takesNoParameters(const LawChoice& control) {
+  return control.kind == LawChoice::Kind::builtin || control.drivenBySumo();
+}
+
+// An override named a control that takes no [law] table, which the files gave for theirs:
+// the table goes with the files' control, and is left out (with a warning) rather than refused.
+void leaveOutLawTable(LawChoice& control) {
+  for (const auto& [name, value] : control.parameters) control.left_out.push_back(name);
+  control.parameters.clear();
+}
+
 // Applies every leaf of a TOML table, tables flattened to dotted keys.
 // One key: a bound parameter, or a free vType attribute of a SUMO model.
 void applyKey(const std::string& key, const Value& value, const Origin& origin, Experiment& e) {
@@ -776,10 +791,14 @@ void readFleets(const FleetInput& input, Experiment& e) {
       applyFleetKey(key, Value(*node, origin, named), origin, fleet, settings);
     }
     if (fleet.name.empty()) throw InputError(fmt::format("{}: fleet[{}].name: is missing", origin.where, k));
+    bool control_by_override = false;
+    bool law_by_override = false;
     for (const FleetInput::Override& o : input.overrides) {
       if (o.fleet != fleet.name) continue;
       const std::string named = fmt::format("fleet.{}.{}", o.fleet, o.key);
       applyFleetKey(o.key, Value(*o.value.get("v"), o.origin, named), o.origin, fleet, settings);
+      control_by_override = control_by_override || o.key == "control";
+      law_by_override = law_by_override || o.key.rfind(kLawParameterPrefix, 0) == 0;
     }
     if (fleet.count == 0) throw InputError(fmt::format("{}: fleet[{}].count: is missing", origin.where, k));
     for (std::size_t j = 0; j < e.fleets.size(); ++j) {
@@ -803,10 +822,13 @@ void readFleets(const FleetInput& input, Experiment& e) {
     if (fleet.human_until > 0.0 && fleet.control.drivenBySumo()) {
       fail("human_until", fmt::format("switches to a jamlab law, but control = \"{}\" is SUMO's", fleet.control.name()));
     }
-    if (!fleet.control.parameters.empty() &&
-        (fleet.control.kind == LawChoice::Kind::builtin || fleet.control.drivenBySumo())) {
-      fail("law." + fleet.control.parameters.begin()->first,
-           fmt::format("the control {} takes no [law] parameters (only a user law does)", fleet.control.name()));
+    if (!fleet.control.parameters.empty() && takesNoParameters(fleet.control)) {
+      if (control_by_override && !law_by_override) {
+        leaveOutLawTable(fleet.control);
+      } else {
+        fail("law." + fleet.control.parameters.begin()->first,
+             fmt::format("the control {} takes no [law] parameters (only a user law does)", fleet.control.name()));
+      }
     }
     const auto& acceleration = settings.control.acceleration;
     if (acceleration.accelerations.size() != acceleration.band_speeds.size() + 1) {
@@ -1111,6 +1133,7 @@ void validateSumoModel(const Experiment& e, Fail fail) {
                         "sumo.sigma, or seed a jam in any model with [perturbation]");
   }
   if (e.robot.sensing_delay > 0.0) fail("robot.sensing_delay", "applies to jamlab's controls only");
+  if (!std::isinf(e.robot.max_deceleration)) fail("robot.max_deceleration", "applies to jamlab's controls only");
   if (!std::isinf(e.control.sensing_range)) fail("robot.sensing_range", "applies to jamlab's controls only");
   const control::RobotBehaviourParameters& b = e.behaviour;
   const std::pair<std::string_view, bool> behaviours[] = {
@@ -1133,7 +1156,6 @@ void validatePlant(const Experiment& e, Fail fail) {
   if (e.control.trigger == control::DamperTrigger::stopped_ahead) {
     fail("damper.trigger", "stopped_ahead is for the circuit only (the plant senses no path to the first stopped robot ahead)");
   }
-  if (!std::isinf(e.robot.max_deceleration)) fail("robot.max_deceleration", "applies to jamlab's controls only");
   requireReadable(fail, "plant.net", e.plant.net);
   requireReadable(fail, "plant.stations_file", e.plant.stations);
 }
@@ -1215,10 +1237,17 @@ void validate(Experiment& e, const Origins& origins) {
                                                              [&](const FleetSettings& f) { return user_law(f.control); });
     if (any_user_law) fail("robot.sensing_range", "applies to jamlab's built-in laws (previous, acc1, acc2) only");
   }
-  if (!e.run.control.parameters.empty() &&
-      (e.run.control.kind == LawChoice::Kind::builtin || e.run.control.drivenBySumo())) {
-    fail("law." + e.run.control.parameters.begin()->first,
-         fmt::format("the control {} takes no [law] parameters (only a user law does)", controlName(e.run)));
+  if (!e.run.control.parameters.empty() && takesNoParameters(e.run.control)) {
+    const auto control_at = origins.find("control");
+    const bool law_by_override = std::any_of(origins.begin(), origins.end(), [](const auto& origin) {
+      return origin.first.rfind(kLawParameterPrefix, 0) == 0 && byOverride(origin.second);
+    });
+    if (control_at != origins.end() && byOverride(control_at->second) && !law_by_override) {
+      leaveOutLawTable(e.run.control);
+    } else {
+      fail("law." + e.run.control.parameters.begin()->first,
+           fmt::format("the control {} takes no [law] parameters (only a user law does)", controlName(e.run)));
+    }
   }
   validateFleets(e, origins, fail);
   // SUMO's models alone: the settings of jamlab's laws would do nothing.
@@ -1311,8 +1340,21 @@ std::string controlName(const RunSettings& run) {
   return run.control.name();
 }
 
+// "law.v_des, law.max_accel left out: control acc1, named by an override, takes no [law] parameters"
+std::string leftOutWarning(const LawChoice& control) {
+  std::vector<std::string> keys;
+  for (const std::string& name : control.left_out) keys.push_back(std::string(kLawParameterPrefix) + name);
+  return fmt::format("{} left out: control {}, named by an override, takes no [law] parameters (the file's are for "
+                     "its own control)",
+                     fmt::join(keys, ", "), control.name());
+}
+
 std::vector<std::string> ineffectiveSettings(const Experiment& e) {
   std::vector<std::string> warnings;
+  if (e.fleets.empty() && !e.run.control.left_out.empty()) warnings.push_back(leftOutWarning(e.run.control));
+  for (const FleetSettings& f : e.fleets) {
+    if (!f.control.left_out.empty()) warnings.push_back(fmt::format("fleet {}: {}", f.name, leftOutWarning(f.control)));
+  }
   // A top-level sumo.sigma is every fleet's default: it does nothing only if no fleet that
   // takes it is driven by Krauss. A fleet's own sumo.sigma is its alone.
   bool top_level_sigma_used = false;

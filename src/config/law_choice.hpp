@@ -7,6 +7,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "control/control_law.hpp"
 
@@ -35,6 +36,11 @@ struct LawChoice {
   // The [law] table (`law.<name> = number`): a user law's own parameters, each checked
   // against the ones the law declares when it is loaded.
   std::map<std::string, double> parameters;
+  // The names of a [law] table the experiment's files gave, left out because an override
+  // (`--set`, a sweep's axis) named this control, which takes no parameters: what the run's
+  // warning lists (config::ineffectiveSettings). A user law and another control can so be
+  // swept over one experiment file.
+  std::vector<std::string> left_out;
 
   bool drivenBySumo() const { return kind == Kind::sumo; }
   // As the experiment file writes it: "acc1", "sumo:IDM", "plugin:<absolute file>",
