@@ -9,11 +9,12 @@
         -> fundamental-diagram.{png,svg}: flow against density, one curve per control
 
 The axes come from the data: the vehicle counts swept, the loop's perimeter and laps (from
-the runs' summary.json files the `run` column names, or --perimeter), and every control in
-the file, SUMO's models (`sumo:<model>`) included. One marker style per control. Curves
+the runs' summary.json files the `run` column names, or --perimeter), every control in
+the file, SUMO's models (`sumo:<model>`) included, and the unit of a time axis (h from 3 h
+up, as in the paper; min from 10 min; else s). One marker style per control. Curves
 are the mean over the runs at each count (seeds, say), with bars from the smallest to the
 largest. What cannot be drawn (a column missing, no completed run, runs on loops of
-different lengths) is refused with one line naming the problem. Uses Debian's
+different lengths) is refused with one line naming the problem, exit status 2. Uses Debian's
 python3-matplotlib.
 """
 
@@ -43,7 +44,19 @@ LOADS = {"0.3": "light tasks (p = 0.3)", "0.6": "medium tasks (p = 0.6)", "0.9":
 
 
 def fail(message):
-    sys.exit(f"plot_figures: error: {message}")
+    print(f"plot_figures: error: {message}", file=sys.stderr)
+    sys.exit(2)
+
+
+def time_unit(seconds):
+    """The unit a time axis reads best in for these durations [s]: h from 3 h up (the paper's
+    Figs. 5 and 7), min from 10 min, else s (a ring of cars laps in seconds)."""
+    longest = max(seconds, default=0.0)
+    if longest >= 3 * 3600.0:
+        return 3600.0, "h"
+    if longest >= 600.0:
+        return 60.0, "min"
+    return 1.0, "s"
 
 
 def read_rows(path):
@@ -172,16 +185,17 @@ def circuit(rows, columns, path, out, args):
     loop = f"{perimeter:g} m loop" if perimeter else "loop"
     counts = {int(number(r, "circuit.robots", path)) for r in rows}
 
-    def circulating_hours(r):
+    def circulating_time(r):
         if r["circulating_time"] == "":  # null in summary.json: its duration cut the run short of its laps
             fail(f"{path}: run {r.get('run', '?')}: no circulating time (its duration cut it at {r.get('cut_at', '?')} s, "
                  "short of its laps); Fig. 5 needs runs that drove every lap")
-        return number(r, "circulating_time", path) / 3600.0
+        return number(r, "circulating_time", path)
 
+    per_unit, unit = time_unit([circulating_time(r) for r in rows])
     fig, axis = plt.subplots(figsize=(7, 4))
-    curve(axis, rows, "circuit.robots", circulating_hours, path)
+    curve(axis, rows, "circuit.robots", lambda r: circulating_time(r) / per_unit, path)
     axis.set_xlabel("Number of Robots")
-    axis.set_ylabel("Circulating time [h]")
+    axis.set_ylabel(f"Circulating time [{unit}]")
     counts_ticks(axis, counts)
     axis.set_title(f"Fig. 5: circulating time, {f'{laps:g} laps of the ' if laps else ''}{loop}", fontsize=10)
     save(fig, out, "fig5-circulating-time")
@@ -200,8 +214,9 @@ def circuit(rows, columns, path, out, args):
 def plant(rows, columns, path, out, args):
     require(path, columns, "control", "plant.robots", "plant.probability", "operation_time", "mean_velocity",
             why="the plant figures need a sweep over control, plant.robots and plant.probability")
+    per_unit, unit = time_unit([number(r, "operation_time", path) for r in rows])
     for name, key, label, scale, title in [
-            ("fig7-operation-time", "operation_time", "Operation time [h]", 1 / 3600.0, "Fig. 7: operation time"),
+            ("fig7-operation-time", "operation_time", f"Operation time [{unit}]", 1 / per_unit, "Fig. 7: operation time"),
             ("fig9-mean-velocity", "mean_velocity", "Average velocity [m/s]", 1.0, "Fig. 9: average velocity")]:
         loads = sorted({r["plant.probability"] for r in rows}, key=float)
         fig, axes = plt.subplots(1, len(loads), figsize=(5 * len(loads), 4), squeeze=False)

@@ -6,13 +6,17 @@ where it wraps from the end of the loop to its start, and coloured by speed; a s
 vehicle draws a flat line. One panel per run directory (or trajectories.csv file).
 
     scripts/plot_tracks.py RUN [RUN ...] -o results/fig6-tracks [--from 0] [--until 1000]
-        [--speed-unit kmh] [--perimeter 300]
+        [--speed-unit kmh] [--speed-max 36] [--perimeter 300] [--jamlab build/src/jamlab]
 
 writes results/fig6-tracks.png and .svg. A RUN is a run directory or any trajectory CSV
 with the columns time [s], robot, s [m along the loop] and speed [m/s] (docs/file-formats.md);
-the loop's perimeter comes from the summary.json beside it, or from --perimeter, which
-wins. Uses Debian's python3-matplotlib (hence /usr/bin/python3 rather than whatever python3
-comes first on PATH).
+the loop's perimeter comes from --perimeter, else the summary.json beside it, else from the
+data as `jamlab analyze` infers it (the robots passing s = 0). The colour scale runs from 0
+to the fastest speed shown, or to --speed-max (in the --speed-unit). With [[fleet]] groups
+(the trajectory's `group` column), every group but the largest is outlined (black, then
+red, ...) and named in a legend: the AVs among the human drivers. Bad input is one line on
+stderr and exit status 2. Uses Debian's python3-matplotlib (hence /usr/bin/python3 rather
+than whatever python3 comes first on PATH).
 """
 
 import argparse
@@ -21,6 +25,7 @@ import io
 import json
 import math
 import pathlib
+import subprocess
 import sys
 
 import matplotlib
@@ -28,16 +33,20 @@ import matplotlib
 matplotlib.use("Agg")
 matplotlib.rcParams["svg.fonttype"] = "none"  # SVG text stays text: searchable, editable
 import matplotlib.pyplot as plt  # noqa: E402
+from matplotlib import patheffects  # noqa: E402
 from matplotlib.collections import LineCollection  # noqa: E402
+from matplotlib.lines import Line2D  # noqa: E402
 from PIL import Image  # noqa: E402  (Debian's python3-pil, which python3-matplotlib depends on)
 
 LABELS = {"previous": "Previous control", "acc1": "Proposed ACC (I)", "acc2": "Proposed ACC (II)"}
 COLUMNS = ("time", "robot", "s", "speed")
 SPEED_UNITS = {"ms": (1.0, "m/s"), "kmh": (3.6, "km/h")}
+OUTLINES = ["black", "tab:red", "tab:orange", "tab:pink", "tab:brown"]  # the groups drawn apart, in turn
 
 
 def fail(message):
-    sys.exit(f"plot_tracks: error: {message}")
+    print(f"plot_tracks: error: {message}", file=sys.stderr)
+    sys.exit(2)
 
 
 def trajectory_file(run):
@@ -73,8 +82,9 @@ def number(text, path, line, column):
 
 
 def read_tracks(path, start, until):
-    """Per vehicle, its (time, s, speed) rows inside [start, until], in time order."""
-    tracks = {}
+    """Per vehicle, its (time, s, speed) rows inside [start, until], in time order; and per
+    vehicle its group (the trajectory's `group` column; "" without fleets)."""
+    tracks, groups = {}, {}
     with open(path, newline="") as f:
         reader = csv.DictReader(f)
         missing = [c for c in COLUMNS if c not in (reader.fieldnames or [])]
@@ -86,9 +96,38 @@ def read_tracks(path, start, until):
                 continue
             tracks.setdefault(row["robot"], []).append(
                 (t, number(row["s"], path, line, "s"), number(row["speed"], path, line, "speed")))
+            groups[row["robot"]] = row.get("group") or ""
     for rows in tracks.values():
         rows.sort()
-    return tracks
+    return tracks, groups
+
+
+def inferred_perimeter(jamlab, path):
+    """The loop's length as `jamlab analyze` infers it from the trajectory (its one rule)."""
+    if not jamlab.is_file():
+        fail(f"{path}: no summary.json beside it says circuit.perimeter, and there is no {jamlab} to infer it "
+             "(build jamlab, or give --jamlab or --perimeter)")
+    done = subprocess.run([str(jamlab), "analyze", "--json", str(path)], capture_output=True, text=True)
+    if done.returncode != 0:
+        last = (done.stderr.strip().splitlines() or [f"exit status {done.returncode}"])[-1]
+        reason = last.removeprefix("jamlab: error: ").removeprefix(f"{path}: ")
+        fail(f"{path}: the loop's length cannot be inferred ({reason})")
+    perimeter = json.loads(done.stdout).get("perimeter")
+    if perimeter is None:
+        fail(f"{path}: {jamlab} does not say the loop's length it infers (an older build?); give --perimeter")
+    return perimeter
+
+
+def apart(groups):
+    """The groups drawn apart, each with its outline colour: every group but the largest."""
+    sizes = {}
+    for group in groups.values():
+        sizes[group] = sizes.get(group, 0) + 1
+    if len(sizes) < 2:
+        return {}
+    largest = max(sizes, key=lambda g: (sizes[g], g == ""))
+    others = [g for g in sizes if g != largest]
+    return {g: OUTLINES[k % len(OUTLINES)] for k, g in enumerate(others)}
 
 
 def segments(rows, perimeter):
@@ -137,13 +176,21 @@ def main():
     parser.add_argument("-o", "--output", required=True, type=pathlib.Path, help="output path without extension")
     parser.add_argument("--from", dest="start", type=float, default=0.0, help="first time shown [s]")
     parser.add_argument("--until", type=float, default=math.inf, help="last time shown [s]; default: the end")
-    parser.add_argument("--perimeter", type=float, help="the loop's length [m]; default: from summary.json")
+    parser.add_argument("--perimeter", type=float,
+                        help="the loop's length [m]; default: from summary.json, else inferred from the data")
     parser.add_argument("--speed-unit", choices=sorted(SPEED_UNITS), default="ms", help="colour scale unit")
+    parser.add_argument("--speed-max", type=float,
+                        help="top of the colour scale, in the --speed-unit; default: the fastest speed shown")
+    parser.add_argument("--jamlab", type=pathlib.Path,
+                        default=pathlib.Path(__file__).resolve().parent.parent / "build" / "src" / "jamlab",
+                        help="the jamlab that infers a bare trajectory's perimeter (default: this checkout's build)")
     args = parser.parse_args()
     if not args.start < args.until:
         fail(f"--from {args.start} must come before --until {args.until}")
     if args.perimeter is not None and not (math.isfinite(args.perimeter) and args.perimeter > 0):
         fail(f"--perimeter must be a positive length in m, got {args.perimeter}")
+    if args.speed_max is not None and not (math.isfinite(args.speed_max) and args.speed_max > 0):
+        fail(f"--speed-max must be a positive speed, got {args.speed_max}")
     scale, unit = SPEED_UNITS[args.speed_unit]
 
     panels = []
@@ -153,32 +200,46 @@ def main():
         perimeter = args.perimeter
         if perimeter is None and summary is not None:
             perimeter = summary["configuration"].get("circuit", {}).get("perimeter")
+        if perimeter is None:
+            perimeter = inferred_perimeter(args.jamlab, path)
         if not isinstance(perimeter, (int, float)) or perimeter <= 0:
-            fail(f"{path}: no loop perimeter (no summary.json beside it says circuit.perimeter); give --perimeter")
-        tracks = read_tracks(path, args.start, args.until)
+            fail(f"{path}: the summary.json beside it gives no positive circuit.perimeter; give --perimeter")
+        tracks, groups = read_tracks(path, args.start, args.until)
         if not tracks:
             fail(f"{path}: no rows between {args.start} s and {args.until} s")
-        limit = None if summary is None else summary["configuration"].get("robot", {}).get("speed_limit")
-        panels.append((path, summary, float(perimeter), tracks, limit))
+        panels.append((path, summary, float(perimeter), tracks, groups))
 
     top_speed = max(max((v for rows in p[3].values() for _, _, v in rows), default=0.0) for p in panels)
-    limits = [p[4] for p in panels if isinstance(p[4], (int, float))]
-    vmax = scale * max(limits + [top_speed]) if limits or top_speed > 0 else 1.0
+    vmax = args.speed_max if args.speed_max is not None else scale * top_speed if top_speed > 0 else 1.0
     first = min(rows[0][0] for p in panels for rows in p[3].values())
     last = max(rows[-1][0] for p in panels for rows in p[3].values())
 
     fig, axes = plt.subplots(len(panels), 1, figsize=(10, 3.2 * len(panels)), sharex=True, squeeze=False,
                              constrained_layout=True)
     lines = None
-    for axis, (path, summary, perimeter, tracks, _) in zip(axes[:, 0], panels):
-        for rows in tracks.values():
+    for axis, (path, summary, perimeter, tracks, groups) in zip(axes[:, 0], panels):
+        outlined = apart(groups)
+        # The largest group first, so that the others' outlines lie on top.
+        for robot, rows in sorted(tracks.items(), key=lambda item: groups[item[0]] in outlined):
             pieces, speeds = segments(rows, perimeter)
             if not pieces:
                 continue
-            lines = LineCollection(pieces, cmap="viridis", linewidths=0.9, rasterized=True)
+            outline = outlined.get(groups[robot])
+            lines = LineCollection(pieces, cmap="viridis", linewidths=1.6 if outline else 0.9, rasterized=True)
+            if outline:
+                lines.set_path_effects([patheffects.Stroke(linewidth=3.2, foreground=outline), patheffects.Normal()])
             lines.set_array([v * scale for v in speeds])
             lines.set_clim(0.0, vmax)
             axis.add_collection(lines)
+        if outlined:
+            legend = []
+            for group, outline in outlined.items():
+                members = sorted((r for r in tracks if groups[r] == group), key=int)
+                who = f"robot {members[0]}" if len(members) == 1 else f"{len(members)} vehicles"
+                legend.append(Line2D([], [], color="white", linewidth=1.6, label=f"{group} ({who})",
+                                     path_effects=[patheffects.Stroke(linewidth=3.2, foreground=outline),
+                                                   patheffects.Normal()]))
+            axis.legend(handles=legend, fontsize=8, loc="upper right")
         axis.set_title(title_of(summary, path), fontsize=10)
         axis.set_ylim(0, perimeter)
         axis.set_ylabel(f"Position on the {perimeter:g} m loop [m]")
@@ -194,7 +255,7 @@ def main():
     png = io.BytesIO()
     fig.savefig(png, format="png", dpi=130, bbox_inches="tight")
     Image.open(png).convert("RGB").quantize(colors=256).save(args.output.with_suffix(".png"), optimize=True)
-    print(f"wrote {args.output.with_suffix('.png')} and .svg")
+    print(f"wrote {args.output.with_suffix('.png')} and .svg (colour scale 0 to {vmax:.3g} {unit})")
 
 
 if __name__ == "__main__":

@@ -89,6 +89,11 @@ add_test(NAME make_report COMMAND ${PROJECT_SOURCE_DIR}/tests/test_make_report.p
 set_tests_properties(make_report PROPERTIES LABELS unit)
 
 # The claim scorer (scripts/score_claims.py): on hand-made sweep outputs whose outcomes are
+# The plot scripts (scripts/plot_tracks.py, scripts/plot_figures.py) on hand-made trajectories and
+# results: a bare CSV's perimeter from `jamlab analyze`, colour scale, fleet groups, time units, exit 2.
+add_test(NAME PlotScripts COMMAND ${PROJECT_SOURCE_DIR}/tests/test_plot_scripts.py $<TARGET_FILE:jamlab>)
+set_tests_properties(PlotScripts PROPERTIES LABELS unit)
+
 # known by construction (jams found by the real `jamlab analyze`, no SUMO), and on a tiny real sweep.
 add_test(NAME score_claims_synthetic COMMAND ${PROJECT_SOURCE_DIR}/tests/test_score_claims.py $<TARGET_FILE:jamlab>)
 set_tests_properties(score_claims_synthetic PROPERTIES LABELS unit)

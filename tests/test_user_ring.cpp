@@ -246,11 +246,11 @@ TEST(UserRingPlots, TimeSpaceAndFundamentalDiagramUseTheRingsLength) {
   EXPECT_NE(tracks_svg.find("Speed [km/h]"), std::string::npos);
   EXPECT_TRUE(std::filesystem::file_size(dir / "figures" / "tracks.png") > 1000);
 
-  // What a script cannot draw, it refuses in one line, exit status 1, with no traceback.
+  // What a script cannot draw, it refuses in one line, exit status 2 (bad input), with no traceback.
   const std::string plant = scripts + "plot_figures.py plant " + (dir / "out" / "results.csv").string() + " -o " +
                             figures + " > " + (dir / "plant.out").string() + " 2>&1";
   const int raw = std::system(plant.c_str());
-  EXPECT_EQ(WEXITSTATUS(raw), 1);
+  EXPECT_EQ(WEXITSTATUS(raw), 2);
   EXPECT_EQ(readFile(dir / "plant.out"),
             "plot_figures: error: " + (dir / "out" / "results.csv").string() +
                 ": no column plant.robots, plant.probability, operation_time; the plant figures need a sweep over "

@@ -248,6 +248,7 @@ int analyzeTrajectory(const AnalyzeRequest& request) {
   if (request.as_json) {
     nlohmann::ordered_json json = analysis::toJson(m);
     for (const auto& [group, metrics] : groups) json["groups"][group] = analysis::toJson(metrics);
+    json["perimeter"] = parameters.perimeter;  // m: as given, or inferred (scripts/plot_tracks.py reads it)
     fmt::print("{}\n", json.dump(2));
     return 0;
   }
