@@ -51,9 +51,10 @@ add_dependencies(jamlab_sumo_tests jamlab follower_stopper throwing_law)
 target_compile_definitions(jamlab_sumo_tests PRIVATE JAMLAB_FOLLOWER_STOPPER="$<TARGET_FILE:follower_stopper>")
 gtest_discover_tests(jamlab_sumo_tests PROPERTIES LABELS sumo ENVIRONMENT "SUMO_HOME=${SUMO_HOME}" DISCOVERY_TIMEOUT 60)
 
-# The committed networks are what netconvert makes of their plain XML.
+# The committed networks are what netconvert makes of their plain XML; the check leaves no
+# scratch directory behind (rmdir fails on a TMPDIR that is not empty).
 add_test(NAME networks_up_to_date
-         COMMAND ${PROJECT_SOURCE_DIR}/scripts/make-networks --check
+         COMMAND sh -c "tmp=$(mktemp -d) && TMPDIR=$tmp '${PROJECT_SOURCE_DIR}/scripts/make-networks' --check && rmdir $tmp"
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(networks_up_to_date PROPERTIES LABELS "unit;sumo" ENVIRONMENT "SUMO_HOME=${SUMO_HOME}")
 
@@ -88,12 +89,12 @@ set_tests_properties(score_plant PROPERTIES LABELS sumo ENVIRONMENT "SUMO_HOME=$
 add_test(NAME make_report COMMAND ${PROJECT_SOURCE_DIR}/tests/test_make_report.py)
 set_tests_properties(make_report PROPERTIES LABELS unit)
 
-# The claim scorer (scripts/score_claims.py): on hand-made sweep outputs whose outcomes are
 # The plot scripts (scripts/plot_tracks.py, scripts/plot_figures.py) on hand-made trajectories and
 # results: a bare CSV's perimeter from `jamlab analyze`, colour scale, fleet groups, time units, exit 2.
 add_test(NAME PlotScripts COMMAND ${PROJECT_SOURCE_DIR}/tests/test_plot_scripts.py $<TARGET_FILE:jamlab>)
 set_tests_properties(PlotScripts PROPERTIES LABELS unit)
 
+# The claim scorer (scripts/score_claims.py): on hand-made sweep outputs whose outcomes are
 # known by construction (jams found by the real `jamlab analyze`, no SUMO), and on a tiny real sweep.
 add_test(NAME score_claims_synthetic COMMAND ${PROJECT_SOURCE_DIR}/tests/test_score_claims.py $<TARGET_FILE:jamlab>)
 set_tests_properties(score_claims_synthetic PROPERTIES LABELS unit)
