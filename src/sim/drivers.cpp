@@ -54,9 +54,9 @@ void DecelerationBound::apply(const LawGroups& groups, const std::vector<bool>& 
     if (!groups.lawDriven(vehicle) || !present[vehicle]) continue;
     const auto i = static_cast<Eigen::Index>(vehicle);
     command[i] = std::max(command[i], speed[i] - types_.max_decelerations[i] * dt);
+    if (!groups.userLaw(vehicle)) continue;
     const double deceleration = (speed[i] - command[i]) / dt;
-    // The built-in laws brake at b exactly (modes 1 and 2); a rounding error is not braking harder.
-    if (deceleration > types_.braking_rates[i] * (1.0 + 1e-9)) {
+    if (deceleration > types_.braking_rates[i] * (1.0 + 1e-9)) {  // a rounding error is not braking harder
       ++over_steps_;
       if (deceleration > strongest_) {
         strongest_ = deceleration;

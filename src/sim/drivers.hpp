@@ -54,12 +54,14 @@ class LeaderReadings {
   Eigen::ArrayXd leader_speed_;
 };
 
-// What a law asks of a vehicle's brakes, speed − command per Δt, checked against the vehicle's
-// robot.braking_rate: SUMO drives a law's command as given (speed mode 0), so a law switched
-// in at speed (a fleet's human_until) or with gains too high for Δt brakes harder than the
-// vehicle can, and the run says so (warnings). Where robot.max_deceleration is set, the
-// command is first raised to speed − max_deceleration · Δt. Only the laws' commands: never a
-// vehicle SUMO drives, nor what noise, perturbation and behaviour add later.
+// What a user's law asks of a vehicle's brakes, speed − command per Δt, checked against the
+// vehicle's robot.braking_rate: SUMO drives a law's command as given (speed mode 0), so a law
+// switched in at speed (a fleet's human_until) or with gains too high for Δt brakes harder
+// than the vehicle can, and the run says so (warnings). The built-in laws are the paper's
+// equations as they are (ACC (II) commands 0.4 m/s² against b = 0.2 behind the braked
+// robot of the literal acc2-6-braked run): not checked, so that their outputs stay as they were. Where robot.max_deceleration is set,
+// every law's command is first raised to speed − max_deceleration · Δt. Only the laws'
+// commands: never a vehicle SUMO drives, nor what noise, perturbation and behaviour add later.
 class DecelerationBound {
  public:
   explicit DecelerationBound(const VehicleTypes& types) : types_(types) {}

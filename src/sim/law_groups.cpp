@@ -107,6 +107,11 @@ bool LawGroups::anyBuiltin(control::Law law) const {
   });
 }
 
+bool LawGroups::userLaw(std::size_t vehicle) const {
+  const config::LawChoice::Kind kind = groups_[group_of_[vehicle]].settings.run.control.kind;
+  return kind == config::LawChoice::Kind::plugin || kind == config::LawChoice::Kind::python;
+}
+
 void LawGroups::decide(StepContext& step, sumo::Session& session) {
   control::Decisions& decisions = step.decisions;
   const Eigen::Index n = step.observations.speed.size();

@@ -45,6 +45,8 @@ class LawGroups {
   const std::string& groupName(std::size_t vehicle) const { return groups_[group_of_[vehicle]].name; }
   // True when some group's law reads `law` with this trigger (the circuit's stopped_ahead).
   bool anyBuiltin(control::Law law) const;
+  // The vehicle's law is the user's (plugin:, python:), not one of jamlab's built-in laws.
+  bool userLaw(std::size_t vehicle) const;
 
   const VehicleTypes& types() const { return types_; }
 
