@@ -20,12 +20,9 @@ than whatever python3 comes first on PATH).
 """
 
 import argparse
-import csv
 import io
-import json
 import math
 import pathlib
-import subprocess
 import sys
 
 import matplotlib
@@ -37,6 +34,8 @@ from matplotlib import patheffects  # noqa: E402
 from matplotlib.collections import LineCollection  # noqa: E402
 from matplotlib.lines import Line2D  # noqa: E402
 from PIL import Image  # noqa: E402  (Debian's python3-pil, which python3-matplotlib depends on)
+
+from jamlab_files import FileProblem, analyze, read_summary, read_trajectory  # noqa: E402
 
 LABELS = {"previous": "Previous control", "acc1": "Proposed ACC (I)", "acc2": "Proposed ACC (II)"}
 COLUMNS = ("time", "robot", "s", "speed")
@@ -60,15 +59,12 @@ def trajectory_file(run):
     return run
 
 
-def read_summary(path):
-    summary_path = path.parent / "summary.json"
-    if not summary_path.is_file():
-        return None
+def summary_beside(path):
+    """The summary.json beside a trajectory, or None where there is none jamlab wrote (as `jamlab analyze` takes it)."""
     try:
-        summary = json.loads(summary_path.read_text())
-    except json.JSONDecodeError as error:
-        fail(f"{summary_path}: not JSON ({error})")
-    return summary if isinstance(summary, dict) and isinstance(summary.get("configuration"), dict) else None
+        return read_summary(path.parent)
+    except FileProblem:
+        return None
 
 
 def number(text, path, line, column):
@@ -85,18 +81,20 @@ def read_tracks(path, start, until):
     """Per vehicle, its (time, s, speed) rows inside [start, until], in time order; and per
     vehicle its group (the trajectory's `group` column; "" without fleets)."""
     tracks, groups = {}, {}
-    with open(path, newline="") as f:
-        reader = csv.DictReader(f)
-        missing = [c for c in COLUMNS if c not in (reader.fieldnames or [])]
-        if missing:
-            fail(f"{path}: no column {', '.join(missing)} (a trajectory needs {', '.join(COLUMNS)})")
-        for line, row in enumerate(reader, start=2):
-            t = number(row["time"], path, line, "time")
-            if t < start or t > until:
-                continue
-            tracks.setdefault(row["robot"], []).append(
-                (t, number(row["s"], path, line, "s"), number(row["speed"], path, line, "speed")))
-            groups[row["robot"]] = row.get("group") or ""
+    try:
+        header, rows = read_trajectory(path)
+    except FileProblem as problem:
+        fail(str(problem))
+    missing = [c for c in COLUMNS if c not in header]
+    if missing:
+        fail(f"{path}: no column {', '.join(missing)} (a trajectory needs {', '.join(COLUMNS)})")
+    for line, row in enumerate(rows, start=2):
+        t = number(row["time"], path, line, "time")
+        if t < start or t > until:
+            continue
+        tracks.setdefault(row["robot"], []).append(
+            (t, number(row["s"], path, line, "s"), number(row["speed"], path, line, "speed")))
+        groups[row["robot"]] = row.get("group") or ""
     for rows in tracks.values():
         rows.sort()
     return tracks, groups
@@ -107,12 +105,11 @@ def inferred_perimeter(jamlab, path):
     if not jamlab.is_file():
         fail(f"{path}: no summary.json beside it says circuit.perimeter, and there is no {jamlab} to infer it "
              "(build jamlab, or give --jamlab or --perimeter)")
-    done = subprocess.run([str(jamlab), "analyze", "--json", str(path)], capture_output=True, text=True)
-    if done.returncode != 0:
-        last = (done.stderr.strip().splitlines() or [f"exit status {done.returncode}"])[-1]
-        reason = last.removeprefix("jamlab: error: ").removeprefix(f"{path}: ")
+    try:
+        perimeter = analyze(jamlab, path).get("perimeter")
+    except FileProblem as problem:
+        reason = str(problem).removeprefix("jamlab: error: ").removeprefix(f"{path}: ")
         fail(f"{path}: the loop's length cannot be inferred ({reason})")
-    perimeter = json.loads(done.stdout).get("perimeter")
     if perimeter is None:
         fail(f"{path}: {jamlab} does not say the loop's length it infers (an older build?); give --perimeter")
     return perimeter
@@ -196,7 +193,7 @@ def main():
     panels = []
     for run in args.runs:
         path = trajectory_file(run)
-        summary = read_summary(path)
+        summary = summary_beside(path)
         perimeter = args.perimeter
         if perimeter is None and summary is not None:
             perimeter = summary["configuration"].get("circuit", {}).get("perimeter")
