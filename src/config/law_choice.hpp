@@ -43,6 +43,10 @@ struct LawChoice {
   std::vector<std::string> left_out;
 
   bool drivenBySumo() const { return kind == Kind::sumo; }
+  // A law of the user's (plugin, python): the controls that take a [law] table.
+  bool userLaw() const { return kind == Kind::plugin || kind == Kind::python; }
+  // Moves the [law] table's names into left_out and clears it.
+  void leaveOutParameters();
   // As the experiment file writes it: "acc1", "sumo:IDM", "plugin:<absolute file>",
   // "python:<absolute file>:<class>".
   std::string name() const;

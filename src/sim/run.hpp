@@ -2,10 +2,10 @@
 // The stepping kernel: the one run loop every scenario runs in. Each step reads like a table of
 // contents: observe (the scenario's sensing as the law sees it: delayed, with the readings of
 // the leader), decide (the law groups, the bound on their braking, then speed noise,
-// perturbation and the robots' own behaviour), record (a trajectory row per present vehicle), actuate (command every speed,
-// let SUMO advance one step), sense (the scenario reads the new state), after-step (the
-// scenario's own events). A vehicle not present in SUMO (not inserted yet, or gone) is
-// skipped: neutral observations, its command held, no row.
+// perturbation and the robots' own behaviour), record (a trajectory row per present
+// vehicle), actuate (command every speed, let SUMO advance one step), sense (the scenario
+// reads the new state), after-step (the scenario's own events). A vehicle not present in
+// SUMO (not inserted yet, or gone) is skipped: neutral observations, its command held, no row.
 
 #include <filesystem>
 #include <optional>
@@ -31,8 +31,23 @@ class Run {
   // One step. Returns false, after recording the final state, once the scenario's goal is
   // reached or run.duration is; throws SimulationError past run.max_time, or once every
   // vehicle has stood still for run.stall_time (a deadlock).
-  bool advance();
+  bool advance() {
+    decideStep();
+    return completeStep();
+  }
   void run();
+
+  // The step in two halves, for a caller that acts between them (app::ExperimentRun, the
+  // Python session): decideStep observes and decides; completeStep records, actuates and
+  // senses, returning as advance() does.
+  void decideStep();
+  bool completeStep();
+  // Between the halves: the caller drives `vehicles` this step at `speeds` [m/s], in place
+  // of their law's decision or SUMO's model (mode 0, no damper in the trajectory). A vehicle
+  // a law drives goes at exactly that speed; one SUMO's model drives keeps SUMO's own
+  // limits on it, as under the perturbation. InputError for an index out of range, a
+  // vehicle not present, or a speed that is not finite and >= 0.
+  void command(const std::vector<int>& vehicles, const std::vector<double>& speeds);
   // Flushes the trajectory; the scenario writes its own files and closes SUMO.
   void finish();
 
@@ -40,6 +55,8 @@ class Run {
   // What a reader of the results must know that the kernel saw (DecelerationBound).
   std::vector<std::string> warnings() const { return deceleration_.warnings(); }
   double time() const { return step_.time(); }
+  const std::vector<bool>& present() const { return present_; }  // per vehicle, this step
+  const LawGroups& groups() const { return groups_; }
 
  private:
   void observe();
