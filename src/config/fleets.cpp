@@ -104,6 +104,11 @@ void readFleets(const FleetInput& input, Experiment& e) {
     if (fleet.human_until > 0.0 && fleet.control.drivenBySumo()) {
       fail("human_until", fmt::format("switches to a jamlab law, but control = \"{}\" is SUMO's", fleet.control.name()));
     }
+    // The experiment's value is every fleet's default; a fleet's own bounds its law alone.
+    if (fleet.control.drivenBySumo() && settings.robot.max_deceleration != e.robot.max_deceleration) {
+      fail("robot.max_deceleration",
+           fmt::format("bounds a jamlab law's command, but control = \"{}\" is SUMO's", fleet.control.name()));
+    }
     if (const auto refused = settleLawTable(fleet.control, control_by_override, law_by_override)) {
       fail(refused->first, refused->second);
     }
