@@ -240,6 +240,12 @@ const std::vector<Binding>& bindings() {
 
       bind("robot.length", JAMLAB_FIELD(robot.length), positiveReal),
       bind("robot.sensing_delay", JAMLAB_FIELD(robot.sensing_delay), nonNegativeReal),
+      bind("robot.max_deceleration", JAMLAB_FIELD(robot.max_deceleration),
+           [](const Value& v) {
+             const double x = v.real();
+             if (!(x > 0.0)) v.fail(fmt::format("must be positive (inf: as the law commands), got {}", x));
+             return x;
+           }),
       bind("robot.sensing_range", JAMLAB_FIELD(control.sensing_range),
            [](const Value& v) {
              const double x = v.real();
@@ -398,7 +404,7 @@ void applyKey(const std::string& key, const Value& value, const Origin& origin, 
 bool fleetMaySet(std::string_view key) {
   static constexpr std::string_view kRobotKeys[] = {
       "robot.length",        "robot.speed_limit",          "robot.accelerations",   "robot.acceleration_band_speeds",
-      "robot.braking_rate",  "robot.min_safety_distance",  "robot.response_time"};
+      "robot.braking_rate",  "robot.min_safety_distance",  "robot.response_time", "robot.max_deceleration"};
   if (std::find(std::begin(kRobotKeys), std::end(kRobotKeys), key) != std::end(kRobotKeys)) return true;
   if (key == "sumo.sigma" || key.rfind(kSumoParameterPrefix, 0) == 0 || key.rfind(kLawParameterPrefix, 0) == 0) return true;
   return key.rfind("damper.", 0) == 0 && key != "damper.trigger";
