@@ -40,7 +40,8 @@ void applyFleetKey(const std::string& key, const Value& value, const Origin& ori
   } else {
     value.fail("is not a fleet setting (name, count, control, human_until, human_model, indices, robot.length, "
                "robot.speed_limit, robot.accelerations, robot.acceleration_band_speeds, robot.braking_rate, "
-               "robot.min_safety_distance, robot.response_time, damper.* but damper.trigger, sumo.sigma, "
+               "robot.min_safety_distance, robot.response_time, robot.max_deceleration, damper.* but damper.trigger, "
+               "sumo.sigma, "
                "sumo.parameters.*, law.*)");
   }
 }
@@ -74,10 +75,14 @@ void readFleets(const FleetInput& input, Experiment& e) {
       applyFleetKey(key, Value(*node, origin, named), origin, fleet, settings);
     }
     if (fleet.name.empty()) throw InputError(fmt::format("{}: fleet[{}].name: is missing", origin.where, k));
+    bool control_by_override = false;
+    bool law_by_override = false;
     for (const FleetInput::Override& o : input.overrides) {
       if (o.fleet != fleet.name) continue;
       const std::string named = fmt::format("fleet.{}.{}", o.fleet, o.key);
       applyFleetKey(o.key, Value(*o.value.get("v"), o.origin, named), o.origin, fleet, settings);
+      control_by_override = control_by_override || o.key == "control";
+      law_by_override = law_by_override || o.key.rfind(kLawParameterPrefix, 0) == 0;
     }
     if (fleet.count == 0) throw InputError(fmt::format("{}: fleet[{}].count: is missing", origin.where, k));
     for (std::size_t j = 0; j < e.fleets.size(); ++j) {
@@ -99,10 +104,13 @@ void readFleets(const FleetInput& input, Experiment& e) {
     if (fleet.human_until > 0.0 && fleet.control.drivenBySumo()) {
       fail("human_until", fmt::format("switches to a jamlab law, but control = \"{}\" is SUMO's", fleet.control.name()));
     }
-    if (!fleet.control.parameters.empty() &&
-        (fleet.control.kind == LawChoice::Kind::builtin || fleet.control.drivenBySumo())) {
-      fail("law." + fleet.control.parameters.begin()->first,
-           fmt::format("the control {} takes no [law] parameters (only a user law does)", fleet.control.name()));
+    // The experiment's value is every fleet's default; a fleet's own bounds its law alone.
+    if (fleet.control.drivenBySumo() && settings.robot.max_deceleration != e.robot.max_deceleration) {
+      fail("robot.max_deceleration",
+           fmt::format("bounds a jamlab law's command, but control = \"{}\" is SUMO's", fleet.control.name()));
+    }
+    if (const auto refused = settleLawTable(fleet.control, control_by_override, law_by_override)) {
+      fail(refused->first, refused->second);
     }
     if (const auto problem = accelerationProfileProblem(settings.control)) fail(problem->key, problem->problem);
     if (!fleet.indices.empty() && static_cast<int>(fleet.indices.size()) != fleet.count) {

@@ -40,6 +40,18 @@ struct FleetInput {
 // Each [[fleet]] table, then the overrides of it, over a copy of the experiment's settings.
 void readFleets(const FleetInput& input, Experiment& e);
 
+// Whether `where`, as an Origin names it, is an override (`--set`, a sweep's axis or [set])
+// rather than a file.
+bool byOverride(std::string_view where);
+
+// The [law] table of a control that takes none (a built-in law, a SUMO model). The table goes
+// with the files' control: where an override named this control and no override gave a [law]
+// key, the table is left out (LawChoice::left_out, warned by ineffectiveSettings) so a user law
+// and another control can be swept over one file. Otherwise the refusal: the [law] key at
+// fault and the problem.
+std::optional<std::pair<std::string, std::string>> settleLawTable(LawChoice& control, bool control_by_override,
+                                                                  bool law_by_override);
+
 // A failed check across keys: InputError "<where>: <key>: <problem>", where naming where the
 // deciding key was set: a `--set` of `key` or of a `related` key (the last word, so the
 // likelier cause) before the file that set `key`.
