@@ -140,31 +140,32 @@ target_link_libraries(jamlab_sweep PUBLIC jamlab_config nlohmann_json::nlohmann_
                       PRIVATE jamlab_common jamlab_laws jamlab_output jamlab_sumo fmt::fmt tomlplusplus::tomlplusplus
                               jamlab_settings)
 
-# The commands: one run (any scenario, through sim::Run) into its run directory and how it
-# ends, `jamlab run`'s result line and progress, `jamlab analyze`'s output, `jamlab fit`; the
-# program itself is main.cpp over them.
+# The commands the program and the Python module share: one run (any scenario, through
+# sim::Run) into its run directory and how it ends; `jamlab run` (its result line and
+# progress); `jamlab sweep` on this machine; `jamlab analyze`'s output. The program itself is
+# main.cpp over them, with `jamlab fit`.
 add_library(jamlab_app
   app/run_experiment.cpp
-  app/analyze_command.cpp
   app/run_command.cpp
   app/terminal_progress.cpp
-  app/fit_command.cpp)
+  app/sweep_command.cpp
+  app/analyze_command.cpp)
 target_include_directories(jamlab_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(jamlab_app PUBLIC jamlab_analysis jamlab_common jamlab_config jamlab_output jamlab_sim jamlab_sumo
-                                        fmt::fmt nlohmann_json::nlohmann_json
+                                        jamlab_sweep fmt::fmt nlohmann_json::nlohmann_json
                       PRIVATE jamlab_scenario jamlab_settings)
+
+add_executable(jamlab app/main.cpp app/fit_command.cpp)
+target_link_libraries(jamlab PRIVATE jamlab_app jamlab_common jamlab_output jamlab_sumo jamlab_sweep CLI11::CLI11 fmt::fmt
+                                     jamlab_settings)
 # `jamlab fit` execs its Python driver (python/, Optuna) with Debian's Python, found beside the
 # binary at ../share/jamlab/python: a link to the checkout's python/ in the build tree, a copy
 # after `cmake --install`.
-target_compile_definitions(jamlab_app PRIVATE JAMLAB_PYTHON="${Python3_EXECUTABLE}")
+target_compile_definitions(jamlab PRIVATE JAMLAB_PYTHON="${Python3_EXECUTABLE}")
 file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/share/jamlab)
 file(CREATE_LINK ${PROJECT_SOURCE_DIR}/python ${PROJECT_BINARY_DIR}/share/jamlab/python SYMBOLIC)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/python/ DESTINATION ${CMAKE_INSTALL_DATADIR}/jamlab/python
         PATTERN __pycache__ EXCLUDE)
-
-add_executable(jamlab app/main.cpp)
-target_link_libraries(jamlab PRIVATE jamlab_app jamlab_common jamlab_output jamlab_sumo jamlab_sweep CLI11::CLI11 fmt::fmt
-                                     jamlab_settings)
 
 # The Python module `jamlab` (docs/python.md). It is an extension loaded into Debian's python3,
 # which carries no sanitizer runtime: a module built with JAMLAB_SANITIZE cannot load there

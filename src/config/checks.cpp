@@ -16,14 +16,26 @@
 namespace jamlab::config {
 namespace fs = std::filesystem;
 
+bool byOverride(std::string_view where) { return where.find(" (--set ") != std::string_view::npos; }
+
+std::optional<std::pair<std::string, std::string>> settleLawTable(LawChoice& control, bool control_by_override,
+                                                                  bool law_by_override) {
+  if (control.parameters.empty() || control.userLaw()) return std::nullopt;
+  if (control_by_override && !law_by_override) {
+    control.leaveOutParameters();
+    return std::nullopt;
+  }
+  return std::pair{"law." + control.parameters.begin()->first,
+                   fmt::format("the control {} takes no [law] parameters (only a user law does)", control.name())};
+}
+
 void KeyFailure::operator()(std::string_view key, const std::string& problem,
                             std::initializer_list<std::string_view> related) const {
   const auto set_at = origins_.find(key);
   std::string where = set_at != origins_.end() ? set_at->second : source_.string();
   for (std::string_view other : related) {
     const auto other_at = origins_.find(other);
-    if (where.find(" (--set ") == std::string::npos && other_at != origins_.end() &&
-        other_at->second.find(" (--set ") != std::string::npos) {
+    if (!byOverride(where) && other_at != origins_.end() && byOverride(other_at->second)) {
       where = other_at->second;
     }
   }
@@ -93,6 +105,7 @@ void validateSumoModel(const Experiment& e, const KeyFailure& fail) {
                         "sumo.sigma, or seed a jam in any model with [perturbation]");
   }
   if (e.robot.sensing_delay > 0.0) fail("robot.sensing_delay", "applies to jamlab's controls only");
+  if (!std::isinf(e.robot.max_deceleration)) fail("robot.max_deceleration", "applies to jamlab's controls only");
   if (!std::isinf(e.control.sensing_range)) fail("robot.sensing_range", "applies to jamlab's controls only");
   const control::RobotBehaviourParameters& b = e.behaviour;
   const std::pair<std::string_view, bool> behaviours[] = {
@@ -171,18 +184,18 @@ void validate(Experiment& e, const Origins& origins) {
                                               e.control.sensing_range, e.control.min_safety_distance));
     }
     // Only the built-in laws read it; a user law gets the observations as sensed.
-    const auto user_law = [](const LawChoice& c) {
-      return c.kind == LawChoice::Kind::plugin || c.kind == LawChoice::Kind::python;
-    };
-    const bool any_user_law = e.fleets.empty() ? user_law(e.run.control)
+    const bool any_user_law = e.fleets.empty() ? e.run.control.userLaw()
                                                : std::any_of(e.fleets.begin(), e.fleets.end(),
-                                                             [&](const FleetSettings& f) { return user_law(f.control); });
+                                                             [](const FleetSettings& f) { return f.control.userLaw(); });
     if (any_user_law) fail("robot.sensing_range", "applies to jamlab's built-in laws (previous, acc1, acc2) only");
   }
-  if (!e.run.control.parameters.empty() &&
-      (e.run.control.kind == LawChoice::Kind::builtin || e.run.control.drivenBySumo())) {
-    fail("law." + e.run.control.parameters.begin()->first,
-         fmt::format("the control {} takes no [law] parameters (only a user law does)", controlName(e.run)));
+  const auto control_at = origins.find("control");
+  const bool law_by_override = std::any_of(origins.begin(), origins.end(), [](const auto& origin) {
+    return origin.first.rfind(kLawParameterPrefix, 0) == 0 && byOverride(origin.second);
+  });
+  if (const auto refused = settleLawTable(e.run.control, control_at != origins.end() && byOverride(control_at->second),
+                                          law_by_override)) {
+    fail(refused->first, refused->second);
   }
   assignFleetMembers(e, fail);
   // SUMO's models alone: the settings of jamlab's laws would do nothing.

@@ -15,6 +15,11 @@ std::string LawChoice::name() const {
   return "?";
 }
 
+void LawChoice::leaveOutParameters() {
+  for (const auto& [parameter, value] : parameters) left_out.push_back(parameter);
+  parameters.clear();
+}
+
 namespace {
 
 bool isPythonIdentifier(std::string_view name) {

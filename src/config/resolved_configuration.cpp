@@ -2,6 +2,7 @@
 // records (keyed as in the experiment file), and the settings that would have no effect.
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "config/experiment.hpp"
 #include "config/key_table.hpp"
@@ -14,8 +15,25 @@ std::string controlName(const RunSettings& run) {
   return run.control.name();
 }
 
+namespace {
+
+// "law.v_des, law.max_accel left out: control acc1, named by an override, takes no [law] parameters ..."
+std::string leftOutWarning(const LawChoice& control) {
+  std::vector<std::string> keys;
+  for (const std::string& name : control.left_out) keys.push_back(std::string(kLawParameterPrefix) + name);
+  return fmt::format("{} left out: control {}, named by an override, takes no [law] parameters (the file's are for "
+                     "its own control)",
+                     fmt::join(keys, ", "), control.name());
+}
+
+}  // namespace
+
 std::vector<std::string> ineffectiveSettings(const Experiment& e) {
   std::vector<std::string> warnings;
+  if (e.fleets.empty() && !e.run.control.left_out.empty()) warnings.push_back(leftOutWarning(e.run.control));
+  for (const FleetSettings& f : e.fleets) {
+    if (!f.control.left_out.empty()) warnings.push_back(fmt::format("fleet {}: {}", f.name, leftOutWarning(f.control)));
+  }
   // A top-level sumo.sigma is every fleet's default: it does nothing only if no fleet that
   // takes it is driven by Krauss. A fleet's own sumo.sigma is its alone.
   bool top_level_sigma_used = false;

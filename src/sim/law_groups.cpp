@@ -46,11 +46,13 @@ VehicleTypes vehicleTypes(const config::Experiment& experiment, Eigen::Index veh
   types.lengths.setConstant(vehicles, experiment.robot.length);
   types.speed_limits.setConstant(vehicles, experiment.control.speed_limit);
   types.braking_rates.setConstant(vehicles, experiment.control.braking_rate);
+  types.max_decelerations.setConstant(vehicles, experiment.robot.max_deceleration);
   for (const config::FleetSettings& fleet : experiment.fleets) {
     for (int i : fleet.members) {
       types.lengths[i] = fleet.robot.length;
       types.speed_limits[i] = fleet.parameters.speed_limit;
       types.braking_rates[i] = fleet.parameters.braking_rate;
+      types.max_decelerations[i] = fleet.robot.max_deceleration;
     }
   }
   return types;
@@ -96,6 +98,10 @@ bool LawGroups::anyBuiltin(control::Law law) const {
     const config::LawChoice& control = g.control;
     return control.kind == config::LawChoice::Kind::builtin && control.law == law;
   });
+}
+
+bool LawGroups::userLaw(std::size_t vehicle) const {
+  return groups_[group_of_[vehicle]].control.userLaw();
 }
 
 void LawGroups::decide(StepContext& step, sumo::Session& session) {
