@@ -48,6 +48,16 @@ std::vector<std::string> ineffectiveSettings(const Experiment& e) {
     }
   }
   if (!e.fleets.empty()) {
+    // readFleets gives no fleet the top-level [law] table, not even one that takes the
+    // top-level user law.
+    std::vector<std::string> top_level_law;
+    for (const auto& [name, value] : e.run.control.parameters) top_level_law.push_back(std::string(kLawParameterPrefix) + name);
+    for (const std::string& name : e.run.control.left_out) top_level_law.push_back(std::string(kLawParameterPrefix) + name);
+    if (!top_level_law.empty()) {
+      warnings.push_back(fmt::format("{} {} nothing: with [[fleet]] groups a [law] table is each fleet's own "
+                                     "(fleet.<name>.law.*)",
+                                     fmt::join(top_level_law, ", "), top_level_law.size() == 1 ? "does" : "do"));
+    }
     if (e.run.sumo_sigma > 0.0 && !top_level_sigma_used) {
       warnings.push_back(fmt::format("sumo.sigma = {} does nothing: no fleet that takes it is driven by SUMO's Krauss "
                                      "(only Krauss uses sigma)",

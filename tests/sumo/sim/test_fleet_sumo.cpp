@@ -247,6 +247,21 @@ TEST(FleetSumo, ATopLevelSumoSigmaWarnsOnlyWhenNoFleetUsesIt) {
                               "SUMO's Krauss (only Krauss uses sigma)\n");
 }
 
+// With fleets a [law] table is each fleet's own: a top-level one reaches no fleet, not even
+// one that takes the top-level user law, and the run says so.
+TEST(FleetSumo, ATopLevelLawTableWarnsThatItDoesNothingWithFleets) {
+  ScratchDirectory dir;
+  const std::string run = "run " + kPreset + " --set duration=2 --set control=plugin:" + JAMLAB_FOLLOWER_STOPPER +
+                          " --set law.v_des=3 --set fleet.av.control=plugin:" + JAMLAB_FOLLOWER_STOPPER + " --out " +
+                          (dir / "run").string();
+  const auto outcome = runJamlab(dir, run);
+  ASSERT_EQ(outcome.status, 0) << outcome.stderr_text;
+  EXPECT_EQ(outcome.stderr_text, "jamlab: warning: law.v_des does nothing: with [[fleet]] groups a [law] table is each "
+                                 "fleet's own (fleet.<name>.law.*)\n");
+  const auto summary = nlohmann::json::parse(readFile(dir / "run" / "summary.json"));
+  EXPECT_FALSE(summary["configuration"]["fleet"][1].contains("law")) << summary["configuration"]["fleet"][1].dump();
+}
+
 TEST(FleetSumo, ABadFleetIsAnInputErrorAndNothingIsWritten) {
   ScratchDirectory dir;
   const auto run = dir / "run";
