@@ -424,5 +424,26 @@ TEST(Sweep, AFleetsControlIsSweptBetweenAUserLawWithParametersAndAcc1) {
       << readFile(dir / "refused.err");
 }
 
+// Item 12 without fleets: the run's own control swept between a user law with a [law]
+// table and acc1; the acc1 run leaves the table out with a warning and records no law.
+TEST(Sweep, TheRunsControlIsSweptBetweenAUserLawWithParametersAndAcc1) {
+  ScratchDirectory dir;
+  const std::string law = std::string("plugin:") + JAMLAB_FOLLOWER_STOPPER;
+  writeFile(dir / "base.toml", "scenario = \"circuit\"\nduration = 5.0\noutput.trajectory = false\ncontrol = \"" + law +
+            "\"\n[law]\nv_des = 1.5\n[circuit]\nnet = \"" + std::string(JAMLAB_SOURCE_DIR) +
+            "/net/circuit.net.xml\"\nrobots = 4\n");
+  writeFile(dir / "sweep.toml", "experiment = \"base.toml\"\n[[vary]]\nkey = \"control\"\nvalues = [\"acc1\", \"" + law + "\"]\n");
+  ASSERT_EQ(runSweep(dir, "out"), 0) << readFile(dir / "out.err");
+  const auto acc1 = nlohmann::json::parse(readFile(dir / "out" / "runs" / "control=acc1" / "summary.json"));
+  EXPECT_EQ(acc1["configuration"]["control"], "acc1");
+  EXPECT_FALSE(acc1["configuration"].contains("law")) << acc1["configuration"].dump();
+  ASSERT_EQ(acc1["results"]["warnings"].size(), 1u) << acc1["results"]["warnings"].dump();
+  EXPECT_EQ(acc1["results"]["warnings"][0], "law.v_des left out: control acc1, named by an override, takes no [law] "
+                                            "parameters (the file's are for its own control)");
+  const auto user = nlohmann::json::parse(readFile(dir / "out" / "runs" / "control=plugin-follower-stopper" / "summary.json"));
+  EXPECT_EQ(user["configuration"]["law"]["v_des"], 1.5);
+  EXPECT_EQ(user["results"]["warnings"].dump().find("left out"), std::string::npos) << user["results"]["warnings"].dump();
+}
+
 }  // namespace
 }  // namespace jamlab
