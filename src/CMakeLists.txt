@@ -1,3 +1,8 @@
+# What every layer may use: what a run process says when it dies (common/crash_report.hpp).
+add_library(jamlab_common common/crash_report.cpp common/run_limits.cpp)
+target_include_directories(jamlab_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(jamlab_common PRIVATE fmt::fmt Threads::Threads jamlab_settings)
+
 # The pure control library: the laws, the forward control area, the acceleration profile,
 # and the robot's own behaviour applied to the law's commands.
 add_library(jamlab_control control/control_law.cpp control/speed_law.cpp control/robot_behaviour.cpp)
@@ -31,7 +36,7 @@ endif()
 add_library(jamlab_laws laws/make_law.cpp laws/plugin_law.cpp)
 target_include_directories(jamlab_laws PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(jamlab_laws PUBLIC jamlab_control jamlab_config jamlab::law_plugin
-                      PRIVATE fmt::fmt ${CMAKE_DL_LIBS} jamlab_settings)
+                      PRIVATE fmt::fmt ${CMAKE_DL_LIBS} jamlab_common jamlab_settings)
 # Python laws: CPython embedded through pybind11, one interpreter per process.
 target_sources(jamlab_laws PRIVATE laws/python_law.cpp)
 target_link_libraries(jamlab_laws PRIVATE pybind11::embed)
@@ -70,7 +75,7 @@ add_library(jamlab_core
   output/run_directory.cpp
   output/summary.cpp)
 target_include_directories(jamlab_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(jamlab_core PUBLIC jamlab_control jamlab_config jamlab_laws jamlab_sumo fmt::fmt nlohmann_json::nlohmann_json
+target_link_libraries(jamlab_core PUBLIC jamlab_common jamlab_control jamlab_config jamlab_laws jamlab_sumo fmt::fmt nlohmann_json::nlohmann_json
                       PRIVATE tomlplusplus::tomlplusplus jamlab_settings)
 target_compile_definitions(jamlab_core PRIVATE JAMLAB_VERSION="${PROJECT_VERSION}")
 

@@ -37,7 +37,7 @@ gtest_discover_tests(jamlab_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 
 add_executable(jamlab_sumo_tests test_circuit_sumo.cpp test_cli.cpp test_bad_input.cpp test_faults.cpp
                test_plant_sumo.cpp test_sweep.cpp test_analyze_cli.cpp test_sumo_models.cpp test_live_view.cpp
                test_literal_outputs.cpp test_model_options_sumo.cpp test_user_ring.cpp test_fleet_sumo.cpp
-               test_python_law_sumo.cpp)
+               test_python_law_sumo.cpp test_crash.cpp)
 target_link_libraries(jamlab_sumo_tests PRIVATE jamlab_runner SUMO::libsumo GTest::gtest_main jamlab_settings)
 target_compile_definitions(jamlab_sumo_tests PRIVATE
   JAMLAB_BINARY="$<TARGET_FILE:jamlab>"
@@ -46,7 +46,11 @@ target_compile_definitions(jamlab_sumo_tests PRIVATE
 # A C++ law that throws out through the C ABI (tests/laws/throwing_law.cpp, test_faults.cpp).
 jamlab_add_law(throwing_law laws/throwing_law.cpp)
 target_compile_definitions(jamlab_sumo_tests PRIVATE JAMLAB_THROWING_LAW="$<TARGET_FILE:throwing_law>")
-add_dependencies(jamlab_sumo_tests jamlab follower_stopper throwing_law)
+# A C law and a Python law that crash, abort, exit, hang or grow mid-run (test_crash.cpp).
+jamlab_add_law(faulty_law laws/faulty_law.c)
+target_compile_options(faulty_law PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconversion)
+target_compile_definitions(jamlab_sumo_tests PRIVATE JAMLAB_FAULTY_LAW="$<TARGET_FILE:faulty_law>")
+add_dependencies(jamlab_sumo_tests jamlab follower_stopper throwing_law faulty_law)
 # The one-AV ring's FollowerStopper run (test_fleet_sumo.cpp).
 target_compile_definitions(jamlab_sumo_tests PRIVATE JAMLAB_FOLLOWER_STOPPER="$<TARGET_FILE:follower_stopper>")
 gtest_discover_tests(jamlab_sumo_tests PROPERTIES LABELS sumo ENVIRONMENT "SUMO_HOME=${SUMO_HOME}" DISCOVERY_TIMEOUT 60)

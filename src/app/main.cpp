@@ -29,6 +29,7 @@
 #include "analysis/jam_metrics.hpp"
 #include "app/fit_command.hpp"
 #include "app/run_experiment.hpp"
+#include "common/crash_report.hpp"
 #include "common/errors.hpp"
 #include "common/parse_number.hpp"
 #include "config/experiment.hpp"
@@ -274,6 +275,7 @@ int analyzeTrajectory(const AnalyzeRequest& request) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  crash::installFatalSignalReport();  // a run that dies says how (common/crash_report.hpp)
   CLI::App app{"jamlab: congestion experiments with circulating robots in SUMO"};
   app.require_subcommand(1);
   app.set_version_flag("--version", [] {

@@ -7,6 +7,7 @@
 #include <optional>
 
 #include "analysis/jam_metrics.hpp"
+#include "common/crash_report.hpp"
 #include "common/errors.hpp"
 #include "output/run_directory.hpp"
 #include "output/summary.hpp"
@@ -61,6 +62,17 @@ nlohmann::ordered_json scenarioResults(const sim::Scenario& scenario, const sim:
   return results;
 }
 
+// The laws a crash report names: "plugin:/abs/law.so"; with fleets each fleet's,
+// "plugin:/abs/law.so (fleet av), sumo:IDM (fleet human)".
+std::string lawsInUse(const config::Experiment& experiment) {
+  if (experiment.fleets.empty()) return experiment.run.control.name();
+  std::string laws;
+  for (const config::FleetSettings& fleet : experiment.fleets) {
+    laws += fmt::format("{}{} (fleet {})", laws.empty() ? "" : ", ", fleet.control.name(), fleet.name);
+  }
+  return laws;
+}
+
 }  // namespace
 
 std::string disallowedEvents(const config::RunSettings& settings, const SafetyEvents& events) {
@@ -80,6 +92,8 @@ RunOutcome runExperiment(const config::Experiment& experiment, const fs::path& d
   RunOutcome outcome;
   outcome.warnings = config::ineffectiveSettings(experiment);
   output::RunDirectory directory(destination);
+  // What a fatal signal reports until the directory is committed (common/crash_report.hpp).
+  std::optional<crash::RunInProgress> in_progress(std::in_place, lawsInUse(experiment), directory.path());
   // Declared after the directory, so that SUMO is closed before the partial files are removed.
   const std::unique_ptr<sim::Scenario> scenario = sim::makeScenario(experiment);
   std::optional<sim::Run> run;
@@ -90,8 +104,10 @@ RunOutcome runExperiment(const config::Experiment& experiment, const fs::path& d
   }
   try {
     run.emplace(experiment, *scenario, directory.path(), view);
+    crash::reachedTime(run->time());
     auto last_report = std::chrono::steady_clock::time_point{};
     while (run->advance()) {
+      crash::reachedTime(run->time());
       if (progress) {
         const auto now = std::chrono::steady_clock::now();
         if (now - last_report >= std::chrono::duration<double>(kProgressInterval)) {
@@ -126,6 +142,7 @@ RunOutcome runExperiment(const config::Experiment& experiment, const fs::path& d
   output::writeJson(directory.path() / "summary.json",
                     output::runSummary(experiment, sumo::version(), live_view.enabled ? "libtraci/sumo-gui" : "libsumo",
                                        resultsJson(outcome)));
+  in_progress.reset();
   directory.commit();
   outcome.directory = directory.finalPath();
   return outcome;

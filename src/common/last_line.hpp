@@ -5,15 +5,17 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <string_view>
 
 namespace jamlab {
 
-inline std::string lastLine(const std::filesystem::path& file) {
+// Lines starting with `except_starting_with` (when given) do not count.
+inline std::string lastLine(const std::filesystem::path& file, std::string_view except_starting_with = {}) {
   std::ifstream in(file);
   std::string line;
   std::string last;
   while (std::getline(in, line)) {
-    if (!line.empty()) last = line;
+    if (!line.empty() && (except_starting_with.empty() || line.rfind(except_starting_with, 0) != 0)) last = line;
   }
   return last;
 }

@@ -9,6 +9,7 @@
 #include <iterator>
 #include <set>
 
+#include "common/crash_report.hpp"
 #include "common/errors.hpp"
 #include "common/format_time.hpp"
 
@@ -51,6 +52,14 @@ def describe(exception, trace, path):
         frame = (own or frames)[-1]
         text += f" ({os.path.basename(frame.filename)}, line {frame.lineno}, in {frame.name})"
     return text
+
+def report_exit(report):
+    # A law's os._exit ends the run as a crash would: said first (common/crash_report.hpp).
+    real_exit = os._exit
+    def _exit(status):
+        report(status)
+        real_exit(status)
+    os._exit = _exit
 )py";
 
 // The interpreter, started on first use and held until the process ends, and the helpers.
@@ -61,6 +70,9 @@ py::dict& helpers() {
     py::dict d;
     d["__builtins__"] = py::module_::import("builtins");
     py::exec(kHelpers, d);
+    d["report_exit"](py::cpp_function([](int status) {
+      crash::reportEnd(fmt::format("exited with status {} (os._exit in the law)", status).c_str());
+    }));
     return d;
   }();
   return scope;

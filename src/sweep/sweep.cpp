@@ -19,6 +19,7 @@
 
 #include <toml++/toml.h>
 
+#include "common/crash_report.hpp"
 #include "common/errors.hpp"
 #include "common/last_line.hpp"
 #include "config/experiment.hpp"
@@ -105,18 +106,21 @@ struct Worker {
   pid_t pid;
   std::size_t run;
   std::chrono::steady_clock::time_point started;
+  crash::SharedBeacon beacon;  // what the worker's run was doing, readable once it is gone
 };
 
 volatile std::sig_atomic_t interrupted = 0;
 extern "C" void stopSweep(int) { interrupted = 1; }
 
-pid_t startRun(const SweepPlan& plan, const SweepRun& run, const RunCommand& run_command, const fs::path& log) {
+pid_t startRun(const SweepPlan& plan, const SweepRun& run, const RunCommand& run_command, const fs::path& log,
+               const crash::SharedBeacon& beacon) {
   const RunArguments arguments{plan.experiment, run.overrides, plan.override_base, plan.out / "runs" / run.name};
   std::fflush(nullptr);  // nothing buffered in the sweep is written twice
   const pid_t pid = fork();
   if (pid < 0) throw SimulationError("sweep: cannot start a worker process");
   if (pid == 0) {
     prctl(PR_SET_PDEATHSIG, SIGKILL);  // a sweep killed outright takes its runs with it
+    beacon.useInThisProcess();
     std::signal(SIGINT, SIG_DFL);      // the run installs its own handlers
     std::signal(SIGTERM, SIG_DFL);
     const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
@@ -131,7 +135,60 @@ pid_t startRun(const SweepPlan& plan, const SweepRun& run, const RunCommand& run
   return pid;
 }
 
+fs::path markerOf(const SweepPlan& plan, std::size_t run) {
+  fs::path partial = plan.out / "runs" / plan.runs[run].name;
+  partial += ".partial";
+  return partial / crash::kMarkerName;
+}
+
+// Why a worker's run failed. A run that ended said why on its log's last line (its
+// summary.json says it too). One whose process died during its run, or by a signal, gets
+// how it died, when and in which law, and its log's last line besides (not the line the
+// worker wrote as it died, which says the same); the record goes into the run's partial
+// directory too, as its marker, for `--collect` and for whoever looks there.
+struct Failure {
+  std::string record;  // results.csv's error
+  std::string death;   // how the worker died, "killed by signal 11 (SIGSEGV)"; empty if it did not
+};
+
+Failure failureOf(const SweepPlan& plan, std::size_t run, int status, const crash::Beacon& beacon) {
+  const fs::path log = runLog(plan, run);
+  if (beacon.what[0] == '\0' && !beacon.running.load() && !WIFSIGNALED(status)) return {lastLine(log), ""};
+  Failure failure;
+  if (beacon.what[0] != '\0') {
+    failure.death = beacon.what;
+    failure.record = beacon.verdict;
+  } else {
+    failure.death = crash::endText(status) + (WIFEXITED(status) ? " during the run" : "");
+    failure.record = crash::verdictText(beacon, failure.death);
+  }
+  const std::string last = lastLine(log, beacon.verdict[0] != '\0' ? "jamlab: " + std::string(beacon.verdict) : "");
+  if (!last.empty()) failure.record += "; its log's last line: " + last;
+  std::error_code ignored;  // the record is in results.csv all the same
+  fs::create_directories(markerOf(plan, run).parent_path(), ignored);
+  std::ofstream(markerOf(plan, run)) << failure.record << '\n';
+  return failure;
+}
+
+// "robots=4: killed by signal 11 (SIGSEGV); robots=7: aborted (SIGABRT)", at most three.
+std::string deathsText(const SweepPlan& plan, const std::map<std::size_t, std::string>& deaths) {
+  std::string text;
+  std::size_t listed = 0;
+  for (const auto& [run, death] : deaths) {
+    if (listed++ == 3) return text + fmt::format("; {} more", deaths.size() - 3);
+    text += fmt::format("{}{}: {}", text.empty() ? "" : "; ", plan.runs[run].name, death);
+  }
+  return text;
+}
+
 }  // namespace
+
+std::string deathRecord(const SweepPlan& plan, std::size_t run) { return lastLine(markerOf(plan, run)); }
+
+std::string failedText(const SweepPlan& plan, const WorkerOutcome& outcome) {
+  if (outcome.deaths.empty()) return fmt::format("{} failed", outcome.errors.size());
+  return fmt::format("{} failed ({})", outcome.errors.size(), deathsText(plan, outcome.deaths));
+}
 
 // Collects the finished runs' summaries into results.csv, written whole and renamed into place.
 // Its last column names each run's directory (relative to the sweep's), so that nothing
@@ -355,7 +412,9 @@ WorkerOutcome runWorkers(const SweepPlan& plan, const std::vector<std::size_t>& 
   while ((next < todo.size() || !running.empty()) && !interrupted) {
     while (next < todo.size() && static_cast<int>(running.size()) < workers) {
       const std::size_t k = todo[next++];
-      running.push_back({startRun(plan, plan.runs[k], run_command, runLog(plan, k)), k, std::chrono::steady_clock::now()});
+      crash::SharedBeacon beacon;
+      const pid_t pid = startRun(plan, plan.runs[k], run_command, runLog(plan, k), beacon);
+      running.push_back({pid, k, std::chrono::steady_clock::now(), std::move(beacon)});
     }
     int status = 0;
     const pid_t pid = waitpid(-1, &status, 0);
@@ -364,12 +423,14 @@ WorkerOutcome runWorkers(const SweepPlan& plan, const std::vector<std::size_t>& 
     if (it == running.end()) continue;
     busy_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - it->started).count();
     const std::size_t k = it->run;
-    running.erase(it);
     ++done;
     if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-      errors[k] = lastLine(runLog(plan, k));
+      const Failure failure = failureOf(plan, k, status, it->beacon.get());
+      errors[k] = failure.record;
+      if (!failure.death.empty()) outcome.deaths[k] = failure.death;
       fmt::print(stderr, "sweep {}: run {} failed: {}\n", name, plan.runs[k].name, errors[k]);
     }
+    running.erase(it);
     progress();
   }
   if (interrupted) {
@@ -394,7 +455,7 @@ int runSweep(const SweepPlan& plan, int workers, const RunCommand& run_command) 
     return 130;
   }
   writeResults(plan, outcome.errors);
-  fmt::print(stderr, "sweep {}: {} runs, {} failed -> {}\n", name, plan.runs.size(), outcome.errors.size(),
+  fmt::print(stderr, "sweep {}: {} runs, {} -> {}\n", name, plan.runs.size(), failedText(plan, outcome),
              (plan.out / "results.csv").string());
   return outcome.errors.empty() ? 0 : 1;
 }

@@ -110,11 +110,22 @@ std::string progressLine(const std::string& sweep_name, const Progress& progress
 // before) as done. SIGINT or SIGTERM stop it: the runs
 // under way are stopped (each removes its partial directory) and `interrupted` is set.
 struct WorkerOutcome {
-  std::map<std::size_t, std::string> errors;  // runs that exited non-zero: their log's last line
+  // Runs that exited non-zero: their log's last line; or, for a worker that died during its
+  // run, how, when, in which law and its log's last line (the record in its marker).
+  std::map<std::size_t, std::string> errors;
+  std::map<std::size_t, std::string> deaths;  // of those, the workers that died: how ("aborted (SIGABRT)")
   bool interrupted = false;
 };
 WorkerOutcome runWorkers(const SweepPlan& plan, const std::vector<std::size_t>& todo, std::size_t skipped,
                          std::size_t redone, int workers, const RunCommand& run_command);
+
+// "2 failed (robots=4: killed by signal 11 (SIGSEGV))": the failed runs of a summary line,
+// with how each worker that died did (three at most; results.csv has every record).
+std::string failedText(const SweepPlan& plan, const WorkerOutcome& outcome);
+
+// The record a run's worker left in its partial directory when it died (the sweep's or a
+// Slurm task's): how, when, in which law, its log's last line. Empty if there is none.
+std::string deathRecord(const SweepPlan& plan, std::size_t run);
 
 // Collects the finished runs' summaries into results.csv, written whole and renamed into
 // place. Its last column names each run's directory (relative to the sweep's), so that

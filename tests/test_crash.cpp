@@ -1,0 +1,177 @@
+// A run that dies says how (common/crash_report.hpp), through the binary: a C law that
+// segfaults or aborts, a Python law that calls os._exit or crashes inside a C extension. A
+// single `jamlab run` prints one line naming how, the simulated time and the law, dies as the
+// signal has it, and leaves <out>.partial with the marker unfinished.txt, which the next run
+// to <out> replaces; a sweep records the same reason with its worker's last log line in
+// results.csv's error, its marker and its lines on stderr, and its other runs complete.
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "test_support.hpp"
+
+namespace jamlab {
+namespace {
+
+namespace fs = std::filesystem;
+using jamlab::testing::readFile;
+using jamlab::testing::ScratchDirectory;
+using jamlab::testing::writeFile;
+
+const std::string kPlugin = JAMLAB_FAULTY_LAW;
+const std::string kScript = std::string(JAMLAB_SOURCE_DIR) + "/tests/laws/faulty_law.py";
+const std::string kPluginLaw = "plugin:" + kPlugin;
+const std::string kPythonLaw = "python:" + kScript + ":FaultyLaw";
+
+// A small circuit: 4 robots, one lap at 1 m/s takes 120 s simulated.
+constexpr const char* kExperiment = "[circuit]\nrobots = 4\nlaps = 1\n[output]\ntrajectory = false\n";
+
+struct Ended {
+  int wait_status;  // waitpid's: exited or killed by a signal
+  std::string stderr_text;
+};
+
+// The binary itself, not through a shell, so that a death by a signal is seen as one.
+Ended runBinary(const ScratchDirectory& dir, const std::vector<std::string>& arguments) {
+  const fs::path err = dir / "stderr";
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const int fd = open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    dup2(fd, STDERR_FILENO);
+    const int null = open("/dev/null", O_WRONLY);
+    dup2(null, STDOUT_FILENO);
+    std::vector<char*> argv{const_cast<char*>(JAMLAB_BINARY)};
+    for (const std::string& a : arguments) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    execv(JAMLAB_BINARY, argv.data());
+    _exit(127);
+  }
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return {status, readFile(err)};
+}
+
+std::vector<std::string> runArguments(const ScratchDirectory& dir, const std::string& law,
+                                      const std::vector<std::string>& sets) {
+  writeFile(dir / "exp.toml", kExperiment);
+  std::vector<std::string> arguments{"run", (dir / "exp.toml").string(), "--out", (dir / "run").string(),
+                                     "--set", "control=" + law};
+  for (const std::string& s : sets) {
+    arguments.push_back("--set");
+    arguments.push_back(s);
+  }
+  return arguments;
+}
+
+std::vector<std::string> lines(const std::string& text) {
+  std::vector<std::string> result;
+  std::size_t start = 0;
+  for (std::size_t end = text.find('\n'); end != std::string::npos; end = text.find('\n', start)) {
+    result.push_back(text.substr(start, end - start));
+    start = end + 1;
+  }
+  return result;
+}
+
+struct RunCrash {
+  std::string name;
+  std::string law;
+  std::string set;            // what makes the law break at t = 3 s
+  std::string law_said;       // the law's own last line on stderr
+  std::string what;           // how jamlab says the run ended
+  bool by_signal;
+  int number;                 // the signal, or the exit status
+};
+
+void PrintTo(const RunCrash& c, std::ostream* out) { *out << c.name; }
+
+const RunCrash kCrashes[] = {
+    {"PluginSegfault", kPluginLaw, "law.segfault_at=3", "faulty_law: dereferencing a null pointer at t = 3 s",
+     "killed by signal 11 (SIGSEGV)", true, SIGSEGV},
+    {"PluginAbort", kPluginLaw, "law.abort_at=3", "faulty_law: calling abort() at t = 3 s", "aborted (SIGABRT)", true,
+     SIGABRT},
+    {"PythonOsExit", kPythonLaw, "law.exit_at=3", "faulty_law.py: calling os._exit(3) at t = 3 s",
+     "exited with status 3 (os._exit in the law)", false, 3},
+    {"PythonCrashInACExtension", kPythonLaw, "law.crash_at=3", "faulty_law.py: reading address 0 at t = 3 s",
+     "killed by signal 11 (SIGSEGV)", true, SIGSEGV},
+};
+
+class RunCrashes : public ::testing::TestWithParam<RunCrash> {};
+
+TEST_P(RunCrashes, SayHowWhenAndInWhichLawAndTheNextRunReplacesThePartialDirectory) {
+  const RunCrash& c = GetParam();
+  ScratchDirectory dir;
+  const Ended ended = runBinary(dir, runArguments(dir, c.law, {c.set}));
+  if (c.by_signal) {
+    ASSERT_TRUE(WIFSIGNALED(ended.wait_status)) << ended.stderr_text;
+    EXPECT_EQ(WTERMSIG(ended.wait_status), c.number);
+  } else {
+    ASSERT_TRUE(WIFEXITED(ended.wait_status)) << ended.stderr_text;
+    EXPECT_EQ(WEXITSTATUS(ended.wait_status), c.number);
+  }
+  const std::string verdict = c.what + " at t = 3 s simulated, law " + c.law;
+  const std::vector<std::string> said = lines(ended.stderr_text);
+  ASSERT_GE(said.size(), 2u) << ended.stderr_text;
+  EXPECT_EQ(said[said.size() - 2], c.law_said);
+  EXPECT_EQ(said.back(), "jamlab: " + verdict + "; the partial run is in " + (dir / "run.partial").string());
+  EXPECT_EQ(readFile(dir / "run.partial" / "unfinished.txt"), verdict + "\n");
+  EXPECT_FALSE(fs::exists(dir / "run"));
+
+  // The same run without the fault completes at the same --out; nothing of the crash is left.
+  const Ended clean = runBinary(dir, runArguments(dir, c.law, {}));
+  ASSERT_TRUE(WIFEXITED(clean.wait_status)) << clean.stderr_text;
+  EXPECT_EQ(WEXITSTATUS(clean.wait_status), 0) << clean.stderr_text;
+  EXPECT_FALSE(fs::exists(dir / "run.partial"));
+  EXPECT_FALSE(fs::exists(dir / "run" / "unfinished.txt"));
+  EXPECT_EQ(nlohmann::json::parse(readFile(dir / "run" / "summary.json"))["results"]["status"], "completed");
+}
+
+INSTANTIATE_TEST_SUITE_P(Faults, RunCrashes, ::testing::ValuesIn(kCrashes),
+                         [](const auto& info) { return info.param.name; });
+
+// A sweep of two runs, one breaking at t = 3 s: it completes the other, exits 1, and says how
+// the worker died, when, in which law and the worker's last line in results.csv's error, on
+// stderr, in its summary line and in the run's marker.
+class SweepCrashes : public ::testing::TestWithParam<RunCrash> {};
+
+TEST_P(SweepCrashes, RecordHowWhenInWhichLawAndTheLogsLastLine) {
+  const RunCrash& c = GetParam();
+  ScratchDirectory dir;
+  writeFile(dir / "base.toml", kExperiment);
+  const std::string key = c.set.substr(0, c.set.find('='));
+  writeFile(dir / "sweep.toml", "experiment = \"base.toml\"\n[set]\ncontrol = \"" + c.law + "\"\n[[vary]]\nkey = \"" +
+                                    key + "\"\nvalues = [1000.0, 3.0]\n");
+  const Ended ended = runBinary(dir, {"sweep", (dir / "sweep.toml").string(), "-j", "2", "--out", (dir / "out").string()});
+  ASSERT_TRUE(WIFEXITED(ended.wait_status)) << ended.stderr_text;
+  EXPECT_EQ(WEXITSTATUS(ended.wait_status), 1) << ended.stderr_text;
+
+  const std::string parameter = key.substr(key.find('.') + 1);
+  const std::string crashed = parameter + "=3.0";
+  const std::string record =
+      c.what + " at t = 3 s simulated, law " + c.law + "; its log's last line: " + c.law_said;
+  const std::string csv = readFile(dir / "out" / "results.csv");
+  EXPECT_NE(csv.find("\n1000.0,completed,"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("\n3.0,failed,"), std::string::npos) << csv;
+  EXPECT_NE(csv.find(",\"" + record + "\",runs/" + crashed + "\n"), std::string::npos) << csv;  // quoted: it holds commas
+  EXPECT_EQ(readFile(dir / "out" / "runs" / (crashed + ".partial") / "unfinished.txt"), record + "\n");
+  EXPECT_NE(ended.stderr_text.find("sweep sweep: run " + crashed + " failed: " + record + "\n"), std::string::npos)
+      << ended.stderr_text;
+  EXPECT_NE(ended.stderr_text.find("sweep sweep: 2 runs, 1 failed (" + crashed + ": " + c.what + ") -> "),
+            std::string::npos)
+      << ended.stderr_text;
+}
+
+INSTANTIATE_TEST_SUITE_P(Faults, SweepCrashes, ::testing::ValuesIn(kCrashes),
+                         [](const auto& info) { return info.param.name; });
+
+}  // namespace
+}  // namespace jamlab
