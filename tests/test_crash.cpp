@@ -13,6 +13,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -45,6 +46,11 @@ Ended runBinary(const ScratchDirectory& dir, const std::vector<std::string>& arg
   const fs::path err = dir / "stderr";
   const pid_t pid = fork();
   if (pid == 0) {
+    // In the sanitized build, AddressSanitizer would take the faults over from jamlab's
+    // handler and exit 1 with its own report; here the signal is what is tested.
+    const char* asan = std::getenv("ASAN_OPTIONS");
+    const std::string options = std::string(asan ? asan : "") + ":handle_segv=0:handle_sigbus=0:handle_sigfpe=0:handle_sigill=0";
+    setenv("ASAN_OPTIONS", options.c_str(), 1);
     const int fd = open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     dup2(fd, STDERR_FILENO);
     const int null = open("/dev/null", O_WRONLY);
@@ -93,6 +99,7 @@ struct RunCrash {
 };
 
 void PrintTo(const RunCrash& c, std::ostream* out) { *out << c.name; }
+std::string caseName(const ::testing::TestParamInfo<RunCrash>& tested) { return tested.param.name; }
 
 const RunCrash kCrashes[] = {
     {"PluginSegfault", kPluginLaw, "law.segfault_at=3", "faulty_law: dereferencing a null pointer at t = 3 s",
@@ -135,8 +142,7 @@ TEST_P(RunCrashes, SayHowWhenAndInWhichLawAndTheNextRunReplacesThePartialDirecto
   EXPECT_EQ(nlohmann::json::parse(readFile(dir / "run" / "summary.json"))["results"]["status"], "completed");
 }
 
-INSTANTIATE_TEST_SUITE_P(Faults, RunCrashes, ::testing::ValuesIn(kCrashes),
-                         [](const auto& info) { return info.param.name; });
+INSTANTIATE_TEST_SUITE_P(Faults, RunCrashes, ::testing::ValuesIn(kCrashes), caseName);
 
 // A sweep of two runs, one breaking at t = 3 s: it completes the other, exits 1, and says how
 // the worker died, when, in which law and the worker's last line in results.csv's error, on
@@ -170,8 +176,7 @@ TEST_P(SweepCrashes, RecordHowWhenInWhichLawAndTheLogsLastLine) {
       << ended.stderr_text;
 }
 
-INSTANTIATE_TEST_SUITE_P(Faults, SweepCrashes, ::testing::ValuesIn(kCrashes),
-                         [](const auto& info) { return info.param.name; });
+INSTANTIATE_TEST_SUITE_P(Faults, SweepCrashes, ::testing::ValuesIn(kCrashes), caseName);
 
 }  // namespace
 }  // namespace jamlab

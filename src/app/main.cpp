@@ -8,7 +8,8 @@
 //   jamlab --version
 //
 // Exit status: 0 done; 2 bad input (nothing written); 1 the run failed (its directory
-// says why); 128 + the signal's number when SIGINT or SIGTERM stopped it (nothing written).
+// says why); 128 + the signal's number when SIGINT or SIGTERM stopped it (nothing written),
+// or when a fatal signal killed it (<out>.partial/unfinished.txt says how, when, which law).
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
