@@ -78,16 +78,6 @@ std::vector<std::string> runArguments(const ScratchDirectory& dir, const std::st
   return arguments;
 }
 
-std::vector<std::string> lines(const std::string& text) {
-  std::vector<std::string> result;
-  std::size_t start = 0;
-  for (std::size_t end = text.find('\n'); end != std::string::npos; end = text.find('\n', start)) {
-    result.push_back(text.substr(start, end - start));
-    start = end + 1;
-  }
-  return result;
-}
-
 struct RunCrash {
   std::string name;
   std::string law;
@@ -126,10 +116,11 @@ TEST_P(RunCrashes, SayHowWhenAndInWhichLawAndTheNextRunReplacesThePartialDirecto
     EXPECT_EQ(WEXITSTATUS(ended.wait_status), c.number);
   }
   const std::string verdict = c.what + " at t = 3 s simulated, law " + c.law;
-  const std::vector<std::string> said = lines(ended.stderr_text);
-  ASSERT_GE(said.size(), 2u) << ended.stderr_text;
-  EXPECT_EQ(said[said.size() - 2], c.law_said);
-  EXPECT_EQ(said.back(), "jamlab: " + verdict + "; the partial run is in " + (dir / "run.partial").string());
+  // The law's last words, then jamlab's one line.
+  const std::string said =
+      c.law_said + "\njamlab: " + verdict + "; the partial run is in " + (dir / "run.partial").string() + "\n";
+  ASSERT_GE(ended.stderr_text.size(), said.size()) << ended.stderr_text;
+  EXPECT_EQ(ended.stderr_text.substr(ended.stderr_text.size() - said.size()), said);
   EXPECT_EQ(readFile(dir / "run.partial" / "unfinished.txt"), verdict + "\n");
   EXPECT_FALSE(fs::exists(dir / "run"));
 

@@ -23,6 +23,7 @@
 
 #include "common/crash_report.hpp"
 #include "common/errors.hpp"
+#include "common/interrupt.hpp"
 #include "common/last_line.hpp"
 #include "config/experiment.hpp"
 #include "config/toml_input.hpp"
@@ -98,9 +99,6 @@ struct Worker {
   std::chrono::steady_clock::time_point started;
   crash::SharedBeacon beacon;  // what the worker's run was doing, readable once it is gone
 };
-
-volatile std::sig_atomic_t interrupted = 0;
-extern "C" void stopSweep(int) { interrupted = 1; }
 
 pid_t startRun(const SweepPlan& plan, const SweepRun& run, const RunCommand& run_command, const fs::path& log,
                const crash::SharedBeacon& beacon) {
@@ -421,9 +419,7 @@ WorkerOutcome runWorkers(const SweepPlan& plan, const std::vector<std::size_t>& 
                          std::size_t redone, int workers, const RunCommand& run_command) {
   fs::create_directories(plan.out / "logs");
 
-  interrupted = 0;
-  std::signal(SIGINT, stopSweep);
-  std::signal(SIGTERM, stopSweep);
+  interrupt::install(interrupt::SecondSignal::is_caught);
   const std::string name = plan.source.stem().string();
   std::vector<Worker> running;
   WorkerOutcome outcome;
@@ -440,7 +436,7 @@ WorkerOutcome runWorkers(const SweepPlan& plan, const std::vector<std::size_t>& 
                                    skipped, eta, redone}));
   };
   progress();
-  while ((next < todo.size() || !running.empty()) && !interrupted) {
+  while ((next < todo.size() || !running.empty()) && !interrupt::requested()) {
     while (next < todo.size() && static_cast<int>(running.size()) < workers) {
       const std::size_t k = todo[next++];
       crash::SharedBeacon beacon;
@@ -464,7 +460,7 @@ WorkerOutcome runWorkers(const SweepPlan& plan, const std::vector<std::size_t>& 
     running.erase(it);
     progress();
   }
-  if (interrupted) {
+  if (interrupt::requested()) {
     for (const Worker& w : running) kill(w.pid, SIGTERM);
     for (const Worker& w : running) waitpid(w.pid, nullptr, 0);
     outcome.interrupted = true;
