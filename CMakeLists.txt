@@ -24,6 +24,7 @@ find_package(tomlplusplus REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(LibXml2 REQUIRED)  # reading a loop's lengths from its SUMO network
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)  # SHA-256 of a user law's library or script (summary.json)
+find_package(Threads REQUIRED)  # the thread that watches a run's --run-timeout and --run-memory
 # Python laws (control = "python:..."): CPython embedded through pybind11. Debian's python3
 # by default, the one python3-numpy installs numpy for (a python3 earlier on PATH, pyenv's
 # say, may have no numpy).

@@ -1,7 +1,7 @@
 # What every layer may use: what a run process says when it dies (common/crash_report.hpp).
-add_library(jamlab_common common/crash_report.cpp)
+add_library(jamlab_common common/crash_report.cpp common/run_limits.cpp)
 target_include_directories(jamlab_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(jamlab_common PRIVATE jamlab_settings)
+target_link_libraries(jamlab_common PRIVATE fmt::fmt Threads::Threads jamlab_settings)
 
 # The pure control library: the laws, the forward control area, the acceleration profile,
 # and the robot's own behaviour applied to the law's commands.

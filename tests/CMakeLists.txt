@@ -77,8 +77,9 @@ target_include_directories(jamlab_slurm_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR
 target_link_libraries(jamlab_slurm_tests PRIVATE GTest::gtest_main fmt::fmt jamlab_settings)
 target_compile_definitions(jamlab_slurm_tests PRIVATE
   JAMLAB_BINARY="$<TARGET_FILE:jamlab>"
-  JAMLAB_SLURM_CONF="${JAMLAB_SLURM_CLUSTER}/slurm.conf")
-add_dependencies(jamlab_slurm_tests jamlab)
+  JAMLAB_SLURM_CONF="${JAMLAB_SLURM_CLUSTER}/slurm.conf"
+  JAMLAB_FAULTY_LAW="$<TARGET_FILE:faulty_law>")
+add_dependencies(jamlab_slurm_tests jamlab faulty_law)
 gtest_discover_tests(jamlab_slurm_tests PROPERTIES LABELS slurm FIXTURES_REQUIRED slurm_cluster
                      ENVIRONMENT "SUMO_HOME=${SUMO_HOME}" DISCOVERY_TIMEOUT 60)
 

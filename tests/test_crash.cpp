@@ -15,6 +15,7 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <regex>
 #include <string>
 #include <vector>
 
@@ -67,7 +68,7 @@ Ended runBinary(const ScratchDirectory& dir, const std::vector<std::string>& arg
 }
 
 std::vector<std::string> runArguments(const ScratchDirectory& dir, const std::string& law,
-                                      const std::vector<std::string>& sets) {
+                                      const std::vector<std::string>& sets, const std::vector<std::string>& options) {
   writeFile(dir / "exp.toml", kExperiment);
   std::vector<std::string> arguments{"run", (dir / "exp.toml").string(), "--out", (dir / "run").string(),
                                      "--set", "control=" + law};
@@ -75,6 +76,18 @@ std::vector<std::string> runArguments(const ScratchDirectory& dir, const std::st
     arguments.push_back("--set");
     arguments.push_back(s);
   }
+  arguments.insert(arguments.end(), options.begin(), options.end());
+  return arguments;
+}
+
+// A sweep of two runs of `law`, the second with `key` = 3.0 (the first, 1000.0, never gets there).
+std::vector<std::string> sweepArguments(const ScratchDirectory& dir, const std::string& law, const std::string& key,
+                                        const std::vector<std::string>& options) {
+  writeFile(dir / "base.toml", kExperiment);
+  writeFile(dir / "sweep.toml", "experiment = \"base.toml\"\n[set]\ncontrol = \"" + law + "\"\n[[vary]]\nkey = \"" +
+                                    key + "\"\nvalues = [1000.0, 3.0]\n");
+  std::vector<std::string> arguments{"sweep", (dir / "sweep.toml").string(), "-j", "2", "--out", (dir / "out").string()};
+  arguments.insert(arguments.end(), options.begin(), options.end());
   return arguments;
 }
 
@@ -86,6 +99,7 @@ struct RunCrash {
   std::string what;           // how jamlab says the run ended
   bool by_signal;
   int number;                 // the signal, or the exit status
+  std::vector<std::string> options = {};  // of `jamlab run` and `jamlab sweep`
 };
 
 void PrintTo(const RunCrash& c, std::ostream* out) { *out << c.name; }
@@ -100,6 +114,9 @@ const RunCrash kCrashes[] = {
      "exited with status 3 (os._exit in the law)", false, 3},
     {"PythonCrashInACExtension", kPythonLaw, "law.crash_at=3", "faulty_law.py: reading address 0 at t = 3 s",
      "killed by signal 11 (SIGSEGV)", true, SIGSEGV},
+    // Long enough for the run to get to its hang on a loaded machine, and the sweep's other run to end.
+    {"PluginHangPastTheTimeout", kPluginLaw, "law.hang_at=3", "faulty_law: hanging at t = 3 s",
+     "stopped at its time limit (--run-timeout 10 s)", false, 124, {"--run-timeout", "10"}},
 };
 
 class RunCrashes : public ::testing::TestWithParam<RunCrash> {};
@@ -107,7 +124,7 @@ class RunCrashes : public ::testing::TestWithParam<RunCrash> {};
 TEST_P(RunCrashes, SayHowWhenAndInWhichLawAndTheNextRunReplacesThePartialDirectory) {
   const RunCrash& c = GetParam();
   ScratchDirectory dir;
-  const Ended ended = runBinary(dir, runArguments(dir, c.law, {c.set}));
+  const Ended ended = runBinary(dir, runArguments(dir, c.law, {c.set}, c.options));
   if (c.by_signal) {
     ASSERT_TRUE(WIFSIGNALED(ended.wait_status)) << ended.stderr_text;
     EXPECT_EQ(WTERMSIG(ended.wait_status), c.number);
@@ -125,7 +142,7 @@ TEST_P(RunCrashes, SayHowWhenAndInWhichLawAndTheNextRunReplacesThePartialDirecto
   EXPECT_FALSE(fs::exists(dir / "run"));
 
   // The same run without the fault completes at the same --out; nothing of the crash is left.
-  const Ended clean = runBinary(dir, runArguments(dir, c.law, {}));
+  const Ended clean = runBinary(dir, runArguments(dir, c.law, {}, c.options));
   ASSERT_TRUE(WIFEXITED(clean.wait_status)) << clean.stderr_text;
   EXPECT_EQ(WEXITSTATUS(clean.wait_status), 0) << clean.stderr_text;
   EXPECT_FALSE(fs::exists(dir / "run.partial"));
@@ -143,11 +160,8 @@ class SweepCrashes : public ::testing::TestWithParam<RunCrash> {};
 TEST_P(SweepCrashes, RecordHowWhenInWhichLawAndTheLogsLastLine) {
   const RunCrash& c = GetParam();
   ScratchDirectory dir;
-  writeFile(dir / "base.toml", kExperiment);
   const std::string key = c.set.substr(0, c.set.find('='));
-  writeFile(dir / "sweep.toml", "experiment = \"base.toml\"\n[set]\ncontrol = \"" + c.law + "\"\n[[vary]]\nkey = \"" +
-                                    key + "\"\nvalues = [1000.0, 3.0]\n");
-  const Ended ended = runBinary(dir, {"sweep", (dir / "sweep.toml").string(), "-j", "2", "--out", (dir / "out").string()});
+  const Ended ended = runBinary(dir, sweepArguments(dir, c.law, key, c.options));
   ASSERT_TRUE(WIFEXITED(ended.wait_status)) << ended.stderr_text;
   EXPECT_EQ(WEXITSTATUS(ended.wait_status), 1) << ended.stderr_text;
 
@@ -168,6 +182,60 @@ TEST_P(SweepCrashes, RecordHowWhenInWhichLawAndTheLogsLastLine) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Faults, SweepCrashes, ::testing::ValuesIn(kCrashes), caseName);
+
+// The law allocates and touches 16 MB per step from t = 3 s, up to 1 GB: the run passes
+// --run-memory 300M (a run of the law without it holds well under 300 MB) at some step.
+constexpr const char* kMemoryLimit = "300M";
+
+// "stopped at its memory limit (--run-memory 300M; 310 MB resident) at t = 4.2 s simulated,
+// law plugin:<law>", checked for what it says; the time and the memory at the stop.
+void expectStoppedAtTheMemoryLimit(const std::string& verdict) {
+  const std::regex pattern(R"(stopped at its memory limit \(--run-memory 300M; (\d+) MB resident\) at t = ([0-9.]+) s simulated, law )" +
+                           std::regex_replace(kPluginLaw, std::regex(R"([.^$|()\[\]{}*+?\\])"), R"(\$&)"));
+  std::smatch parts;
+  ASSERT_TRUE(std::regex_match(verdict, parts, pattern)) << verdict;
+  EXPECT_GE(std::stoi(parts[1]), 300);  // MB, rounded
+  EXPECT_GE(std::stod(parts[2]), 3.0);
+}
+
+TEST(RunLimits, APluginPastItsMemoryLimitIsStoppedAndTheNextRunReplacesIt) {
+  ScratchDirectory dir;
+  const std::vector<std::string> limit{"--run-memory", kMemoryLimit};
+  const Ended ended = runBinary(dir, runArguments(dir, kPluginLaw, {"law.grow_from=3"}, limit));
+  ASSERT_TRUE(WIFEXITED(ended.wait_status)) << ended.stderr_text;
+  EXPECT_EQ(WEXITSTATUS(ended.wait_status), 124) << ended.stderr_text;
+  const std::string marker = readFile(dir / "run.partial" / "unfinished.txt");
+  ASSERT_FALSE(marker.empty());
+  const std::string verdict = marker.substr(0, marker.size() - 1);
+  expectStoppedAtTheMemoryLimit(verdict);
+  EXPECT_EQ(ended.stderr_text, "jamlab: " + verdict + "; the partial run is in " + (dir / "run.partial").string() + "\n");
+
+  const Ended clean = runBinary(dir, runArguments(dir, kPluginLaw, {}, limit));
+  ASSERT_TRUE(WIFEXITED(clean.wait_status)) << clean.stderr_text;
+  EXPECT_EQ(WEXITSTATUS(clean.wait_status), 0) << clean.stderr_text;
+  EXPECT_FALSE(fs::exists(dir / "run.partial"));
+}
+
+TEST(SweepLimits, AWorkerPastItsMemoryLimitIsStoppedAndRecorded) {
+  ScratchDirectory dir;
+  const Ended ended = runBinary(dir, sweepArguments(dir, kPluginLaw, "law.grow_from", {"--run-memory", kMemoryLimit}));
+  ASSERT_TRUE(WIFEXITED(ended.wait_status)) << ended.stderr_text;
+  EXPECT_EQ(WEXITSTATUS(ended.wait_status), 1) << ended.stderr_text;
+  const std::string csv = readFile(dir / "out" / "results.csv");
+  EXPECT_NE(csv.find("\n1000.0,completed,"), std::string::npos) << csv;
+  const std::string marker = readFile(dir / "out" / "runs" / "grow_from=3.0.partial" / "unfinished.txt");
+  ASSERT_FALSE(marker.empty());
+  const std::string record = marker.substr(0, marker.size() - 1);  // the law printed nothing: no log line to add
+  expectStoppedAtTheMemoryLimit(record);
+  EXPECT_NE(csv.find("\n3.0,failed,"), std::string::npos) << csv;
+  EXPECT_NE(csv.find(",\"" + record + "\",runs/grow_from=3.0\n"), std::string::npos) << csv;
+  EXPECT_NE(ended.stderr_text.find("sweep sweep: run grow_from=3.0 failed: " + record + "\n"), std::string::npos)
+      << ended.stderr_text;
+  EXPECT_NE(ended.stderr_text.find("sweep sweep: 2 runs, 1 failed (grow_from=3.0: stopped at its memory limit "
+                                   "(--run-memory 300M; "),
+            std::string::npos)
+      << ended.stderr_text;
+}
 
 }  // namespace
 }  // namespace jamlab

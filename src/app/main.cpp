@@ -1,7 +1,8 @@
 // jamlab: experiments on congestion of circulating robots, driven through SUMO.
 //
 //   jamlab run experiments/<name>.toml [--set key=value]... [--out DIR] [--gui [--gui-delay MS]]
-//   jamlab sweep experiments/<sweep>.toml [-j N] [--out DIR] [--check]
+//              [--run-timeout S] [--run-memory SIZE]
+//   jamlab sweep experiments/<sweep>.toml [-j N] [--out DIR] [--check] [--run-timeout S] [--run-memory SIZE]
 //   jamlab fit experiments/fit/<study>.toml [--trials N] [-j N] [--out DIR] [--slurm ...]
 //   jamlab analyze trajectories.csv [--perimeter M] [--slow-speed V] [--cluster-gap G] [--min-duration T]
 //                  [--min-size N] [--braking B] [--from T0] [--until T1] [--json]
@@ -9,7 +10,8 @@
 //
 // Exit status: 0 done; 2 bad input (nothing written); 1 the run failed (its directory
 // says why); 128 + the signal's number when SIGINT or SIGTERM stopped it (nothing written),
-// or when a fatal signal killed it (<out>.partial/unfinished.txt says how, when, which law).
+// or when a fatal signal killed it (<out>.partial/unfinished.txt says how, when, which law);
+// 124 when --run-timeout or --run-memory stopped it (the same file says which).
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
@@ -28,6 +30,7 @@
 #include "common/crash_report.hpp"
 #include "common/errors.hpp"
 #include "common/parse_number.hpp"
+#include "common/run_limits.hpp"
 #include "output/summary.hpp"
 #include "sumo/session.hpp"
 #include "sweep/slurm.hpp"
@@ -129,6 +132,29 @@ int main(int argc, char** argv) {
         zero_allowed ? "NONNEGATIVE" : "POSITIVE");
   };
 
+  // A run's limits, for `jamlab run` and each run of a sweep alike (common/run_limits.hpp).
+  RunLimits sweep_limits;
+  for (auto [command, limits] : {std::pair{run, &request.limits}, std::pair{sweep, &sweep_limits}}) {
+    command->add_option("--run-timeout", limits->timeout,
+                        "Stop a run after this many s of wall time, exit 124 (default: no limit)")
+        ->check(positive("s"));
+    command
+        ->add_option_function<std::string>(
+            "--run-memory",
+            [limits](const std::string& text) {
+              limits->memory = parseMemorySize(text).value_or(0);
+              limits->memory_text = text;
+            },
+            "Stop a run whose resident memory passes this, e.g. 512M, 2G (K, M, G, T; MB without), exit 124 "
+            "(default: no limit)")
+        ->check(CLI::Validator(
+            [](std::string& text) {
+              return parseMemorySize(text) ? std::string()
+                                           : fmt::format("must be a size such as 512M or 2G, got '{}'", text);
+            },
+            "SIZE"));
+  }
+
   app::AnalyzeRequest analysis_request;
   CLI::App* analyze = app.add_subcommand("analyze", "Jam metrics of any trajectories.csv");
   analyze->add_option("trajectory", analysis_request.trajectory, "trajectories.csv of a run")
@@ -200,9 +226,12 @@ int main(int argc, char** argv) {
           sweep_file, sweep_out, slurm_task >= 0 ? sweep::RunCheck::none : sweep::RunCheck::every_run);
       plan.prune = prune;
       // Each run in a forked worker, exactly as `jamlab run` would do it.
-      const sweep::RunCommand run_in_worker = [](const sweep::RunArguments& a) {
-        return app::withErrorsReported([&] { return app::runInterruptibly({a.experiment, a.overrides, a.override_base, a.out, {}}); });
+      const sweep::RunCommand run_in_worker = [&sweep_limits](const sweep::RunArguments& a) {
+        return app::withErrorsReported([&] {
+          return app::runInterruptibly({a.experiment, a.overrides, a.override_base, a.out, {}, sweep_limits});
+        });
       };
+      slurm.run_limits = sweep_limits;
       if (check_only) {
         fmt::print("{}: {} runs, every configuration valid\n", sweep_file.string(), plan.runs.size());
         return 0;

@@ -80,6 +80,7 @@ int runCommand(const RunRequest& request) {
 int runInterruptibly(const RunRequest& request) {
   // SecondSignal::kills: a second Ctrl-C ends a run that no longer gets to its next step.
   interrupt::install(interrupt::SecondSignal::kills);
+  watchRunLimits(request.limits);
   return runCommand(request);
 }
 

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "common/run_limits.hpp"
 #include "sumo/session.hpp"
 
 namespace jamlab::app {
@@ -16,10 +17,12 @@ struct RunRequest {
   std::filesystem::path override_base;  // relative paths in overrides: the current directory when empty
   std::filesystem::path out;            // default runs/<experiment name>
   sumo::LiveView live_view;
+  RunLimits limits;  // --run-timeout, --run-memory; none by default
 };
 
 // Runs the request, stopping cleanly at the end of a step on SIGINT or SIGTERM (a second
-// one kills at once). Throws InputError for bad input.
+// one kills at once), and ending the process with exit status 124 past a limit it sets
+// (common/run_limits.hpp). Throws InputError for bad input.
 int runInterruptibly(const RunRequest& request);
 
 }  // namespace jamlab::app

@@ -144,8 +144,8 @@ int runTask(const SweepPlan& plan, long task, int runs_per_task, int workers, co
     fmt::print(stderr, "sweep {}: interrupted; resubmitting the sweep runs what is missing\n", name);
     return 130;
   }
-  fmt::print(stderr, "sweep {}: runs {} to {}, {} run here, {} failed\n", name, from, to - 1, todo.size(),
-             outcome.errors.size());
+  fmt::print(stderr, "sweep {}: runs {} to {}, {} run here, {}\n", name, from, to - 1, todo.size(),
+             failedText(plan, outcome));
   return outcome.errors.empty() ? 0 : 1;
 }
 

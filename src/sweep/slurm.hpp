@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "common/run_limits.hpp"
 #include "sweep/sweep.hpp"
 
 namespace jamlab::sweep::slurm {
@@ -31,6 +32,7 @@ struct SlurmOptions {
   bool dry_run = false;                       // write the batch script only
   bool wait = false;                          // follow the array, then write results.csv
   double poll_seconds = 10.0;                 // s between squeue queries while waiting
+  RunLimits run_limits;                       // --run-timeout, --run-memory of each run, handed to the tasks
 };
 
 // `jamlab sweep FILE --slurm`: submits the unfinished runs as one array (or, with dry_run,

@@ -88,10 +88,15 @@ std::string batchScript(const SweepPlan& plan, const SlurmOptions& options, cons
   if (const char* sumo_home = std::getenv("SUMO_HOME")) {
     script += fmt::format("export SUMO_HOME={}\n", shellQuoted(sumo_home));
   }
+  std::string limits;
+  for (const std::string& argument : options.run_limits.arguments()) {
+    limits += ' ';
+    limits += shellQuoted(argument);
+  }
   script += fmt::format(
-      "exec {} sweep {} --out {} --slurm-task \"$SLURM_ARRAY_TASK_ID\" --runs-per-task {} -j \"${{SLURM_CPUS_PER_TASK:-1}}\"\n",
+      "exec {} sweep {} --out {} --slurm-task \"$SLURM_ARRAY_TASK_ID\" --runs-per-task {} -j \"${{SLURM_CPUS_PER_TASK:-1}}\"{}\n",
       shellQuoted(fs::absolute(jamlab_binary).string()), shellQuoted(source.string()), shellQuoted(out.string()),
-      options.runs_per_task);
+      options.runs_per_task, limits);
   return script;
 }
 

@@ -22,6 +22,15 @@ std::string describe(const JobRecord& job, long task, const TaskState& state) {
   return text;
 }
 
+// What a run its task ended without left to say: the record of its worker's death, which
+// its task wrote (how, when, in which law, the log's last line), else its log's last line.
+std::string runsOwnRecord(const SweepPlan& plan, std::size_t run) {
+  const std::string death = deathRecord(plan, run);
+  if (!death.empty()) return death;
+  const std::string last = lastLine(runLog(plan, run));
+  return last.empty() ? "did not start" : last;
+}
+
 }  // namespace
 
 Tally tally(const SweepPlan& plan, const std::optional<JobRecord>& job, const ArrayState& array) {
@@ -63,10 +72,9 @@ Tally tally(const SweepPlan& plan, const std::optional<JobRecord>& job, const Ar
     if (state == array.tasks.end()) {
       // Slurm keeps no record of a pending array task that is cancelled, and forgets ended
       // ones after MinJobAge where there is no accounting.
-      const std::string last = lastLine(runLog(plan, k));
       t.lost[k] = fmt::format("{} has no record in Slurm (cancelled before it started or ended longer ago than "
                               "Slurm keeps jobs); the run: {}",
-                              taskName(*job, task), last.empty() ? "did not start" : last);
+                              taskName(*job, task), runsOwnRecord(plan, k));
     } else if (isPending(state->second.state)) {
       ++t.progress.pending;
       t.active = true;
@@ -76,8 +84,7 @@ Tally tally(const SweepPlan& plan, const std::optional<JobRecord>& job, const Ar
       t.active = true;
       t.missing[k] = describe(*job, task, state->second);
     } else {
-      const std::string last = lastLine(runLog(plan, k));
-      t.lost[k] = describe(*job, task, state->second) + "; the run: " + (last.empty() ? "did not start" : last);
+      t.lost[k] = describe(*job, task, state->second) + "; the run: " + runsOwnRecord(plan, k);
     }
   }
   t.progress.failed = t.failed.size() + t.lost.size();

@@ -28,6 +28,7 @@ static const jamlab_law_parameter parameters[PARAMETER_COUNT] = {
 typedef struct faulty_law {
   double value[PARAMETER_COUNT];
   double grown_mb;
+  void* grown; /* the last block allocated, each holding the one before: kept, so never elided */
 } faulty_law;
 
 uint32_t jamlab_law_abi_version(void) { return JAMLAB_LAW_ABI_VERSION; }
@@ -69,9 +70,11 @@ static void breakAt(faulty_law* self, double t) {
   }
   if (t >= self->value[GROW_FROM] && self->grown_mb + self->value[GROW_MB] <= self->value[GROW_CAP_MB]) {
     const size_t bytes = (size_t)(self->value[GROW_MB] * 1024.0 * 1024.0);
-    char* block = malloc(bytes);
+    void** block = malloc(bytes);
     if (block) {
       memset(block, 1, bytes); /* resident, not only reserved; never freed */
+      block[0] = self->grown;
+      self->grown = block;
       self->grown_mb += self->value[GROW_MB];
     }
   }

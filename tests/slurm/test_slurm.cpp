@@ -123,6 +123,37 @@ TEST(SlurmSweep, ResultsAreByteIdenticalToALocalSweep) {
   EXPECT_EQ(withoutWallTime(readFile(dir / "slurm" / "results.csv")), local);
 }
 
+// A worker that segfaults inside an array task (tests/laws/faulty_law.c): the task records
+// its death as a local sweep does, `--wait` and `--collect` give the task's state with that
+// record (how, when, in which law, the log's last line), and the other run completes.
+TEST(SlurmSweep, AWorkerThatSegfaultsIsRecordedWithHowWhenAndInWhichLaw) {
+  ScratchDirectory dir;
+  const std::string law = std::string("plugin:") + JAMLAB_FAULTY_LAW;
+  writeFile(dir / "base.toml", "[circuit]\nrobots = 4\nlaps = 1\n[output]\ntrajectory = false\n");
+  writeFile(dir / "sweep.toml", "experiment = \"base.toml\"\n[set]\ncontrol = \"" + law +
+                                    "\"\n[[vary]]\nkey = \"law.segfault_at\"\nvalues = [1000.0, 3.0]\n");
+  const Outcome slurm = runJamlab(dir, "sweep " + sweepArguments(dir, "out") + " --slurm --wait --poll 1");
+  EXPECT_EQ(slurm.status, 1) << slurm.stderr_text;
+  const std::string job = jobId(dir / "out");
+  const std::string record = "killed by signal 11 (SIGSEGV) at t = 3 s simulated, law " + law +
+                             "; its log's last line: faulty_law: dereferencing a null pointer at t = 3 s";
+  const std::string csv = readFile(dir / "out" / "results.csv");
+  EXPECT_EQ(rowOf(csv, "1000.0,").rfind("1000.0,completed,", 0), 0u) << csv;
+  const std::string row = rowOf(csv, "3.0,");
+  EXPECT_EQ(row.rfind("3.0,failed,", 0), 0u) << csv;
+  EXPECT_NE(row.find(",\"Slurm task " + job + "_1 FAILED"), std::string::npos) << row;
+  EXPECT_NE(row.find("; the run: " + record + "\",runs/segfault_at=3.0"), std::string::npos) << row;
+  EXPECT_NE(slurm.stderr_text.find("; the run: " + record + "\n"), std::string::npos) << slurm.stderr_text;
+  EXPECT_NE(readFile(dir / "out" / "slurm" / (job + "_1.out"))
+                .find("task 1: runs 1 to 1, 1 run here, 1 failed (segfault_at=3.0: killed by signal 11 (SIGSEGV))"),
+            std::string::npos)
+      << readFile(dir / "out" / "slurm" / (job + "_1.out"));
+  // Collected later, the same record.
+  const Outcome collected = runJamlab(dir, "sweep " + sweepArguments(dir, "out") + " --collect");
+  EXPECT_EQ(collected.status, 1) << collected.stderr_text;
+  EXPECT_EQ(readFile(dir / "out" / "results.csv"), csv);
+}
+
 TEST(SlurmSweep, CancelledTasksAreReportedAndResubmissionRunsOnlyWhatIsMissing) {
   ScratchDirectory dir;
   writeSweep(dir, 600);  // runs of a few seconds, so that a cancel lands mid-run
