@@ -17,19 +17,15 @@
 #include <regex>
 #include <thread>
 
-#include "cli_support.hpp"
-#include "test_support.hpp"
+#include "support/csv.hpp"
+#include "support/jamlab_binary.hpp"
+#include "support/files.hpp"
 
 namespace jamlab {
 namespace {
 
 namespace fs = std::filesystem;
-using jamlab::testing::Outcome;
-using jamlab::testing::readFile;
-using jamlab::testing::runJamlab;
-using jamlab::testing::ScratchDirectory;
-using jamlab::testing::withoutWallTime;
-using jamlab::testing::writeFile;
+using namespace jamlab::testing;
 
 // The cluster the fixture started; every sbatch, squeue and scancel here and in jamlab finds it so.
 class SlurmCluster : public ::testing::Environment {
