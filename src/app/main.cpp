@@ -141,7 +141,7 @@ int main(int argc, char** argv) {
     command
         ->add_option_function<std::string>(
             "--run-memory",
-            [limits](const std::string& text) {
+            [limits = limits](const std::string& text) {  // clang 14 cannot capture a structured binding
               limits->memory = parseMemorySize(text).value_or(0);
               limits->memory_text = text;
             },
