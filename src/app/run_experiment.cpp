@@ -147,6 +147,7 @@ bool ExperimentRun::completeStep() {
 
 RunOutcome ExperimentRun::finish() {
   if (run_) {
+    for (std::string& warning : run_->warnings()) outcome_.warnings.push_back(std::move(warning));
     for (std::string& warning : scenario_->warnings(run_->step())) outcome_.warnings.push_back(std::move(warning));
   }
   outcome_.status = outcome_.error.empty() ? RunStatus::completed : RunStatus::failed;
