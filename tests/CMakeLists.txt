@@ -45,7 +45,11 @@ target_compile_definitions(jamlab_sumo_tests PRIVATE
 # A C++ law that throws out through the C ABI (tests/laws/throwing_law.cpp, sumo/app/test_faults.cpp).
 jamlab_add_law(throwing_law laws/throwing_law.cpp)
 target_compile_definitions(jamlab_sumo_tests PRIVATE JAMLAB_THROWING_LAW="$<TARGET_FILE:throwing_law>")
-add_dependencies(jamlab_sumo_tests jamlab follower_stopper throwing_law)
+# A C law and a Python law that crash, abort, exit, hang or grow mid-run (sumo/app/test_crash.cpp).
+jamlab_add_law(faulty_law laws/faulty_law.c)
+target_compile_options(faulty_law PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconversion)
+target_compile_definitions(jamlab_sumo_tests PRIVATE JAMLAB_FAULTY_LAW="$<TARGET_FILE:faulty_law>")
+add_dependencies(jamlab_sumo_tests jamlab follower_stopper throwing_law faulty_law)
 # The one-AV ring's FollowerStopper run (sumo/sim/test_fleet_sumo.cpp).
 target_compile_definitions(jamlab_sumo_tests PRIVATE JAMLAB_FOLLOWER_STOPPER="$<TARGET_FILE:follower_stopper>")
 gtest_discover_tests(jamlab_sumo_tests PROPERTIES LABELS sumo ENVIRONMENT "SUMO_HOME=${SUMO_HOME}" DISCOVERY_TIMEOUT 60)
@@ -74,8 +78,9 @@ target_include_directories(jamlab_slurm_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR
 target_link_libraries(jamlab_slurm_tests PRIVATE GTest::gtest_main fmt::fmt jamlab_settings)
 target_compile_definitions(jamlab_slurm_tests PRIVATE
   JAMLAB_BINARY="$<TARGET_FILE:jamlab>"
-  JAMLAB_SLURM_CONF="${JAMLAB_SLURM_CLUSTER}/slurm.conf")
-add_dependencies(jamlab_slurm_tests jamlab)
+  JAMLAB_SLURM_CONF="${JAMLAB_SLURM_CLUSTER}/slurm.conf"
+  JAMLAB_FAULTY_LAW="$<TARGET_FILE:faulty_law>")
+add_dependencies(jamlab_slurm_tests jamlab faulty_law)
 gtest_discover_tests(jamlab_slurm_tests PROPERTIES LABELS slurm FIXTURES_REQUIRED slurm_cluster
                      ENVIRONMENT "SUMO_HOME=${SUMO_HOME}" DISCOVERY_TIMEOUT 60)
 

@@ -1,14 +1,17 @@
 // jamlab: experiments on congestion of circulating robots, driven through SUMO.
 //
 //   jamlab run experiments/<name>.toml [--set key=value]... [--out DIR] [--gui [--gui-delay MS]]
-//   jamlab sweep experiments/<sweep>.toml [-j N] [--out DIR] [--check]
+//              [--run-timeout S] [--run-memory SIZE]
+//   jamlab sweep experiments/<sweep>.toml [-j N] [--out DIR] [--check] [--run-timeout S] [--run-memory SIZE]
 //   jamlab fit experiments/fit/<study>.toml [--trials N] [-j N] [--out DIR] [--slurm ...]
 //   jamlab analyze trajectories.csv [--perimeter M] [--slow-speed V] [--cluster-gap G] [--min-duration T]
 //                  [--min-size N] [--braking B] [--from T0] [--until T1] [--json]
 //   jamlab --version
 //
 // Exit status: 0 done; 2 bad input (nothing written); 1 the run failed (its directory
-// says why); 128 + the signal's number when SIGINT or SIGTERM stopped it (nothing written).
+// says why); 128 + the signal's number when SIGINT or SIGTERM stopped it (nothing written),
+// or when a fatal signal killed it (<out>.partial/unfinished.txt says how, when, which law);
+// 124 when --run-timeout or --run-memory stopped it (the same file says which).
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
@@ -25,8 +28,10 @@
 #include "app/report_errors.hpp"
 #include "app/run_command.hpp"
 #include "app/sweep_command.hpp"
+#include "common/crash_report.hpp"
 #include "common/errors.hpp"
 #include "common/parse_number.hpp"
+#include "common/run_limits.hpp"
 #include "output/summary.hpp"
 #include "sumo/session.hpp"
 #include "sweep/slurm.hpp"
@@ -40,6 +45,7 @@ using namespace jamlab;
 }  // namespace
 
 int main(int argc, char** argv) {
+  crash::installFatalSignalReport();  // a run that dies says how (common/crash_report.hpp)
   CLI::App app{"jamlab: congestion experiments with circulating robots in SUMO"};
   app.require_subcommand(1);
   app.set_version_flag("--version", [] {
@@ -126,6 +132,29 @@ int main(int argc, char** argv) {
         zero_allowed ? "NONNEGATIVE" : "POSITIVE");
   };
 
+  // A run's limits, for `jamlab run` and each run of a sweep alike (common/run_limits.hpp).
+  RunLimits sweep_limits;
+  for (auto [command, limits] : {std::pair{run, &request.limits}, std::pair{sweep, &sweep_limits}}) {
+    command->add_option("--run-timeout", limits->timeout,
+                        "Stop a run after this many s of wall time, exit 124 (default: no limit)")
+        ->check(positive("s"));
+    command
+        ->add_option_function<std::string>(
+            "--run-memory",
+            [limits = limits](const std::string& text) {  // clang 14 cannot capture a structured binding
+              limits->memory = parseMemorySize(text).value_or(0);
+              limits->memory_text = text;
+            },
+            "Stop a run whose resident memory passes this, e.g. 512M, 2G (K, M, G, T; MB without), exit 124 "
+            "(default: no limit)")
+        ->check(CLI::Validator(
+            [](std::string& text) {
+              return parseMemorySize(text) ? std::string()
+                                           : fmt::format("must be a size such as 512M or 2G, got '{}'", text);
+            },
+            "SIZE"));
+  }
+
   app::AnalyzeRequest analysis_request;
   CLI::App* analyze = app.add_subcommand("analyze", "Jam metrics of any trajectories.csv");
   analyze->add_option("trajectory", analysis_request.trajectory, "trajectories.csv of a run")
@@ -196,14 +225,15 @@ int main(int argc, char** argv) {
       sweep::SweepPlan plan = sweep::loadSweep(
           sweep_file, sweep_out, slurm_task >= 0 ? sweep::RunCheck::none : sweep::RunCheck::every_run);
       plan.prune = prune;
+      slurm.run_limits = sweep_limits;
       if (check_only) {
         fmt::print("{}: {} runs, every configuration valid\n", sweep_file.string(), plan.runs.size());
         return 0;
       }
       if (use_slurm) return sweep::slurm::submit(plan, slurm, fs::read_symlink("/proc/self/exe"));
       if (collect) return sweep::slurm::collect(plan, slurm.wait, slurm.poll_seconds);
-      if (slurm_task >= 0) return sweep::slurm::runTask(plan, slurm_task, slurm.runs_per_task, workers, app::runInWorker);
-      return app::sweepHere(plan, workers);
+      if (slurm_task >= 0) return sweep::slurm::runTask(plan, slurm_task, slurm.runs_per_task, workers, app::runInWorker(sweep_limits));
+      return app::sweepHere(plan, workers, sweep_limits);
     }
     return app::runInterruptibly(request);
   });

@@ -7,14 +7,17 @@
 
 namespace jamlab::app {
 
-int runInWorker(const sweep::RunArguments& a) {
-  return withErrorsReported([&] { return runInterruptibly({a.experiment, a.overrides, a.override_base, a.out, {}}); });
+sweep::RunCommand runInWorker(const RunLimits& limits) {
+  return [limits](const sweep::RunArguments& a) {
+    return withErrorsReported(
+        [&] { return runInterruptibly({a.experiment, a.overrides, a.override_base, a.out, {}, limits}); });
+  };
 }
 
-int sweepHere(const sweep::SweepPlan& plan, int workers) {
+int sweepHere(const sweep::SweepPlan& plan, int workers, const RunLimits& limits) {
   const sweep::SweepLock lock(plan.out);
   sweep::slurm::refuseIfArrayActive(plan);
-  return sweep::runSweep(plan, workers, runInWorker);
+  return sweep::runSweep(plan, workers, runInWorker(limits));
 }
 
 }  // namespace jamlab::app

@@ -10,6 +10,7 @@
 #include <memory>
 #include <set>
 
+#include "common/crash_report.hpp"
 #include "common/errors.hpp"
 #include "common/format_time.hpp"
 
@@ -52,6 +53,14 @@ def describe(exception, trace, path):
         frame = (own or frames)[-1]
         text += f" ({os.path.basename(frame.filename)}, line {frame.lineno}, in {frame.name})"
     return text
+
+def report_exit(report):
+    # A law's os._exit ends the run as a crash would: said first (common/crash_report.hpp).
+    real_exit = os._exit
+    def _exit(status):
+        report(status)
+        real_exit(status)
+    os._exit = _exit
 )py";
 
 // The interpreter and the helpers. In jamlab's programs the interpreter is started on first
@@ -68,6 +77,12 @@ py::dict& helpers() {
     auto* d = new py::dict();
     (*d)["__builtins__"] = py::module_::import("builtins");
     py::exec(kHelpers, *d);
+    // In jamlab's own interpreter only: inside a user's python3 (the jamlab module), os._exit is theirs.
+    if (interpreter) {
+      (*d)["report_exit"](py::cpp_function([](int status) {
+        crash::reportEnd(fmt::format("exited with status {} (os._exit in the law)", status).c_str());
+      }));
+    }
     return d;
   }();
   return scope;
