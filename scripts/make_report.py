@@ -309,7 +309,31 @@ def moved_values(config):
                 moved.setdefault(key, {"combinations": {}, "moves": []})["combinations"][float(value)] = combination
     for path in sorted(config["sensitivity"].glob("*/moves.json")):
         moved.setdefault(path.parent.name, {"combinations": {}, "moves": []})["moves"] = read_json(path)
+    for key, entry in moved.items():
+        entry["unscored"] = unscored_runs(config["sensitivity"] / key / "sweep" / "runs", key)
     return moved
+
+
+def unscored_runs(runs, key):
+    """{value: (runs finished, [(run, error) of the failed ones])} of a move's sweep that ran in part and was
+    never scored (stopped before its results.csv): what its finished runs say, read from their summaries."""
+    finished = {}
+    section, _, name = key.rpartition(".")
+    for directory in sorted(runs.glob("*")) if runs.is_dir() else []:
+        if directory.suffix == ".partial":
+            continue
+        try:
+            summary = read_summary(directory)
+        except FileProblem:
+            continue
+        value = (summary["configuration"].get(section, {}) if section else summary["configuration"]).get(name)
+        if not isinstance(value, (int, float)):
+            continue
+        count, failed = finished.get(float(value), (0, []))
+        if summary["results"].get("status") != "completed":
+            failed = failed + [(directory.name, summary["results"].get("error") or "no error recorded")]
+        finished[float(value)] = (count + 1, failed)
+    return finished
 
 
 def sensitivity_cells(moved, key, centre_value, centre):
@@ -330,6 +354,14 @@ def sensitivity_cells(moved, key, centre_value, centre):
             continue
         combination = next((c for v, c in entry["combinations"].items() if math.isclose(v, value, rel_tol=1e-6)),
                            None)
+        unscored = next((u for v, u in entry.get("unscored", {}).items() if math.isclose(v, value, rel_tol=1e-6)),
+                        None)
+        if combination is None and unscored is not None:
+            count, failed = unscored
+            cells.append(f"{shown}: run in part and not scored ({count} runs finished, {len(failed)} failed"
+                         + (f": {failed[0][1]}, in {failed[0][0]}" + (f" and {len(failed) - 1} more" if len(failed) > 1 else "")
+                            if failed else "") + ")")
+            continue
         if combination is None or centre is None:
             cells.append(f"{shown}: not run")
             continue

@@ -125,6 +125,27 @@ about = "A preset of two values."
         self.assertEqual(report.sensitivity_cells(moved, "robot.protective_stop_dwell", 28.0, centre),
                          ["22 (-21 %): loses none", "34 (+21 %): not run"])
 
+    def test_a_move_stopped_before_scoring_says_what_its_finished_runs_say(self):
+        sys.path.insert(0, str(ROOT / "scripts"))
+        spec = importlib.util.spec_from_file_location("make_report", ROOT / "scripts" / "make_report.py")
+        report = importlib.util.module_from_spec(spec)
+        spec.loader.exec_module(report)
+        with tempfile.TemporaryDirectory() as scratch:
+            runs = pathlib.Path(scratch) / "circuit.insert_gap" / "sweep" / "runs"
+            for name, status, error in (("a", "completed", None), ("b", "failed", "a robot could not enter"),
+                                        ("c", "failed", "a robot could not enter")):
+                (runs / name).mkdir(parents=True)
+                (runs / name / "summary.json").write_text(json.dumps(
+                    {"configuration": {"circuit": {"insert_gap": 3.6}},
+                     "results": {"status": status, "error": error}}))
+            (runs / "d.partial").mkdir()  # a run under way when the sweep stopped: not finished
+            moved = {"circuit.insert_gap": {"combinations": {}, "moves": [{"factor": 1.2, "value": 3.6}],
+                                            "unscored": report.unscored_runs(runs, "circuit.insert_gap")}}
+            centre = combination({}, {"S1": 3}, ("1", "2", "3"))
+            self.assertEqual(report.sensitivity_cells(moved, "circuit.insert_gap", 3.0, centre)[1],
+                             "3.6: run in part and not scored (3 runs finished, 2 failed: a robot could not enter, "
+                             "in b and 1 more)")
+
     def test_the_claims_stand_beside_the_paper(self):
         self.assertIn("| **S6** | IV-B: \"In Fig. 6(b), on the other hand, the proposed ACC (I) solved the congestion",
                       self.text)
