@@ -10,10 +10,12 @@
 # globbed: a file is built because a line here names it, so a stray or half-moved file is never
 # compiled in by accident, and adding one is a visible change to its folder's library.
 
-# Errors and exit codes, number parsing and formatting, the CSV cell, the one interrupt flag.
-add_library(jamlab_common common/interrupt.cpp)
+# What every layer may use: errors and exit codes, number parsing and formatting, the CSV
+# cell, the one interrupt flag, a run's limits and what a run process says when it dies
+# (crash_report.hpp).
+add_library(jamlab_common common/interrupt.cpp common/crash_report.cpp common/run_limits.cpp)
 target_include_directories(jamlab_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(jamlab_common PRIVATE jamlab_settings)
+target_link_libraries(jamlab_common PRIVATE fmt::fmt Threads::Threads jamlab_settings)
 
 # The pure control library: the laws, the forward control area, the acceleration profile,
 # and the robot's own behaviour applied to the law's commands. No SUMO.

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "analysis/jam_metrics.hpp"
+#include "common/crash_report.hpp"
 #include "output/summary.hpp"
 #include "scenario/sumo_files.hpp"
 #include "sim/scenarios.hpp"
@@ -53,6 +54,17 @@ nlohmann::ordered_json scenarioResults(const sim::Scenario& scenario, const sim:
   return results;
 }
 
+// The laws a crash report names: "plugin:/abs/law.so"; with fleets each fleet's,
+// "plugin:/abs/law.so (fleet av), sumo:IDM (fleet human)".
+std::string lawsInUse(const config::Experiment& experiment) {
+  if (experiment.fleets.empty()) return experiment.run.control.name();
+  std::string laws;
+  for (const config::FleetSettings& fleet : experiment.fleets) {
+    laws += fmt::format("{}{} (fleet {})", laws.empty() ? "" : ", ", fleet.control.name(), fleet.name);
+  }
+  return laws;
+}
+
 }  // namespace
 
 std::string disallowedEvents(const config::RunSettings& settings, const SafetyEvents& events) {
@@ -78,6 +90,7 @@ ExperimentRun::ExperimentRun(const config::Experiment& experiment, const fs::pat
       experiment_(experiment),
       live_view_(live_view.enabled),
       directory_(destination),
+      in_progress_(std::in_place, lawsInUse(experiment), directory_.path()),
       scenario_(sim::makeScenario(experiment)) {
   outcome_.warnings = config::ineffectiveSettings(experiment);
   sumo::LiveView view = live_view;
@@ -87,6 +100,7 @@ ExperimentRun::ExperimentRun(const config::Experiment& experiment, const fs::pat
   }
   try {
     run_.emplace(experiment, *scenario_, directory_.path(), view);
+    crash::reachedTime(run_->time());
   } catch (const SimulationError& error) {
     fail(error);
   }
@@ -117,7 +131,9 @@ bool ExperimentRun::decideStep() {
 bool ExperimentRun::completeStep() {
   if (ended_) return false;
   try {
-    if (run_->completeStep()) return true;
+    const bool going_on = run_->completeStep();
+    crash::reachedTime(run_->time());
+    if (going_on) return true;
     ended_ = true;
     run_->finish();
     outcome_.results = scenarioResults(*scenario_, *run_, experiment_, directory_.path(), true);
@@ -139,6 +155,7 @@ RunOutcome ExperimentRun::finish() {
   output::writeSummary(directory_.path(), output::runSummary(experiment_, sumo::version(),
                                                              live_view_ ? "libtraci/sumo-gui" : "libsumo",
                                                              resultsJson(outcome_)));
+  in_progress_.reset();
   directory_.commit();
   outcome_.directory = directory_.finalPath();
   return outcome_;

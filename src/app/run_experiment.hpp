@@ -21,6 +21,7 @@
 #include <string_view>
 #include <vector>
 
+#include "common/crash_report.hpp"
 #include "common/errors.hpp"
 #include "config/experiment.hpp"
 #include "output/run_directory.hpp"
@@ -105,6 +106,8 @@ class ExperimentRun {
   bool live_view_ = false;
   RunOutcome outcome_;
   output::RunDirectory directory_;
+  // What a fatal signal reports until the directory is committed (common/crash_report.hpp).
+  std::optional<crash::RunInProgress> in_progress_;
   // Declared after the directory, so that SUMO is closed before the partial files are removed.
   std::unique_ptr<sim::Scenario> scenario_;
   std::optional<sim::Run> run_;
