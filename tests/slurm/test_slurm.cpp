@@ -152,7 +152,10 @@ TEST(SlurmSweep, AWorkerThatSegfaultsIsRecordedWithHowWhenAndInWhichLaw) {
 
 TEST(SlurmSweep, CancelledTasksAreReportedAndResubmissionRunsOnlyWhatIsMissing) {
   ScratchDirectory dir;
-  writeSweep(dir, 600);  // runs of a few seconds, so that a cancel lands mid-run
+  // Runs of some 10 s unloaded: a cancel lands mid-run, and task 1 still runs through the two
+  // refused submissions below, which check every run's configuration first (600 laps were
+  // too short on a loaded machine: task 1 had ended, and the local sweep rightly ran).
+  writeSweep(dir, 3000);
   const std::string local = localResults(dir);
   const fs::path out = dir / "cut";
 
@@ -175,6 +178,7 @@ TEST(SlurmSweep, CancelledTasksAreReportedAndResubmissionRunsOnlyWhatIsMissing) 
   EXPECT_NE(second.stderr_text.find("Slurm job " + job + " of this sweep still has"), std::string::npos)
       << second.stderr_text;
   EXPECT_EQ(std::count(second.stderr_text.begin(), second.stderr_text.end(), '\n'), 1) << second.stderr_text;
+  ASSERT_EQ(shell("squeue -h -j " + job + "_1 | grep -q ."), 0) << "task 1 ended before the checks could run";
   const Outcome local_too = runJamlab(dir, "sweep " + sweepArguments(dir, "cut") + " -j 1");
   EXPECT_EQ(local_too.status, 2) << local_too.stderr_text;
 
