@@ -57,10 +57,15 @@ gtest_discover_tests(jamlab_sumo_tests PROPERTIES LABELS sumo ENVIRONMENT "SUMO_
 # Each folder of src/ is one library, and its includes and links point one way (down the rows
 # of docs/architecture.md; nothing below sim reaches SUMO): the check on this tree, from what
 # src/CMakeLists.txt configured, and the check itself on hand-made trees that break each rule.
-add_test(NAME folder_dependencies COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/folder_dependencies.py
-                                          ${PROJECT_SOURCE_DIR}/src ${PROJECT_BINARY_DIR}/folder_manifest.tsv)
+# The tree's check runs in the ordinary build only: the sanitized one leaves src/python out
+# (src/CMakeLists.txt), so its manifest is not the whole tree.
+if(NOT JAMLAB_SANITIZE)
+  add_test(NAME folder_dependencies COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/folder_dependencies.py
+                                            ${PROJECT_SOURCE_DIR}/src ${PROJECT_BINARY_DIR}/folder_manifest.tsv)
+  set_tests_properties(folder_dependencies PROPERTIES LABELS unit)
+endif()
 add_test(NAME folder_dependencies_rules COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_folder_dependencies.py)
-set_tests_properties(folder_dependencies folder_dependencies_rules PROPERTIES LABELS unit)
+set_tests_properties(folder_dependencies_rules PROPERTIES LABELS unit)
 
 # The committed networks are what netconvert makes of their plain XML; the check leaves no
 # scratch directory behind (rmdir fails on a TMPDIR that is not empty).
