@@ -318,7 +318,6 @@ def unscored_runs(runs, key):
     """{value: (runs finished, [(run, error) of the failed ones])} of a move's sweep that ran in part and was
     never scored (stopped before its results.csv): what its finished runs say, read from their summaries."""
     finished = {}
-    section, _, name = key.rpartition(".")
     for directory in sorted(runs.glob("*")) if runs.is_dir() else []:
         if directory.suffix == ".partial":
             continue
@@ -326,7 +325,9 @@ def unscored_runs(runs, key):
             summary = read_summary(directory)
         except FileProblem:
             continue
-        value = (summary["configuration"].get(section, {}) if section else summary["configuration"]).get(name)
+        value = summary["configuration"]
+        for part in key.split("."):  # the resolved configuration nests the key's dotted path
+            value = value.get(part) if isinstance(value, dict) else None
         if not isinstance(value, (int, float)):
             continue
         count, failed = finished.get(float(value), (0, []))
