@@ -325,9 +325,7 @@ def unscored_runs(runs, key):
             summary = read_summary(directory)
         except FileProblem:
             continue
-        value = summary["configuration"]
-        for part in key.split("."):  # the resolved configuration nests the key's dotted path
-            value = value.get(part) if isinstance(value, dict) else None
+        value = dict(flatten(summary["configuration"])).get(key)
         if not isinstance(value, (int, float)):
             continue
         count, failed = finished.get(float(value), (0, []))
