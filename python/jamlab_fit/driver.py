@@ -71,16 +71,19 @@ def check_configurations(study, jamlab):
             values[p.name] = choice
             corners[f"{p.name}-{n}"] = values
     with tempfile.TemporaryDirectory(prefix="jamlab-fit-check-") as directory:
+        paths = {}
         for name, values in corners.items():
-            path = os.path.join(directory, f"{name}.toml")
-            with open(path, "w") as f:
-                f.write(runs.sweep_text(study, values, study.seeds))
-            checked = subprocess.run([jamlab, "sweep", path, "--check", "--out", os.path.join(directory, "out")],
-                                     capture_output=True, text=True)
-            if checked.returncode != 0:
-                lines = [line for line in checked.stderr.splitlines() if line.strip()] or ["(no message)"]
-                message = lines[-1].removeprefix("jamlab: error: ").replace(path, f"{study.path} at its {name} corner")
-                raise StudyError(message)
+            paths[name] = os.path.join(directory, f"{name}.toml")
+            with open(paths[name], "w") as f:
+                f.write(runs.sweep_text(study, values, study.seeds, out=name))
+        # One `jamlab sweep --check` of every corner: jamlab starts once.
+        checked = subprocess.run([jamlab, "sweep", *paths.values(), "--check"], capture_output=True, text=True)
+        if checked.returncode != 0:
+            lines = [line for line in checked.stderr.splitlines() if line.strip()] or ["(no message)"]
+            message = lines[-1].removeprefix("jamlab: error: ")
+            for name, path in paths.items():
+                message = message.replace(path, f"{study.path} at its {name} corner")
+            raise StudyError(message)
 
 
 def make_sampler(optuna, study, seed):
@@ -93,7 +96,19 @@ def make_sampler(optuna, study, seed):
         x0 = {p.name: p.value for p in study.fitted if p.kind != "categorical" and p.value is not None}
         return optuna.samplers.CmaEsSampler(x0=x0 or None, seed=seed, n_startup_trials=min(study.startup, 1),
                                             warn_independent_sampling=False)
-    return optuna.samplers.GridSampler(outputs.grid(study), seed=seed)
+    return _grid_sampler(optuna)(outputs.grid(study), seed=seed)
+
+
+def _grid_sampler(optuna):
+    class Grid(optuna.samplers.GridSampler):
+        """Optuna's grid sampler, except that telling the grid's last trial does not raise: Optuna's
+        calls study.stop(), which is refused outside study.optimize(). The fit stops at the end of
+        the grid itself (outputs.grid_exhausted)."""
+
+        def after_trial(self, study, trial, state, values):
+            pass
+
+    return Grid
 
 
 def suggest(trial, p):

@@ -2,7 +2,9 @@
 [set] for the values and [[vary]] over the study's own axes (if any) and the seeds, so the runs are ordinary run directories with
 the sweep's reuse rules (never a stale result), its workers and its Slurm job arrays.
 
-Candidates run side by side, as many worker slots as -j gives; on Slurm each is a job array.
+Locally a batch's candidates run as one `jamlab sweep` of all their sweep files, which share its -j
+workers: jamlab's start-up (loading libsumo, about 0.3 s) is paid once a batch, not once a candidate.
+On Slurm each candidate is a job array of its own, all submitted at once.
 """
 
 import csv
@@ -50,9 +52,12 @@ def overrides(study, values):
     return result
 
 
-def sweep_text(study, values, seeds):
+def sweep_text(study, values, seeds, out=None):
+    """The sweep file of a candidate; `out`, if given, its directory relative to the file."""
     lines = [f"# Written by jamlab fit for {study.path}: one candidate over its seeds.",
-             f"experiment = {toml_value(study.experiment)}", "", "[set]"]
+             f"experiment = {toml_value(study.experiment)}"]
+    lines += [f"out = {toml_value(out)}"] if out is not None else []
+    lines += ["", "[set]"]
     lines += [f"{key} = {toml_value(value)}" for key, value in overrides(study, values).items()]
     for axis in study.axes:
         lines += ["", "[[vary]]"] + [f"{key} = {toml_value(value)}" for key, value in axis.table.items()]
@@ -67,8 +72,9 @@ class Candidate:
         self.variant, self.values, self.seeds = variant, values, list(seeds)
         self.directory = os.path.join(directory, variant)
         self.sweep_file = self.directory + ".toml"
-        self.text = sweep_text(study, values, seeds)
+        self.text = sweep_text(study, values, seeds, out=variant)
         self.exit_status = None
+        self.log = self.own_log()  # what its sweep printed: this, or the log of the batch's sweep it ran in
 
     def run_directories(self, seed):
         """The run directories of one seed, as the sweep's results.csv names them: one per point of the
@@ -95,12 +101,12 @@ class Candidate:
                     errors[int(row["seed"])] = f"{row['status']}: {row.get('error') or 'no error recorded'}"
         return errors
 
-    def log_path(self):
+    def own_log(self):
         return self.directory + ".log"
 
     def log_line(self):
         try:
-            with open(self.log_path()) as f:
+            with open(self.log) as f:
                 lines = [line.strip() for line in f if line.strip()]
             return lines[-1] if lines else "its log is empty"
         except OSError:
@@ -119,40 +125,48 @@ class Interrupted(Exception):
 
 
 class Runner:
-    """Runs candidates' sweeps: locally with `workers` slots in all, or on Slurm."""
+    """Runs candidates' sweeps: locally as one sweep process with `workers` slots, or on Slurm."""
 
     def __init__(self, jamlab, workers, slurm_arguments):
         self.jamlab, self.workers, self.slurm = jamlab, workers, slurm_arguments
 
-    def command(self, candidate, jobs):
-        command = [self.jamlab, "sweep", candidate.sweep_file, "--out", candidate.directory]
+    def sweeps(self, candidates):
+        """(command, candidates, log) of each sweep process to start for `candidates`."""
         if self.slurm is not None:
-            return command + ["--slurm", "--wait"] + self.slurm
-        return command + ["-j", str(jobs)]
+            return [([self.jamlab, "sweep", c.sweep_file, "--out", c.directory, "--slurm", "--wait"] + self.slurm,
+                     [c], c.own_log()) for c in candidates]
+        files = [c.sweep_file for c in candidates]
+        first = candidates[0]
+        log = first.own_log() if len(candidates) == 1 else os.path.join(os.path.dirname(first.directory), "batch.log")
+        return [([self.jamlab, "sweep"] + files + ["-j", str(self.workers)], candidates, log)]
 
     def run(self, candidates, stop):
         """Runs every candidate's sweep; `stop()` returns a signal number once the fit is asked to stop."""
-        pending = list(candidates)
-        running = {}  # Popen -> (candidate, slots)
-        free = self.workers
+        for candidate in candidates:
+            candidate.prepare()
+        self._wait(self.sweeps(candidates), stop)
+        if len(candidates) > 1 and self.slurm is None and candidates[0].exit_status == 2:
+            # A candidate jamlab refuses (bad input) stops the sweep of them all before any run:
+            # each alone then, so that only that one fails, with its reason.
+            for candidate in candidates:
+                self._wait(self.sweeps([candidate]), stop)
+
+    def _wait(self, sweeps, stop):
+        running = {}  # Popen -> candidates
         try:
-            while pending or running:
+            for command, group, log in sweeps:
+                with open(log, "w") as f:
+                    process = subprocess.Popen(command, stdin=subprocess.DEVNULL, stdout=f, stderr=subprocess.STDOUT,
+                                               start_new_session=True, preexec_fn=_die_with_parent)
+                for candidate in group:
+                    candidate.log = log
+                running[process] = group
+            while running:
                 if (signal_number := stop()) is not None:
                     raise Interrupted(signal_number)
-                while pending and (free > 0 or self.slurm is not None):
-                    candidate = pending.pop(0)
-                    candidate.prepare()
-                    slots = max(1, min(len(candidate.seeds), free)) if self.slurm is None else 0
-                    free -= slots
-                    with open(candidate.log_path(), "w") as log:
-                        process = subprocess.Popen(self.command(candidate, slots), stdin=subprocess.DEVNULL, stdout=log,
-                                                   stderr=subprocess.STDOUT, start_new_session=True,
-                                                   preexec_fn=_die_with_parent)
-                    running[process] = (candidate, slots)
                 for process in [p for p in running if p.poll() is not None]:
-                    candidate, slots = running.pop(process)
-                    candidate.exit_status = process.returncode
-                    free += slots
+                    for candidate in running.pop(process):
+                        candidate.exit_status = process.returncode
                 if running:
                     time.sleep(0.02)
         finally:

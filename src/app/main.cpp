@@ -3,6 +3,7 @@
 //   jamlab run experiments/<name>.toml [--set key=value]... [--out DIR] [--gui [--gui-delay MS]]
 //              [--run-timeout S] [--run-memory SIZE]
 //   jamlab sweep experiments/<sweep>.toml [-j N] [--out DIR] [--check] [--run-timeout S] [--run-memory SIZE]
+//   jamlab sweep A.toml B.toml ... [-j N] [--check]   (several sweeps sharing the workers)
 //   jamlab fit experiments/fit/<study>.toml [--trials N] [-j N] [--out DIR] [--slurm ...]
 //   jamlab analyze trajectories.csv [--perimeter M] [--slow-speed V] [--cluster-gap G] [--min-duration T]
 //                  [--min-size N] [--braking B] [--from T0] [--until T1] [--json]
@@ -63,11 +64,12 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 60000))
       ->needs(gui);
 
-  fs::path sweep_file;
+  std::vector<fs::path> sweep_files;
   fs::path sweep_out;
   int workers = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   CLI::App* sweep = app.add_subcommand("sweep", "Run the cross product of a sweep file, resuming finished runs");
-  sweep->add_option("sweep", sweep_file, "Sweep file (TOML)")->required();
+  sweep->add_option("sweep", sweep_files, "Sweep file (TOML); several share the workers, each into its own `out`")
+      ->required();
   sweep->add_option("-j,--jobs", workers, "Runs at once (default: the number of cores)")->check(CLI::PositiveNumber);
   sweep->add_option("--out", sweep_out, "Sweep directory (default: the sweep file's `out`, else runs/<sweep name>)");
   sweep::slurm::SlurmOptions slurm;
@@ -223,18 +225,32 @@ int main(int argc, char** argv) {
         throw InputError("--runs-per-task: needs --slurm");
       }
       if (slurm.wait && !use_slurm && !collect) throw InputError("--wait: needs --slurm or --collect");
-      sweep::SweepPlan plan = sweep::loadSweep(
-          sweep_file, sweep_out, slurm_task >= 0 ? sweep::RunCheck::none : sweep::RunCheck::every_run);
-      plan.prune = prune;
-      slurm.run_limits = sweep_limits;
+      if (sweep_files.size() > 1) {
+        // Several sweeps share the workers; what names or drives one sweep's directory is refused.
+        for (const auto& [option, given] : {std::pair{"--out", !sweep_out.empty()}, std::pair{"--slurm", use_slurm},
+                                            std::pair{"--collect", collect}, std::pair{"--slurm-task", slurm_task >= 0}}) {
+          if (given) throw InputError(fmt::format("{}: takes one sweep file, got {}", option, sweep_files.size()));
+        }
+      }
+      std::vector<sweep::SweepPlan> plans;
+      for (const fs::path& file : sweep_files) {
+        plans.push_back(
+            sweep::loadSweep(file, sweep_out, slurm_task >= 0 ? sweep::RunCheck::none : sweep::RunCheck::every_run));
+        plans.back().prune = prune;
+      }
+      sweep::refuseSharedDirectories(plans);
       if (check_only) {
-        fmt::print("{}: {} runs, every configuration valid\n", sweep_file.string(), plan.runs.size());
+        for (const sweep::SweepPlan& plan : plans) {
+          fmt::print("{}: {} runs, every configuration valid\n", plan.source.string(), plan.runs.size());
+        }
         return 0;
       }
+      const sweep::SweepPlan& plan = plans.front();
+      slurm.run_limits = sweep_limits;
       if (use_slurm) return sweep::slurm::submit(plan, slurm, fs::read_symlink("/proc/self/exe"));
       if (collect) return sweep::slurm::collect(plan, slurm.wait, slurm.poll_seconds);
       if (slurm_task >= 0) return sweep::slurm::runTask(plan, slurm_task, slurm.runs_per_task, workers, app::runInWorker(sweep_limits));
-      return app::sweepHere(plan, workers, sweep_limits);
+      return app::sweepHere(plans, workers, sweep_limits);
     }
     return app::runInterruptibly(request);
   });

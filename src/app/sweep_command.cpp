@@ -1,5 +1,7 @@
 #include "app/sweep_command.hpp"
 
+#include <deque>
+
 #include "app/report_errors.hpp"
 #include "app/run_command.hpp"
 #include "sweep/slurm.hpp"
@@ -14,10 +16,13 @@ sweep::RunCommand runInWorker(const RunLimits& limits) {
   };
 }
 
-int sweepHere(const sweep::SweepPlan& plan, int workers, const RunLimits& limits) {
-  const sweep::SweepLock lock(plan.out);
-  sweep::slurm::refuseIfArrayActive(plan);
-  return sweep::runSweep(plan, workers, runInWorker(limits));
+int sweepHere(std::span<const sweep::SweepPlan> plans, int workers, const RunLimits& limits) {
+  std::deque<sweep::SweepLock> locks;  // a lock neither copies nor moves; a deque keeps each in place
+  for (const sweep::SweepPlan& plan : plans) {
+    locks.emplace_back(plan.out);
+    sweep::slurm::refuseIfArrayActive(plan);
+  }
+  return sweep::runSweeps(plans, workers, runInWorker(limits));
 }
 
 }  // namespace jamlab::app

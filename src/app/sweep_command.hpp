@@ -3,6 +3,8 @@
 // run a sweep's runs): each run in a worker forked from the caller, running exactly what
 // `jamlab run` runs.
 
+#include <span>
+
 #include "common/run_limits.hpp"
 #include "sweep/sweep.hpp"
 
@@ -12,9 +14,13 @@ namespace jamlab::app {
 // limits (--run-timeout, --run-memory; none by default).
 sweep::RunCommand runInWorker(const RunLimits& limits);
 
-// Runs the plan's unfinished runs `workers` at once and writes results.csv (sweep::runSweep),
-// holding the sweep directory's lock and refusing while a Slurm array of the same sweep is
-// active. Returns runSweep's status: 0 all succeeded, 1 some failed, 130 interrupted.
-int sweepHere(const sweep::SweepPlan& plan, int workers, const RunLimits& limits = {});
+// Runs the plans' unfinished runs `workers` at once in all and writes each results.csv
+// (sweep::runSweeps; the caller has refused plans that share a directory), holding each sweep
+// directory's lock and refusing while a Slurm array of one of the sweeps is active. Returns
+// runSweeps's status: 0 all succeeded, 1 some failed, 130 interrupted.
+int sweepHere(std::span<const sweep::SweepPlan> plans, int workers, const RunLimits& limits = {});
+inline int sweepHere(const sweep::SweepPlan& plan, int workers, const RunLimits& limits = {}) {
+  return sweepHere({&plan, 1}, workers, limits);
+}
 
 }  // namespace jamlab::app

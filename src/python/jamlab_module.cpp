@@ -104,7 +104,7 @@ class InterpreterSignals {
 
 // `jamlab sweep` in this process (app::sweepHere): its workers are forked from the interpreter,
 // which keeps the GIL meanwhile, so that a worker's `python:` law finds it held by its thread.
-// They inherit this process's libsumo, so no simulation may be open. Returns runSweep's status.
+// They inherit this process's libsumo, so no simulation may be open. Returns runSweeps's status.
 int sweepHere(const sweep::SweepPlan& plan, int jobs) {
   const SimulationSlot slot;
   const InterpreterSignals kept;

@@ -134,11 +134,11 @@ int runTask(const SweepPlan& plan, long task, int runs_per_task, int workers, co
     }
   }
   const std::size_t to = std::min(plan.runs.size(), from + static_cast<std::size_t>(runs_per_task));
-  std::vector<std::size_t> todo;
+  std::vector<PlannedRun> todo;
   for (std::size_t k = from; k < to; ++k) {
-    if (!runFinished(plan, k)) todo.push_back(k);
+    if (!runFinished(plan, k)) todo.push_back({0, k});
   }
-  const WorkerOutcome outcome = runWorkers(plan, todo, (to - from) - todo.size(), 0, workers, run_command);
+  const WorkerOutcome outcome = runWorkers({&plan, 1}, todo, (to - from) - todo.size(), 0, workers, run_command).front();
   const std::string name = fmt::format("{} task {}", sweepName(plan), task);
   if (outcome.interrupted) {
     fmt::print(stderr, "sweep {}: interrupted; resubmitting the sweep runs what is missing\n", name);

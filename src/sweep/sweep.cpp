@@ -90,7 +90,7 @@ std::vector<std::string> axisValues(const toml::table& axis, const fs::path& fil
 
 struct Worker {
   pid_t pid;
-  std::size_t run;
+  PlannedRun run;
   std::chrono::steady_clock::time_point started;
   crash::SharedBeacon beacon;  // what the worker's run was doing, readable once it is gone
 };
@@ -162,6 +162,18 @@ std::string deathsText(const SweepPlan& plan, const std::map<std::size_t, std::s
     text += fmt::format("{}{}: {}", text.empty() ? "" : "; ", plan.runs[run].name, death);
   }
   return text;
+}
+
+// How progress lines name the sweeps: one by its file's stem, several by the first's and a count.
+std::string sweepsName(std::span<const SweepPlan> plans) {
+  const std::string first = plans.front().source.stem().string();
+  return plans.size() == 1 ? first : fmt::format("{} and {} more", first, plans.size() - 1);
+}
+
+// A run as messages name it: among several sweeps, with its sweep file (the stems may repeat).
+std::string runLabel(std::span<const SweepPlan> plans, const PlannedRun& r) {
+  const std::string& name = plans[r.plan].runs[r.run].name;
+  return plans.size() == 1 ? name : fmt::format("{} {}", plans[r.plan].source.string(), name);
 }
 
 }  // namespace
@@ -346,16 +358,15 @@ std::string progressLine(const std::string& sweep_name, const Progress& p) {
       sweep_name, p.done, p.total, p.running, p.pending, p.failed, p.skipped, p.redone, p.seconds_left);
 }
 
-WorkerOutcome runWorkers(const SweepPlan& plan, const std::vector<std::size_t>& todo, std::size_t skipped,
-                         std::size_t redone, int workers, const RunCommand& run_command) {
-  fs::create_directories(plan.out / "logs");
+std::vector<WorkerOutcome> runWorkers(std::span<const SweepPlan> plans, const std::vector<PlannedRun>& todo,
+                                      std::size_t skipped, std::size_t redone, int workers, const RunCommand& run_command) {
+  for (const SweepPlan& plan : plans) fs::create_directories(plan.out / "logs");
 
   interrupt::install(interrupt::SecondSignal::is_caught);
-  const std::string name = plan.source.stem().string();
+  const std::string name = sweepsName(plans);
   std::vector<Worker> running;
-  WorkerOutcome outcome;
-  std::map<std::size_t, std::string>& errors = outcome.errors;
-  std::size_t next = 0, done = 0;
+  std::vector<WorkerOutcome> outcomes(plans.size());
+  std::size_t next = 0, done = 0, failed = 0;
   double busy_seconds = 0.0;
   auto progress = [&] {
     const std::size_t left = todo.size() - done;
@@ -363,16 +374,17 @@ WorkerOutcome runWorkers(const SweepPlan& plan, const std::vector<std::size_t>& 
                                       static_cast<double>(std::max(1, workers))
                                 : 0.0;
     fmt::print(stderr, "{}\n",
-               progressLine(name, {done + skipped, todo.size() + skipped, running.size(), todo.size() - next, errors.size(),
+               progressLine(name, {done + skipped, todo.size() + skipped, running.size(), todo.size() - next, failed,
                                    skipped, eta, redone}));
   };
   progress();
   while ((next < todo.size() || !running.empty()) && !interrupt::requested()) {
     while (next < todo.size() && static_cast<int>(running.size()) < workers) {
-      const std::size_t k = todo[next++];
+      const PlannedRun r = todo[next++];
+      const SweepPlan& plan = plans[r.plan];
       crash::SharedBeacon beacon;
-      const pid_t pid = startRun(plan, plan.runs[k], run_command, runLog(plan, k), beacon);
-      running.push_back({pid, k, std::chrono::steady_clock::now(), std::move(beacon)});
+      const pid_t pid = startRun(plan, plan.runs[r.run], run_command, runLog(plan, r.run), beacon);
+      running.push_back({pid, r, std::chrono::steady_clock::now(), std::move(beacon)});
     }
     int status = 0;
     const pid_t pid = waitpid(-1, &status, 0);
@@ -380,13 +392,15 @@ WorkerOutcome runWorkers(const SweepPlan& plan, const std::vector<std::size_t>& 
     const auto it = std::find_if(running.begin(), running.end(), [pid](const Worker& w) { return w.pid == pid; });
     if (it == running.end()) continue;
     busy_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - it->started).count();
-    const std::size_t k = it->run;
+    const PlannedRun r = it->run;
     ++done;
     if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-      const Failure failure = failureOf(plan, k, status, it->beacon.get());
-      errors[k] = failure.record;
-      if (!failure.death.empty()) outcome.deaths[k] = failure.death;
-      fmt::print(stderr, "sweep {}: run {} failed: {}\n", name, plan.runs[k].name, errors[k]);
+      const Failure failure = failureOf(plans[r.plan], r.run, status, it->beacon.get());
+      WorkerOutcome& outcome = outcomes[r.plan];
+      outcome.errors[r.run] = failure.record;
+      if (!failure.death.empty()) outcome.deaths[r.run] = failure.death;
+      ++failed;
+      fmt::print(stderr, "sweep {}: run {} failed: {}\n", name, runLabel(plans, r), failure.record);
     }
     running.erase(it);
     progress();
@@ -398,28 +412,49 @@ WorkerOutcome runWorkers(const SweepPlan& plan, const std::vector<std::size_t>& 
       while (waitpid(w.pid, nullptr, 0) < 0 && errno == EINTR) {
       }
     }
-    outcome.interrupted = true;
+    for (WorkerOutcome& outcome : outcomes) outcome.interrupted = true;
   }
-  return outcome;
+  return outcomes;
 }
 
-int runSweep(const SweepPlan& plan, int workers, const RunCommand& run_command) {
-  const std::string name = plan.source.stem().string();
-  const StaleRuns stale = clearStaleRuns(plan);
-  if (!stale.empty()) fmt::print(stderr, "sweep {}: {}\n", name, stale.describe());
-  std::vector<std::size_t> todo;
-  for (std::size_t k = 0; k < plan.runs.size(); ++k) {
-    if (!runFinished(plan, k)) todo.push_back(k);
+void refuseSharedDirectories(std::span<const SweepPlan> plans) {
+  std::map<fs::path, const SweepPlan*> seen;
+  for (const SweepPlan& plan : plans) {
+    const auto [at, added] = seen.emplace(fs::absolute(plan.out).lexically_normal(), &plan);
+    if (!added) {
+      throw InputError(fmt::format("{} and {}: both sweep into {}; give each its own `out`", at->second->source.string(),
+                                   plan.source.string(), plan.out.string()));
+    }
   }
-  const WorkerOutcome outcome = runWorkers(plan, todo, plan.runs.size() - todo.size(), stale.count, workers, run_command);
-  if (outcome.interrupted) {
-    fmt::print(stderr, "sweep {}: interrupted; run it again to finish the remaining runs\n", name);
+}
+
+int runSweeps(std::span<const SweepPlan> plans, int workers, const RunCommand& run_command) {
+  std::vector<PlannedRun> todo;
+  std::size_t runs = 0, redone = 0;
+  for (std::size_t p = 0; p < plans.size(); ++p) {
+    const SweepPlan& plan = plans[p];
+    const StaleRuns stale = clearStaleRuns(plan);
+    if (!stale.empty()) fmt::print(stderr, "sweep {}: {}\n", plan.source.stem().string(), stale.describe());
+    redone += stale.count;
+    runs += plan.runs.size();
+    for (std::size_t k = 0; k < plan.runs.size(); ++k) {
+      if (!runFinished(plan, k)) todo.push_back({p, k});
+    }
+  }
+  const std::vector<WorkerOutcome> outcomes = runWorkers(plans, todo, runs - todo.size(), redone, workers, run_command);
+  if (outcomes.front().interrupted) {
+    fmt::print(stderr, "sweep {}: interrupted; run it again to finish the remaining runs\n", sweepsName(plans));
     return 130;
   }
-  writeResults(plan, outcome.errors);
-  fmt::print(stderr, "sweep {}: {} runs, {} -> {}\n", name, plan.runs.size(), failedText(plan, outcome),
-             (plan.out / "results.csv").string());
-  return outcome.errors.empty() ? 0 : 1;
+  bool failed = false;
+  for (std::size_t p = 0; p < plans.size(); ++p) {
+    const SweepPlan& plan = plans[p];
+    writeResults(plan, outcomes[p].errors);
+    fmt::print(stderr, "sweep {}: {} runs, {} -> {}\n", plan.source.stem().string(), plan.runs.size(),
+               failedText(plan, outcomes[p]), (plan.out / "results.csv").string());
+    failed = failed || !outcomes[p].errors.empty();
+  }
+  return failed ? 1 : 0;
 }
 
 }  // namespace jamlab::sweep

@@ -8,6 +8,8 @@
 // reused, but only if nothing that makes its numbers changed since (run_reuse.hpp: the
 // resolved configuration, jamlab's version and build, SUMO's version); any other is redone
 // and the progress line says how many and why. One results.csv collects the summaries, in the order of the cross product.
+// Several sweeps may share one pool of workers (`jamlab sweep A.toml B.toml -j N`): each
+// keeps its own directory, reuse and results.csv, and the loader's start-up is paid once.
 //
 // A sweep file (TOML; docs/file-formats.md documents it with results.csv):
 //   experiment = "circuit-acc1-20.toml"   # the base, relative to the sweep file
@@ -25,6 +27,7 @@
 #include <filesystem>
 #include <functional>
 #include <map>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -121,10 +124,16 @@ struct Progress {
 };
 std::string progressLine(const std::string& sweep_name, const Progress& progress);
 
-// The runs `todo` (indices into plan.runs), `workers` processes at once, each forked to run
-// `run_command`; a progress line on stderr after each, counting `skipped` runs (finished
-// before) as done. SIGINT or SIGTERM stop it: the runs
-// under way are stopped (each removes its partial directory) and `interrupted` is set.
+// A run of one of the sweeps a pool of workers serves: plans[plan].runs[run].
+struct PlannedRun {
+  std::size_t plan;
+  std::size_t run;
+};
+
+// The runs `todo` of `plans`, `workers` processes at once, each forked to run `run_command`;
+// a progress line on stderr after each, counting `skipped` runs (finished before) as done.
+// SIGINT or SIGTERM stop it: the runs under way are stopped (each removes its partial
+// directory) and `interrupted` is set. The outcomes are one per plan.
 struct WorkerOutcome {
   // Runs that exited non-zero: their log's last line; or, for a worker that died during its
   // run, how, when, in which law and its log's last line (the record in its marker).
@@ -132,8 +141,8 @@ struct WorkerOutcome {
   std::map<std::size_t, std::string> deaths;  // of those, the workers that died: how ("aborted (SIGABRT)")
   bool interrupted = false;
 };
-WorkerOutcome runWorkers(const SweepPlan& plan, const std::vector<std::size_t>& todo, std::size_t skipped,
-                         std::size_t redone, int workers, const RunCommand& run_command);
+std::vector<WorkerOutcome> runWorkers(std::span<const SweepPlan> plans, const std::vector<PlannedRun>& todo,
+                                      std::size_t skipped, std::size_t redone, int workers, const RunCommand& run_command);
 
 // "2 failed (robots=4: killed by signal 11 (SIGSEGV))": the failed runs of a summary line,
 // with how each worker that died did (three at most; results.csv has every record).
@@ -143,8 +152,12 @@ std::string failedText(const SweepPlan& plan, const WorkerOutcome& outcome);
 // Slurm task's): how, when, in which law, its log's last line. Empty if there is none.
 std::string deathRecord(const SweepPlan& plan, std::size_t run);
 
-// Runs what is not finished yet with `workers` worker processes and writes results.csv.
-// Returns 0 if every run succeeded, 1 if any failed, 130 if interrupted.
-int runSweep(const SweepPlan& plan, int workers, const RunCommand& run_command);
+// Runs what is not finished yet of every plan with `workers` worker processes in all and
+// writes each plan's results.csv. Returns 0 if every run succeeded, 1 if any failed, 130 if
+// interrupted (then no results.csv is written).
+int runSweeps(std::span<const SweepPlan> plans, int workers, const RunCommand& run_command);
+
+// Sweeps that share workers must not share a directory: throws InputError naming the two files.
+void refuseSharedDirectories(std::span<const SweepPlan> plans);
 
 }  // namespace jamlab::sweep

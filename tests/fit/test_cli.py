@@ -82,6 +82,9 @@ def test_a_fit_writes_its_trials_and_a_runnable_best(jamlab, tmp_path):
         assert a.read() == b.read()
     assert os.path.isfile(os.path.join(out, "fit.md"))
     assert os.path.isfile(os.path.join(out, "plots", "history.png"))
+    # Each batch (2 trials of 2 seeds) ran as one `jamlab sweep` of its candidates' sweep files.
+    with open(os.path.join(out, "trials", "0002", "batch.log")) as f:
+        assert "sweep base and 1 more: 4/4 runs done" in f.read()
 
     # Run again: nothing to do, the same trials.
     again = fit(jamlab, study, out, "-j", "2")
@@ -142,6 +145,41 @@ def test_a_failing_run_fails_its_trial_with_the_reason(jamlab, tmp_path):
     assert result.returncode == 0, result.stderr
     with open(os.path.join(out, "best.toml"), "rb") as f:
         assert tomllib.load(f)["max_time"] >= 30.0
+
+
+def test_a_candidate_jamlab_refuses_fails_its_own_trial_not_its_batch(jamlab, tmp_path):
+    # ring.toml's steps are 1 s: under acc1 a sensing delay of 0.5 s or 1.5 s is refused by jamlab (a whole
+    # number of steps), 0, 1 and 2 s are not; the grid asks all five in one batch.
+    study = write_study(tmp_path, """
+        seeds = [1]
+        trials = 5
+        batch = 5
+        [sampler]
+        name = "grid"
+        points = 5
+        [[parameter]]
+        key = "robot.sensing_delay"
+        low = 0.0
+        high = 2.0
+        [[parameter]]
+        key = "control"
+        fixed = "acc1"
+        [objective]
+        [[objective.target]]
+        field = "mean_velocity"
+        value = 6.0
+        tolerance = 0.5
+        """)
+    out = str(tmp_path / "fit")
+    result = fit(jamlab, study, out, "-j", "2")
+    assert result.returncode == 0, result.stderr
+    trials = {float(t["robot.sensing_delay"]): t for t in read_trials(out)}
+    assert sorted(trials) == [0.0, 0.5, 1.0, 1.5, 2.0]
+    for delay, t in trials.items():
+        if delay in (0.5, 1.5):
+            assert t["status"] == "failed" and "robot.sensing_delay: must be a whole number of steps" in t["reason"], t
+        else:
+            assert t["status"] == "completed" and t["score"] != "", t
 
 
 def _wait_for(path, timeout=300):
