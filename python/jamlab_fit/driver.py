@@ -10,6 +10,7 @@ import argparse
 import fcntl
 import os
 import signal
+import sqlite3
 import subprocess
 import sys
 import tempfile
@@ -117,6 +118,24 @@ def suggest(trial, p):
     if p.kind == "int":
         return trial.suggest_int(p.name, p.low, p.high, log=p.log)
     return trial.suggest_float(p.name, float(p.low), float(p.high), log=p.log)
+
+
+def open_storage(optuna, path):
+    """The study's SQLite database, one connection kept open (SQLAlchemy's default for a file opens
+    and closes one per query), in write-ahead-log mode with commits not synced one by one: each
+    commit cost about 20 ms of fsync otherwise, and a trial makes five or more. A killed fit loses
+    nothing (the log is written before a commit returns); a power cut may lose the last commits,
+    and those trials run again, their finished runs reused."""
+    import sqlalchemy.pool
+
+    def connect():
+        connection = sqlite3.connect(path)
+        connection.execute("PRAGMA journal_mode = WAL")
+        connection.execute("PRAGMA synchronous = NORMAL")
+        return connection
+
+    return optuna.storages.RDBStorage(f"sqlite:///{path}", engine_kwargs={
+        "creator": connect, "poolclass": sqlalchemy.pool.SingletonThreadPool})
 
 
 def stored_study(optuna, study, storage, sampler, out):
@@ -264,7 +283,7 @@ def fit(arguments, study, objective, budget, optuna, started):
         fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
     except BlockingIOError:
         raise StudyError(f"{out}: another jamlab fit is running into it") from None
-    storage = optuna.storages.RDBStorage(f"sqlite:///{os.path.join(out, 'study.sqlite3')}")
+    storage = open_storage(optuna, os.path.join(out, "study.sqlite3"))
     optuna.logging.set_verbosity(optuna.logging.WARNING)
     stored = stored_study(optuna, study, storage, make_sampler(optuna, study, study.sampler_seed), out)
     runner = runs.Runner(arguments.jamlab, arguments.jobs, arguments.slurm_arg if arguments.slurm else None)
