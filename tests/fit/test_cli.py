@@ -151,12 +151,9 @@ def test_a_candidate_jamlab_refuses_fails_its_own_trial_not_its_batch(jamlab, tm
     # ring.toml's steps are 1 s: under acc1 a sensing delay of 0.5 s or 1.5 s is refused by jamlab (a whole
     # number of steps), 0, 1 and 2 s are not; the grid asks all five in one batch.
     study = write_study(tmp_path, """
-        seeds = [1]
         trials = 5
         batch = 5
-        [sampler]
-        name = "grid"
-        points = 5
+        sampler = { name = "grid", points = 5 }
         [[parameter]]
         key = "robot.sensing_delay"
         low = 0.0
