@@ -9,9 +9,35 @@ the state statistics gathered in training (ARS V2's normalization), clipped to
 [-braking_rate, acceleration] as the environment's action space is; the AV then commands
 v + a * step_length each simulation step, and a is decided anew every control_step s (the
 environment's action repeat), so the law drives exactly as the agent did in training.
+
+With gap_guard = 1 that speed is then capped by jamlab's gap guard (src/python/jamlab/gap_guard.py,
+docs/python.md "The gap guard": the AV can always stop behind its leader), every simulation
+step, as jamlab.RingEnv(safety=GapGuard(...)) caps the agent's: guard_deceleration and
+guard_leader_deceleration [m/s²] are the AV's and its leader's braking rates, guard_margin [m]
+the room left, guard_reaction [s] the reaction time. The guard is loaded from that file by its
+path: a python: law runs in jamlab's own interpreter, where the jamlab package (its extension)
+cannot be imported.
 """
 
+import importlib.util
+import os
+import sys
+
 import numpy as np
+
+GUARD_SOURCE = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "src", "python", "jamlab",
+                            "gap_guard.py")
+
+
+def gap_guard_class():
+    """jamlab's GapGuard, from its one definition."""
+    if "jamlab_gap_guard" not in sys.modules:
+        spec = importlib.util.spec_from_file_location("jamlab_gap_guard", GUARD_SOURCE)
+        module = importlib.util.module_from_spec(spec)
+        spec.loader.exec_module(module)
+        sys.modules["jamlab_gap_guard"] = module
+    return sys.modules["jamlab_gap_guard"].GapGuard
+
 
 FEATURES = ("v", "lead", "gap")
 
@@ -26,6 +52,11 @@ class LinearPolicy:
         "a_max": 1.0,
         "control_step": 0.5,   # s between decisions
         "perimeter": 260.0,    # m, the gap's bound without a leader
+        "gap_guard": 1.0,      # 1: the speed is capped by the gap guard; 0: as the policy commands
+        "guard_deceleration": 4.5,         # m/s², b: the AV's braking rate (robot.braking_rate)
+        "guard_leader_deceleration": 4.5,  # m/s², b_leader: its leader's
+        "guard_margin": 2.0,   # m, left to the leader stopped (robot.min_safety_distance, SUMO's minGap)
+        "guard_reaction": 0.1, # s, tau: at least the simulation step
     }
 
     def __init__(self, parameters, run):
@@ -41,6 +72,10 @@ class LinearPolicy:
         self.every = max(1, round(p["control_step"] / run["step_length"]))
         self.steps = 0
         self.acceleration = None
+        if p["gap_guard"] not in (0.0, 1.0):
+            raise ValueError(f"gap_guard = {p['gap_guard']}: 1 (on) or 0 (off)")
+        self.guard = gap_guard_class()(p["guard_deceleration"], p["guard_leader_deceleration"], p["guard_margin"],
+                                       p["guard_reaction"]) if p["gap_guard"] else None
 
     def act(self, state):
         """The acceleration for states (rows of v, v_lead, gap)."""
@@ -53,4 +88,5 @@ class LinearPolicy:
             state = np.stack([speed, lead, np.clip(gap, 0.0, self.perimeter)], axis=1)
             self.acceleration = self.act(state)
         self.steps += 1
-        return np.clip(speed + self.acceleration * step_length, 0.0, self.speed_limit)
+        command = np.clip(speed + self.acceleration * step_length, 0.0, self.speed_limit)
+        return command if self.guard is None else self.guard(command, gap, leader_speed)

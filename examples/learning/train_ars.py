@@ -80,6 +80,10 @@ def law_table(weights, mean, sd, env):
     table.update({f"sd_{n}": float(s) for n, s in zip(names, sd)})
     table.update(a_min=float(env.action_space.low[0]), a_max=float(env.action_space.high[0]),
                  control_step=env.control_step, perimeter=env.perimeter)
+    # The environment's gap guard, the law's too: it drives as the agent was trained.
+    table["gap_guard"] = 0.0 if env.safety is None else 1.0
+    if env.safety is not None:
+        table.update({f"guard_{k}": v for k, v in env.safety.parameters().items()})
     return table
 
 
@@ -97,11 +101,14 @@ def main():
     parser.add_argument("--control-step", type=float, default=0.5, help="s between the agent's actions")
     parser.add_argument("--spread-weight", type=float, default=0.5, help="the reward's weight on the speeds' s.d.")
     parser.add_argument("--experiment", default=None, help="default: experiments/stern-ring/ring.toml")
+    parser.add_argument("--no-gap-guard", dest="gap_guard", action="store_false",
+                        help="train without RingEnv's gap guard on the AV's command (docs/python.md)")
     options = parser.parse_args()
 
     env = jamlab.RingEnv(options.experiment, set={"fleet.av.human_until": options.warmup,
                                                  "duration": options.warmup + options.horizon},
-                         control_step=options.control_step, spread_weight=options.spread_weight)
+                         control_step=options.control_step, spread_weight=options.spread_weight,
+                         safety="gap_guard" if options.gap_guard else None)
     random = numpy.random.default_rng(options.seed)
     weights = numpy.zeros(4)
     stats = RunningStats(3)
@@ -120,8 +127,10 @@ def main():
     baseline, _ = evaluate(0, 0)
     log.write(f"0,0,0,{baseline},\n")
     episodes = 1
+    seeds = []  # the iterations' episode seeds: an evaluation on others is on unseen runs
     for iteration in range(1, options.iterations + 1):
         seed = int(random.integers(1, 10_000))
+        seeds.append(seed)
         mean, sd = stats.mean.copy(), stats.sd.copy()  # fixed within the iteration
         deltas = random.standard_normal((options.directions, weights.size))
         plus, minus = numpy.empty(options.directions), numpy.empty(options.directions)
@@ -143,7 +152,7 @@ def main():
     log.close()
     policy = {"weights": weights.tolist(), "state_mean": stats.mean.tolist(), "state_sd": stats.sd.tolist(),
               "law": law_table(weights, stats.mean, stats.sd, env), "options": vars(options),
-              "untrained_return": baseline, "final_return": total, "episodes": episodes,
+              "untrained_return": baseline, "final_return": total, "episodes": episodes, "training_seeds": seeds,
               "wall_time": time.monotonic() - started}
     with open(os.path.join(options.out, "policy.json"), "w") as out:
         json.dump(policy, out, indent=2)

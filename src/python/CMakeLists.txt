@@ -11,7 +11,7 @@ target_link_libraries(jamlab_python PRIVATE jamlab_app jamlab_common jamlab_conf
 target_compile_definitions(jamlab_python PRIVATE JAMLAB_DATA_DIR="${PROJECT_SOURCE_DIR}")
 
 # The package's Python files, copied beside the extension (CMake copies them again when they change).
-set(JAMLAB_PYTHON_SOURCES __init__.py results.py session.py ring_env.py sweep.py)
+set(JAMLAB_PYTHON_SOURCES __init__.py results.py session.py gap_guard.py ring_env.py sweep.py)
 foreach(source ${JAMLAB_PYTHON_SOURCES})
   configure_file(jamlab/${source} ${JAMLAB_PYTHON_PACKAGE}/${source} COPYONLY)
 endforeach()

@@ -31,20 +31,27 @@ def test_a_short_training_improves_on_the_untrained_policy(tmp_path):
 
 
 def test_the_policy_as_a_law_drives_as_the_agent_did(tmp_path):
-    law = {"w_v": -0.5, "w_lead": 0.1, "w_gap": 0.05, "w_bias": 0.3, "mu_v": 1.2, "mu_lead": 1.5, "mu_gap": 40.0,
-           "sd_v": 1.6, "sd_lead": 2.6, "sd_gap": 30.0, "a_min": -4.5, "a_max": 1.0, "control_step": 0.5,
-           "perimeter": 260.0}
+    # A policy that speeds up as its gap opens, under the environment's gap guard, which the
+    # law applies by the same parameters.
     short = {"duration": 90.0, "fleet.av.human_until": 60.0, "seed": 5}
-    env = jamlab.RingEnv(set=short, control_step=0.5)
+    env = jamlab.RingEnv(set=short, control_step=0.5, safety="gap_guard")
+    law = {"w_v": -0.2, "w_lead": 0.1, "w_gap": 0.5, "w_bias": 1.5, "mu_v": 1.2, "mu_lead": 1.5, "mu_gap": 40.0,
+           "sd_v": 1.6, "sd_lead": 2.6, "sd_gap": 30.0, "a_min": -4.5, "a_max": 1.0, "control_step": 0.5,
+           "perimeter": 260.0, "gap_guard": 1.0, **{f"guard_{k}": v for k, v in env.safety.parameters().items()}}
+    assert env.safety.parameters() == {"deceleration": 4.5, "leader_deceleration": 4.5, "margin": 2.0,
+                                       "reaction": 0.1}  # the ring's robot.braking_rate, min_safety_distance, step
     agent = LinearPolicy(law, {"speed_limit": env.speed_limit, "step_length": env.step_length})
     state, info = env.reset(seed=5)
     speeds = {info["time"]: state[0]}
+    guarded = 0
     while True:
         state, _, terminated, truncated, info = env.step(agent.act(state[None, :]))
         speeds[round(info["time"], 6)] = state[0]
+        guarded += info["guarded"]
         if terminated or truncated:
             break
     assert not terminated
+    assert guarded > 100  # the guard capped the policy in most of the 300 steps: the law must cap it alike
     overrides = {**short, "fleet.av.control": f"python:{os.path.join(LEARNING, 'linear_policy.py')}:LinearPolicy"}
     overrides.update({f"fleet.av.law.{key}": value for key, value in law.items()})
     result = jamlab.run(jamlab.load(os.path.join(SOURCE, "experiments", "stern-ring", "ring.toml"), set=overrides),

@@ -79,3 +79,41 @@ def test_an_episode_is_determined_by_its_seed():
     env.close()
     assert numpy.array_equal(first, again)
     assert not numpy.array_equal(first, other)
+
+
+def test_the_gap_guard_caps_a_speed_that_would_reach_the_leader():
+    # b = b_leader = 4.5 m/s^2, margin 2 m, tau = 0.1 s: v tau + v^2 / 9 <= gap - 2 + v_l^2 / 9.
+    guard = jamlab.GapGuard(deceleration=4.5, leader_deceleration=4.5, margin=2.0, reaction=0.1)
+    # Leader stopped 4.7 m ahead: room 2.7 m; v = 4.5 m/s takes 0.45 + 2.25 = 2.7 m, the fastest.
+    assert guard.safe_speed(4.7, 0.0) == pytest.approx(4.5, abs=1e-12)
+    # The leader at 3 m/s 3.7 m ahead stops 1 m further on: the same room, the same 4.5 m/s.
+    assert guard.safe_speed(3.7, 3.0) == pytest.approx(4.5, abs=1e-12)
+    # Within the margin of a stopped leader: stand.
+    assert guard.safe_speed(1.0, 0.0) == 0.0
+    # 5 m/s + 1 m/s^2 * 0.1 s toward the stopped leader 4.7 m ahead is capped at 4.5; a slower
+    # command, and any command without a leader (gap inf, its speed meaningless), are left alone.
+    assert list(guard([5.1, 3.0, 5.1], [4.7, 4.7, math.inf], [0.0, 0.0, math.nan])) == pytest.approx([4.5, 3.0, 5.1])
+    with pytest.raises(ValueError, match="reaction must be positive"):
+        jamlab.GapGuard(4.5, 4.5, 2.0, 0.0)
+
+
+def reckless_episode(safety):
+    """The AV at full acceleration throughout, from 30 s of humans only on."""
+    env = jamlab.RingEnv(set={"duration": 90.0, "fleet.av.human_until": 30.0}, control_step=0.5, safety=safety)
+    env.reset(seed=2)
+    guarded = 0
+    while True:
+        _, _, terminated, truncated, info = env.step([1.0])
+        guarded += info["guarded"]
+        if terminated or truncated:
+            env.close()
+            return terminated, info, guarded
+
+
+def test_the_gap_guard_keeps_a_reckless_agent_off_its_leader():
+    terminated, info, _ = reckless_episode(safety=None)
+    assert terminated and "collision" in info["error"]  # without the guard it drives into its leader
+    guard = jamlab.GapGuard(deceleration=4.5, leader_deceleration=4.5, margin=2.0, reaction=0.1)
+    terminated, info, guarded = reckless_episode(safety=guard)
+    assert not terminated and "error" not in info and info["time"] == pytest.approx(90.0)
+    assert guarded > 100  # it drove the AV, step after step

@@ -19,10 +19,11 @@ from . import _jamlab
 from ._jamlab import InputError, SimulationError
 from .results import Result, RunFailed, read_trajectory
 from .session import Session
+from .gap_guard import GapGuard
 from .ring_env import RingEnv
 from .sweep import SweepFailed, SweepResult, read_results, sweep
 
-__all__ = ["Experiment", "InputError", "Result", "RunFailed", "SimulationError", "SweepFailed", "SweepResult",
+__all__ = ["Experiment", "GapGuard", "InputError", "Result", "RunFailed", "SimulationError", "SweepFailed", "SweepResult",
            "analyze", "load", "read_results", "read_trajectory", "RingEnv", "run", "Session", "sweep", "version"]
 
 __version__ = _jamlab.version()

@@ -11,7 +11,12 @@ Observation (float64, shape (3,)): the AV's speed [m/s], its leader's speed [m/s
 bumper gap to it [m], as a law would see them (after any robot.sensing_delay).
 Action (float64, shape (1,)): the AV's acceleration [m/s^2] in [-braking_rate, acceleration]
 of the AV's vehicle type (action="acceleration"), or its speed [m/s] in [0, speed_limit]
-(action="speed"); values beyond the bounds are clipped.
+(action="speed"); values beyond the bounds are clipped. A safety filter (`safety`) then caps
+the speed commanded each simulation step: "gap_guard" is jamlab.GapGuard with the AV's
+robot.braking_rate, the hardest braking rate of the other fleets for its leader's,
+robot.min_safety_distance as the margin and the simulation step as the reaction time; or any
+callable (command, gap, leader_speed) -> speed, a GapGuard of other parameters, say.
+info["guarded"] counts the simulation steps of an env step whose command it lowered.
 Reward per env step, the mean over its simulation steps of
 
     speed_weight * mean(v) - spread_weight * std(v)        (v: the speeds of all cars, m/s)
@@ -27,6 +32,7 @@ import numpy
 
 from . import _jamlab
 from .results import RunFailed
+from .gap_guard import GapGuard
 from .session import Session
 
 
@@ -62,7 +68,7 @@ class RingEnv:
     """The one-AV ring as an environment; `set` overrides experiment keys as jamlab.load's."""
 
     def __init__(self, experiment=None, set=None, fleet="av", action="acceleration", control_step=0.5,
-                 speed_weight=1.0, spread_weight=0.5, failure_reward=-100.0):
+                 speed_weight=1.0, spread_weight=0.5, failure_reward=-100.0, safety=None):
         from . import load
         if action not in ("acceleration", "speed"):
             raise ValueError(f"action={action!r}: 'acceleration' or 'speed'")
@@ -96,6 +102,16 @@ class RingEnv:
         self.speed_weight = speed_weight
         self.spread_weight = spread_weight
         self.failure_reward = failure_reward
+        # safety(command [m/s], gap [m], leader_speed [m/s]) -> the speed to command, or None.
+        if safety == "gap_guard":
+            safety = GapGuard(deceleration=float(robot["braking_rate"]),
+                              leader_deceleration=max(float(f.get("robot", configuration["robot"])["braking_rate"])
+                                                      for f in configuration["fleet"] if f is not av),
+                              margin=float(robot["min_safety_distance"]), reaction=self.step_length)
+        elif safety is not None and not callable(safety):
+            raise ValueError(f"safety={safety!r}: 'gap_guard', a filter of the commanded speed (a jamlab.GapGuard, "
+                             "say) or None")
+        self.safety = safety
         self._session = None
         self._observations = None  # the session's, of the step about to be taken
         self._observation_vector = None
@@ -127,20 +143,25 @@ class RingEnv:
     def _command(self, action):
         value = float(numpy.clip(numpy.asarray(action, dtype=numpy.float64).reshape(-1)[0], self.action_space.low[0],
                                  self.action_space.high[0]))
-        speed = self._observations["speed"][self.vehicle]
+        o, i = self._observations, self.vehicle
         if self.action == "acceleration":
-            return min(max(speed + value * self.step_length, 0.0), self.speed_limit)
-        return value
+            value = min(max(o["speed"][i] + value * self.step_length, 0.0), self.speed_limit)
+        if self.safety is None:
+            return value, False
+        safe = float(self.safety(value, o["gap"][i], o["leader_speed"][i]))
+        return safe, safe < value
 
     def step(self, action):
         if self._session is None:
             raise RuntimeError("call reset() first")
         reward = 0.0
         terminated = truncated = False
-        info = {}
+        info = {"guarded": 0}
         observation = None
         for _ in range(self.substeps):
-            self._session.command([self.vehicle], [self._command(action)])
+            command, guarded = self._command(action)
+            info["guarded"] += guarded
+            self._session.command([self.vehicle], [command])
             if not self._session.step():
                 try:
                     self._session.close()
