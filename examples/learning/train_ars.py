@@ -11,8 +11,10 @@ its direction), keeps the `top` directions by max(r+, r-) and steps
 
 (sd_R: the standard deviation of the 2 * top kept returns). The states are standardized by
 their running mean and standard deviation over every episode so far (V2), the policy's
-features [(s - mu) / sd, 1]. The result, weights and statistics, is written as JSON and as
-the [fleet.law] table of linear_policy.py (a python: law), ready to drive an ordinary run:
+features [(s - mu) / sd, 1]. The agent drives under RingEnv's gap guard (safety="gap_guard",
+--no-gap-guard: without it), which the law then applies too. The result, weights and
+statistics, is written as JSON and as the [fleet.law] table of linear_policy.py (a python:
+law), ready to drive an ordinary run:
 
     PYTHONPATH=build/python examples/learning/train_ars.py --out results/ars
     build/src/jamlab run experiments/stern-ring/ars.toml     # the shipped policy

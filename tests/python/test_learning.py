@@ -63,3 +63,15 @@ def test_the_policy_as_a_law_drives_as_the_agent_did(tmp_path):
     # The trajectory holds speeds to 6 decimals; the two runs agree to that, step for step.
     assert numpy.abs(numpy.array([av[t] for t in times]) - [speeds[t] for t in times]).max() <= 5e-7
     assert numpy.ptp([speeds[t] for t in times]) > 0.5  # the policy did drive: its speed changed
+
+
+def test_the_shipped_policy_damps_the_waves_without_a_collision(tmp_path):
+    # Seed 4, on which the policy shipped before the gap guard ran into its leader, none of
+    # the training's seeds: the whole 900 s run, the flow's speed s.d. before the switch
+    # [60, 300] s against the end [660, 900] s, as docs/python.md reports it.
+    result = jamlab.run(jamlab.load(os.path.join(SOURCE, "experiments", "stern-ring", "ars.toml"), set={"seed": 4}),
+                        out=tmp_path / "run")
+    assert result.summary["results"]["collisions"] == 0
+    before = jamlab.analyze(result, window=(60.0, 300.0))["speed_stddev"]
+    after = jamlab.analyze(result, window=(660.0, 900.0))["speed_stddev"]
+    assert after < 0.5 * before
