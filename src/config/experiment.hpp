@@ -121,7 +121,7 @@ struct OutputSettings {
   bool trajectory = true;                                             // write trajectories.csv
   bool fcd = false;  // also SUMO's own --fcd-output (fcd.xml), e.g. to check the trajectory against
   // SUMO's other standard outputs by name ("summary", "tripinfo", "emission", ...), each into
-  // <name>.xml in the run directory (sumoOutputOption).
+  // <name>.xml in the run directory (config/sumo_vocabulary.hpp).
   std::vector<std::string> sumo;
   double trajectory_from = 0.0;                                       // s, first time written
   double trajectory_until = std::numeric_limits<double>::infinity();  // s, last time written
@@ -191,11 +191,6 @@ Experiment loadExperiment(const std::filesystem::path& file, const std::vector<s
 Experiment loadExperimentText(std::string_view text, const std::filesystem::path& source,
                               const std::vector<std::string>& overrides = {},
                               const std::filesystem::path& override_base = {});
-
-// SUMO's option for an output of output.sumo ("summary" -> "summary-output"), or nullptr for
-// a name that is none; sumoOutputNames() lists the names.
-const char* sumoOutputOption(std::string_view name);
-std::vector<std::string_view> sumoOutputNames();
 
 // The control as the experiment names it: "previous", "acc1", "acc2", "sumo:<model>", ...
 std::string controlName(const RunSettings& run);
