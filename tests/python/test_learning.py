@@ -75,3 +75,19 @@ def test_the_shipped_policy_damps_the_waves_without_a_collision(tmp_path):
     before = jamlab.analyze(result, window=(60.0, 300.0))["speed_stddev"]
     after = jamlab.analyze(result, window=(660.0, 900.0))["speed_stddev"]
     assert after < 0.5 * before
+
+
+def test_the_seed_table_names_each_seed_and_refuses_bad_seeds(tmp_path):
+    script = os.path.join(SOURCE, "scripts", "stern_ring_seeds.py")
+    preset = os.path.join(SOURCE, "experiments", "stern-ring", "ars.toml")
+    done = subprocess.run([sys.executable, script, "--jamlab", os.environ["JAMLAB_BINARY"], "--seeds", "9",
+                           "--out", str(tmp_path), preset], capture_output=True, text=True, check=True)
+    header, rule, row = done.stdout.splitlines()
+    assert header.startswith("| seed | speed s.d. before [m/s] | ars: after [m/s], change |") and rule == "|---|---|---|---|---|---|"
+    cells = [cell.strip() for cell in row.strip("|").split("|")]
+    before, (after, change) = float(cells[1]), cells[2].split(", ")
+    assert cells[0] == "9" and cells[5] == "0"  # seed 9 (not a training seed), no collision
+    assert float(after) < 0.5 * before and change.endswith(" %") and int(change[:-2]) < -50
+    assert (tmp_path / "ars-9" / "summary.json").is_file()
+    bad = subprocess.run([sys.executable, script, "--seeds", "3-1", preset], capture_output=True, text=True)
+    assert bad.returncode == 2 and "'3-1': an empty range of seeds" in bad.stderr
