@@ -95,6 +95,10 @@ def test_the_gap_guard_caps_a_speed_that_would_reach_the_leader():
     assert list(guard([5.1, 3.0, 5.1], [4.7, 4.7, math.inf], [0.0, 0.0, math.nan])) == pytest.approx([4.5, 3.0, 5.1])
     with pytest.raises(ValueError, match="reaction must be positive"):
         jamlab.GapGuard(4.5, 4.5, 2.0, 0.0)
+    # "gap_guard": the experiment's numbers; a reading 0.3 s late adds to its reaction time.
+    late = jamlab.RingEnv(set={**SHORT, "robot.sensing_delay": 0.3}, safety="gap_guard").safety
+    assert late.parameters() == pytest.approx({"deceleration": 4.5, "leader_deceleration": 4.5, "margin": 2.0,
+                                               "reaction": 0.4})
     with pytest.raises(ValueError, match="safety='guard': 'gap_guard', a filter"):
         jamlab.RingEnv(set=SHORT, safety="guard")
 

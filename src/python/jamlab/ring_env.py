@@ -14,7 +14,8 @@ of the AV's vehicle type (action="acceleration"), or its speed [m/s] in [0, spee
 (action="speed"); values beyond the bounds are clipped. A safety filter (`safety`) then caps
 the speed commanded each simulation step: "gap_guard" is jamlab.GapGuard with the AV's
 robot.braking_rate, the hardest braking rate of the other fleets for its leader's,
-robot.min_safety_distance as the margin and the simulation step as the reaction time; or any
+robot.min_safety_distance as the margin and the simulation step (plus robot.sensing_delay and
+robot.actuation_delay) as the reaction time; or any
 callable (command, gap, leader_speed) -> speed, a GapGuard of other parameters, say.
 info["guarded"] counts the simulation steps of an env step whose command it lowered.
 Reward per env step, the mean over its simulation steps of
@@ -107,7 +108,10 @@ class RingEnv:
             safety = GapGuard(deceleration=float(robot["braking_rate"]),
                               leader_deceleration=max(float(f.get("robot", configuration["robot"])["braking_rate"])
                                                       for f in configuration["fleet"] if f is not av),
-                              margin=float(robot["min_safety_distance"]), reaction=self.step_length)
+                              margin=float(robot["min_safety_distance"]),
+                              # a command holds a step; readings and commands late by the delays
+                              reaction=self.step_length + sum(float(configuration["robot"].get(delay, 0.0))
+                                                              for delay in ("sensing_delay", "actuation_delay")))
         elif safety is not None and not callable(safety):
             raise ValueError(f"safety={safety!r}: 'gap_guard', a filter of the commanded speed (a jamlab.GapGuard, "
                              "say) or None")
