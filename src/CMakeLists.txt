@@ -36,7 +36,7 @@ target_link_libraries(jamlab_network PRIVATE LibXml2::LibXml2 fmt::fmt jamlab_se
 # Jam metrics of any trajectory and its one reader (`jamlab analyze`). No SUMO.
 add_library(jamlab_analysis analysis/jam_metrics.cpp)
 target_include_directories(jamlab_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(jamlab_analysis PUBLIC nlohmann_json::nlohmann_json PRIVATE jamlab_common fmt::fmt jamlab_settings)
+target_link_libraries(jamlab_analysis PUBLIC jamlab_common nlohmann_json::nlohmann_json PRIVATE fmt::fmt jamlab_settings)
 
 # The one thin adapter over SUMO: session.cpp compiled once for in-process libsumo and once for
 # libtraci (the live view in sumo-gui), whose header renames libsumo's namespace by macro.
@@ -66,7 +66,7 @@ add_library(jamlab_config
   config/law_choice.cpp
   config/file_digest.cpp)
 target_include_directories(jamlab_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(jamlab_config PUBLIC jamlab_analysis jamlab_common jamlab_control jamlab_network jamlab_plant
+target_link_libraries(jamlab_config PUBLIC jamlab_common jamlab_control jamlab_network jamlab_plant
                       nlohmann_json::nlohmann_json
                       PRIVATE fmt::fmt tomlplusplus::tomlplusplus OpenSSL::Crypto jamlab_settings)
 target_compile_definitions(jamlab_config PRIVATE JAMLAB_DATA_DIR="${PROJECT_SOURCE_DIR}")

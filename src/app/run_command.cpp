@@ -66,7 +66,7 @@ int runCommand(const RunRequest& request) {
   fmt::print("{}: {} {} robots, {}: {}, mean velocity {:.3f} m/s, {} collisions, {} teleports "
              "({:.1f} s wall) -> {}\n",
              experiment.name, config::scenarioName(experiment.run.scenario),
-             plant ? experiment.plant.robots : experiment.circuit.robots, control, ended, r["mean_velocity"].get<double>(),
+             experiment.robots, control, ended, r["mean_velocity"].get<double>(),
              r["collisions"].get<long long>(), r["teleports"].get<long long>(),
              outcome.wall_time, destination.string());
   return 0;

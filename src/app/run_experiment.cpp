@@ -43,8 +43,7 @@ nlohmann::ordered_json scenarioResults(const sim::Scenario& scenario, const sim:
   nlohmann::ordered_json results = scenario.results(run.step());
   const std::optional<double> perimeter = scenario.loopPerimeter();
   if (finished && experiment.output.trajectory && perimeter) {
-    analysis::JamParameters jam = experiment.jam;
-    jam.perimeter = *perimeter;
+    const analysis::JamParameters jam{experiment.jam, *perimeter};
     const analysis::Trajectory trajectory = analysis::readTrajectory(directory / "trajectories.csv");
     results["jam_metrics"] = analysis::toJson(analysis::analyze(trajectory, jam));
     for (const auto& [group, metrics] : analysis::analyzeGroups(trajectory, jam)) {

@@ -56,23 +56,24 @@ fs::path writeScenarioFiles(const config::Experiment& e, const std::vector<doubl
     // One vType per [[fleet]] group, named after it, with the SUMO model that drives it at the start.
     std::vector<std::string_view> type(positions.size(), "robot");
     if (e.fleets.empty()) out.print("{}", scenario::robotVType(e));
-    for (const config::FleetSettings& fleet : e.fleets) {
+    for (std::size_t k = 0; k < e.fleets.size(); ++k) {
+      const config::FleetSettings& fleet = e.fleets[k];
       const config::LawChoice* model = fleet.sumoModelAtStart();
       out.print("{}", scenario::robotVType(config::fleetExperiment(e, fleet), fleet.name, model ? *model : fleet.control));
-      for (int i : fleet.members) type[static_cast<std::size_t>(i)] = fleet.name;
+      for (int i : e.fleet_members[k]) type[static_cast<std::size_t>(i)] = fleet.name;
     }
     // Each robot enters the loop at its edge (departEdge, an index into the route). The route
     // repeats so that no robot reaches its end before the last one has done its laps: without
     // passing, odometers differ by less than one lap, and the start costs less than one more.
-    out.print("    <route id=\"loop\" edges=\"{}\" repeat=\"{}\"/>\n", loop(c.edges), c.laps + 2);
+    out.print("    <route id=\"loop\" edges=\"{}\" repeat=\"{}\"/>\n", loop(e.loop.edges), c.laps + 2);
     for (std::size_t i = 0; i < positions.size(); ++i) {
-      const network::Where where = c.loop.locate(positions[i]);
-      const int edge = c.loop.segments[where.segment].edge;  // never internal (initialPositions)
+      const network::Where where = e.loop.locate(positions[i]);
+      const int edge = e.loop.segments[where.segment].edge;  // never internal (initialPositions)
       const double depart_pos = where.position;
       out.print(
           "    <vehicle id=\"{}\" type=\"{}\" route=\"loop\" depart=\"0\" departEdge=\"{}\" departLane=\"0\" "
           "departPos=\"{:.6f}\" departSpeed=\"0\"/>\n",
-          vehicleId(i, static_cast<std::size_t>(c.robots)), type[i], edge, depart_pos);
+          vehicleId(i, static_cast<std::size_t>(e.robots)), type[i], edge, depart_pos);
     }
     out.print("</routes>\n");
   }
@@ -82,7 +83,7 @@ fs::path writeScenarioFiles(const config::Experiment& e, const std::vector<doubl
   // its step on the 20-robot circuit). A net with them (a plain netconvert ring) drives them,
   // and the loop position counts them.
   const fs::path sumocfg = directory / "circuit.sumocfg";
-  scenario::writeSumoConfiguration(sumocfg, e, {"circuit.net.xml", "circuit.rou.xml", "", "", c.loop.internal_lanes});
+  scenario::writeSumoConfiguration(sumocfg, e, {"circuit.net.xml", "circuit.rou.xml", "", "", e.loop.internal_lanes});
   return sumocfg;
 }
 

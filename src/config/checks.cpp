@@ -1,5 +1,6 @@
 // The checks across keys, each naming where the deciding key was set (KeyFailure), and what
-// they decide: the circuit's loop (resolve.cpp) and the fleets' members (fleets.cpp).
+// they resolve on the way: the circuit's loop (resolve.cpp), the fleets' members and the
+// robot count (fleets.cpp).
 
 #include <fmt/format.h>
 
@@ -66,7 +67,6 @@ void requireReadable(const KeyFailure& fail, std::string_view key, const fs::pat
   if (!in) fail(key, fmt::format("cannot read the file {}", file.string()));
 }
 
-// Reads the loop from the net (its edges in driving order, each edge's length, the
 void validatePerturbation(const Experiment& e, int robots, const KeyFailure& fail) {
   if (e.perturbation.duration > 0.0 && e.perturbation.robot >= robots) {
     fail("perturbation.robot", fmt::format("there is no robot {} among {} (robots count from 0)", e.perturbation.robot, robots));
@@ -89,7 +89,7 @@ void validateCircuit(Experiment& e, const KeyFailure& fail) {
   }
   resolveLoop(e, fail);
   checkPlacement(e, fail);
-  validatePerturbation(e, c.robots, fail);
+  validatePerturbation(e, e.robots, fail);
 }
 
 // SUMO's models drive by themselves; the perturbation takes a robot over through libsumo

@@ -1,5 +1,5 @@
 // The [[fleet]] groups of mixed traffic (docs/experiments.md, "Mixed traffic"): each read
-// over a copy of the experiment's settings, checked, and given its vehicles.
+// over a copy of the experiment's settings and checked; resolved, given its vehicles.
 
 #include <fmt/format.h>
 
@@ -17,7 +17,7 @@ namespace {
 
 // One key of a fleet, `value` naming it as fleet[k].<key> in errors.
 void applyFleetKey(const std::string& key, const Value& value, const Origin& origin, FleetSettings& fleet,
-                   Experiment& settings) {
+                   ExperimentSpec& settings) {
   if (key == "name") {
     fleet.name = value.text();
     const bool name_ok = !fleet.name.empty() && std::all_of(fleet.name.begin(), fleet.name.end(), [](char c) {
@@ -61,12 +61,12 @@ void leaves(const toml::table& table, const std::string& prefix,
 
 }  // namespace
 
-void readFleets(const FleetInput& input, Experiment& e) {
+void readFleets(const FleetInput& input, ExperimentSpec& e) {
   for (std::size_t k = 0; k < input.tables.size(); ++k) {
     const toml::table& table = input.tables[k].first;
     const Origin& origin = input.tables[k].second;  // not a structured binding: the lambdas below capture it
     FleetSettings fleet;
-    Experiment settings = e;
+    ExperimentSpec settings = e;
     settings.run.control.parameters.clear();  // a fleet's [law] table is its own
     std::vector<std::pair<std::string, const toml::node*>> keys;
     leaves(table, "", keys);
@@ -118,7 +118,6 @@ void readFleets(const FleetInput& input, Experiment& e) {
     }
     fleet.robot = settings.robot;
     fleet.parameters = settings.control;
-    fleet.parameters.robot_length = fleet.robot.length;
     fleet.sumo_sigma = settings.run.sumo_sigma;
     fleet.sumo_parameters = settings.run.sumo_parameters;
     e.fleets.push_back(std::move(fleet));
@@ -156,7 +155,7 @@ void assignFleetMembers(Experiment& e, const KeyFailure& fail) {
     fail("circuit.robots", fmt::format("is {}, but the fleets' counts sum to {} (leave circuit.robots out with [[fleet]])",
                                        e.circuit.robots, total));
   }
-  e.circuit.robots = total;
+  e.robots = total;
   if (e.circuit.placement == Placement::queue) {
     fail("circuit.placement", "queue does not take [[fleet]] groups; place them even or as a list");
   }
@@ -180,8 +179,10 @@ void assignFleetMembers(Experiment& e, const KeyFailure& fail) {
       owner[next] = static_cast<int>(k);
     }
   }
-  for (auto& fleet : e.fleets) fleet.members.clear();
-  for (std::size_t i = 0; i < owner.size(); ++i) e.fleets[static_cast<std::size_t>(owner[i])].members.push_back(static_cast<int>(i));
+  e.fleet_members.assign(e.fleets.size(), {});
+  for (std::size_t i = 0; i < owner.size(); ++i) {
+    e.fleet_members[static_cast<std::size_t>(owner[i])].push_back(static_cast<int>(i));
+  }
 }
 
 

@@ -14,6 +14,7 @@
 #include "common/errors.hpp"
 #include "config/file_digest.hpp"
 #include "config/sumo_vocabulary.hpp"
+#include "plant/geometry.hpp"
 
 namespace jamlab::config {
 namespace fs = std::filesystem;
@@ -43,6 +44,8 @@ void recordUserLaw(const LawChoice& choice, nlohmann::ordered_json& json) {
 }
 
 namespace {
+
+bool onCircuit(const Experiment& e) { return e.run.scenario == ScenarioKind::circuit; }
 
 using config::toJson;  // the number's, beside the overloads below
 nlohmann::ordered_json toJson(const std::vector<double>& xs) {
@@ -82,11 +85,11 @@ plant::DwellRange dwellRange(const Value& v) {
   return {xs[0], xs[1]};
 }
 
-// access: a generic lambda returning a reference to the field of an Experiment;
-// read: converts and checks a Value into the field's type.
+// access: a generic lambda returning a reference to the field, of what the user wrote (read)
+// or of the resolved experiment (write); read: converts and checks a Value into its type.
 template <class Access, class Read>
 Binding bind(std::string_view key, Access access, Read read) {
-  return {key, [access, read](const Value& v, Experiment& e) { access(e) = read(v); },
+  return {key, [access, read](const Value& v, ExperimentSpec& e) { access(e) = read(v); },
           [access](const Experiment& e) { return toJson(access(e)); }};
 }
 
@@ -137,7 +140,7 @@ const std::vector<Binding>& bindings() {
              v.fail(fmt::format("unknown scenario '{}' (known: circuit, plant)", s));
            }),
       Binding{"control",
-              [](const Value& v, Experiment& e) {
+              [](const Value& v, ExperimentSpec& e) {
                 if (const auto problem = parseLawChoice(v.text(), e.run.control, v.base())) v.fail(*problem);
                 digestUserLaw(v, e.run.control);
               },
@@ -167,20 +170,27 @@ const std::vector<Binding>& bindings() {
       bind("allow_teleports", JAMLAB_FIELD(run.allow_teleports), [](const Value& v) { return v.boolean(); }),
       bind("duration", JAMLAB_FIELD(run.duration), positiveReal),
 
-      bind("circuit.robots", JAMLAB_FIELD(circuit.robots), [](const Value& v) { return requireInt(v, v.integer(), 1); }),
+      // Written as the vehicles the circuit holds: with [[fleet]] groups, their counts summed.
+      Binding{"circuit.robots",
+              [](const Value& v, ExperimentSpec& e) { e.circuit.robots = requireInt(v, v.integer(), 1); },
+              [](const Experiment& e) { return toJson(e.fleets.empty() ? e.circuit.robots : e.robots); }},
       bind("circuit.laps", JAMLAB_FIELD(circuit.laps), [](const Value& v) { return requireInt(v, v.integer(), 1); }),
       bind("circuit.net", JAMLAB_FIELD(circuit.net), [](const Value& v) { return v.path(); }),
-      bind("circuit.edges", JAMLAB_FIELD(circuit.edges),
-           [](const Value& v) {
-             auto edges = v.texts();
-             if (edges.empty()) v.fail("must list at least one edge");
-             return edges;
-           }),
-      // Read into stated_perimeter; written as the net's loop length it was checked against.
-      Binding{"circuit.perimeter",
-              [](const Value& v, Experiment& e) { e.circuit.stated_perimeter = positiveReal(v); },
+      // Written as the loop's edges found in the net, in driving order (on the plant, which
+      // reads no circuit net, as written).
+      Binding{"circuit.edges",
+              [](const Value& v, ExperimentSpec& e) {
+                auto edges = v.texts();
+                if (edges.empty()) v.fail("must list at least one edge");
+                e.circuit.edges = std::move(edges);
+              },
+              [](const Experiment& e) { return toJson(onCircuit(e) ? e.loop.edges : e.circuit.edges); }},
+      // Written as the net's loop length it was checked against (on the plant, its main loop's).
+      Binding{"circuit.perimeter", [](const Value& v, ExperimentSpec& e) { e.circuit.perimeter = positiveReal(v); },
               // to 1e-9 m: the sum of the net's lengths (whole cm) carries float noise (343.85999999999996)
-              [](const Experiment& e) -> nlohmann::ordered_json { return std::round(e.circuit.perimeter * 1e9) / 1e9; }},
+              [](const Experiment& e) -> nlohmann::ordered_json {
+                return std::round((onCircuit(e) ? e.loop.perimeter : plant::kMainLoopLength) * 1e9) / 1e9;
+              }},
       bind("circuit.placement", JAMLAB_FIELD(circuit.placement),
            [](const Value& v) {
              const std::string s = v.text();
@@ -198,7 +208,7 @@ const std::vector<Binding>& bindings() {
            }),
       bind("circuit.insert_interval", JAMLAB_FIELD(circuit.insert_interval), nonNegativeReal),
       // Read as written; written as the gap used (d_min when not given).
-      Binding{"circuit.insert_gap", [](const Value& v, Experiment& e) { e.circuit.insert_gap = positiveReal(v); },
+      Binding{"circuit.insert_gap", [](const Value& v, ExperimentSpec& e) { e.circuit.insert_gap = positiveReal(v); },
               [](const Experiment& e) { return toJson(insertGap(e)); }},
       bind("circuit.insert_position", JAMLAB_FIELD(circuit.insert_position), nonNegativeReal),
 
@@ -377,7 +387,7 @@ const Binding& findBinding(std::string_view key, const Origin& origin) {
                          : fmt::format("{}: unknown key '{}'", origin.where, key));
 }
 
-void applyKey(const std::string& key, const Value& value, const Origin& origin, Experiment& e) {
+void applyKey(const std::string& key, const Value& value, const Origin& origin, ExperimentSpec& e) {
   if (key.rfind(kSumoParameterPrefix, 0) == 0) {
     const std::string attribute = key.substr(kSumoParameterPrefix.size());
     const bool name_ok = !attribute.empty() && std::all_of(attribute.begin(), attribute.end(), [](char c) {

@@ -20,8 +20,8 @@ inline constexpr std::string_view kFleetPrefix = "fleet.";
 
 struct Binding {
   std::string_view key;
-  std::function<void(const Value&, Experiment&)> read;
-  std::function<nlohmann::ordered_json(const Experiment&)> write;
+  std::function<void(const Value&, ExperimentSpec&)> read;  // into what the user wrote
+  std::function<nlohmann::ordered_json(const Experiment&)> write;  // as resolved, for summary.json
 };
 
 const std::vector<Binding>& bindings();
@@ -32,7 +32,7 @@ const Binding& findBinding(std::string_view key, const Origin& origin);
 
 // Reads one key into `e`: a bound parameter, a free vType attribute of a SUMO model
 // (sumo.parameters.*) or a user law's parameter (law.*).
-void applyKey(const std::string& key, const Value& value, const Origin& origin, Experiment& e);
+void applyKey(const std::string& key, const Value& value, const Origin& origin, ExperimentSpec& e);
 
 // The experiment keys a fleet may set for itself: its vehicle type and its law's car
 // parameters (damper.trigger decides what the whole run senses, so it is the experiment's).

@@ -1,7 +1,9 @@
 #pragma once
-// What the loader's parts share (read_experiment.cpp reads the files and overrides,
-// fleets.cpp the [[fleet]] tables, checks.cpp checks across keys, resolve.cpp what the net
-// decides). Internal to the loader.
+// What the loader's parts share: read_experiment.cpp reads the files and overrides into what
+// the user wrote (ExperimentSpec), fleets.cpp its [[fleet]] tables; resolve.cpp turns it
+// into the resolved experiment, through checks.cpp's checks across keys, which decide on the
+// way what later checks read: the fleets' members and the robot count (fleets.cpp), the
+// circuit's loop (resolve.cpp), the robots' places (placement.cpp). Internal to the loader.
 
 #include <filesystem>
 #include <functional>
@@ -38,7 +40,7 @@ struct FleetInput {
 };
 
 // Each [[fleet]] table, then the overrides of it, over a copy of the experiment's settings.
-void readFleets(const FleetInput& input, Experiment& e);
+void readFleets(const FleetInput& input, ExperimentSpec& e);
 
 // Whether `where`, as an Origin names it, is an override (`--set`, a sweep's axis or [set])
 // rather than a file.
@@ -80,11 +82,16 @@ struct KeyProblem {
 // every band below robot.speed_limit.
 std::optional<KeyProblem> accelerationProfileProblem(const control::ControlParameters& parameters);
 
-// Every check across keys, and what they decide: the circuit's loop and the fleets' members.
+// What the user wrote, checked across keys and resolved (loadExperimentText ends here).
+Experiment resolve(ExperimentSpec spec, const Origins& origins);
+
+// Every check across keys, in the order the loader has always made them, and what they
+// resolve for the checks after them: the fleets' members and the robot count, the circuit's loop.
 void validate(Experiment& e, const Origins& origins);
 
 // The fleets against the run (the circuit only, their counts against circuit.robots) and
-// which vehicles each holds: indices, else the next free ones in declaration order.
+// which vehicles each holds (indices, else the next free ones in declaration order): the
+// fleets' members and the robot count of the resolved experiment.
 void assignFleetMembers(Experiment& e, const KeyFailure& fail);
 
 // Robots queued at rest, d_min apart, must fit on a loop of `loop` m (placement.cpp).
@@ -98,7 +105,8 @@ void checkPlacement(const Experiment& e, const KeyFailure& fail);
 // junction lane) or robots closer than d_min on the loop's edges alone fail.
 std::vector<double> placeRobots(const Experiment& e, const KeyFailure& fail);
 
-// The circuit's loop read from its net, and the perimeter derived from it.
+// The circuit's loop read from its net (Experiment::loop), its length checked against
+// circuit.perimeter and its lanes' speeds against the robots'.
 void resolveLoop(Experiment& e, const KeyFailure& fail);
 
 }  // namespace jamlab::config

@@ -1,5 +1,6 @@
 // The loader's entry points: an experiment file, the files it includes and the `--set`
-// overrides, read key by key into an Experiment, then its fleets and the checks across keys.
+// overrides, read key by key into what the user wrote (ExperimentSpec), then its fleets;
+// resolve.cpp checks and resolves the whole.
 
 #include <fmt/format.h>
 
@@ -7,6 +8,7 @@
 #include <fstream>
 #include <iterator>
 #include <system_error>
+#include <utility>
 
 #include "common/errors.hpp"
 #include "config/experiment.hpp"
@@ -24,7 +26,7 @@ namespace {
 namespace fs = std::filesystem;
 
 // Applies every leaf of a TOML table, tables flattened to dotted keys.
-void applyTable(const toml::table& table, const std::string& prefix, const Origin& origin, Experiment& e,
+void applyTable(const toml::table& table, const std::string& prefix, const Origin& origin, ExperimentSpec& e,
                 Origins& origins) {
   for (const auto& [name, node] : table) {
     const std::string key = prefix.empty() ? std::string(name.str()) : prefix + "." + std::string(name.str());
@@ -40,7 +42,7 @@ void applyTable(const toml::table& table, const std::string& prefix, const Origi
 // Applies a file's `include` (one file or a list; paths relative to the file naming them)
 // first, then the file's own keys, so the file's keys override what it includes. `chain`
 // holds the files being read, to refuse an include cycle.
-void applyFile(const toml::table& table, const Origin& origin, Experiment& e, Origins& origins,
+void applyFile(const toml::table& table, const Origin& origin, ExperimentSpec& e, Origins& origins,
                std::vector<fs::path>& chain, FleetInput& fleets) {
   if (const toml::node* include = table.get("include")) {
     const Value value(*include, origin, "include");
@@ -115,7 +117,7 @@ Experiment loadExperiment(const fs::path& file, const std::vector<std::string>& 
 
 Experiment loadExperimentText(std::string_view text, const fs::path& file, const std::vector<std::string>& overrides,
                               const fs::path& override_base) {
-  Experiment e;
+  ExperimentSpec e;
   e.source = file;
   e.name = file.stem().string();
   e.circuit.net = fs::path(JAMLAB_DATA_DIR) / "net" / "circuit.net.xml";
@@ -153,10 +155,8 @@ Experiment loadExperimentText(std::string_view text, const fs::path& file, const
       origins[name] = from_override.where;
     }
   }
-  e.control.robot_length = e.robot.length;  // the law's centre-to-centre reading needs it
   readFleets(fleets, e);
-  validate(e, origins);
-  return e;
+  return resolve(std::move(e), origins);
 }
 
 }  // namespace jamlab::config

@@ -1,16 +1,27 @@
-// What the loader derives from what the user wrote: the circuit's loop (edges in driving
-// order, lengths, junction lanes) and the perimeter, read from the net file when the
-// experiment loads, and what the laws read.
+// The resolve stage: what the user wrote (ExperimentSpec) becomes the experiment as it runs,
+// with what the loader derives from it beside it, never written back: the robot count, the
+// fleets' members (fleets.cpp), the circuit's loop (its edges in driving order, lengths and
+// junction lanes, read from the net: the one net file the loader opens); and what the laws read.
 
 #include <fmt/format.h>
 
 #include <cmath>
+#include <utility>
 
 #include "config/law_contexts.hpp"
 #include "config/loading.hpp"
 #include "network/loop_network.hpp"
 
 namespace jamlab::config {
+
+Experiment resolve(ExperimentSpec spec, const Origins& origins) {
+  Experiment e;
+  static_cast<ExperimentSpec&>(e) = std::move(spec);
+  // With [[fleet]] groups their counts decide (assignFleetMembers).
+  e.robots = e.run.scenario == ScenarioKind::plant ? e.plant.robots : e.circuit.robots;
+  validate(e, origins);
+  return e;
+}
 
 // Reads the loop from the net (its edges in driving order, each edge's length, the
 // junction-internal lanes between them) and derives the perimeter from it, so that any
@@ -19,15 +30,15 @@ namespace jamlab::config {
 // Without circuit.edges the loop is top, right, bottom, left where the net has that loop
 // (the circuit's nets: the loop position keeps its origin), else the net's one loop of edges.
 void resolveLoop(Experiment& e, const KeyFailure& fail) {
-  auto& c = e.circuit;
+  const auto& c = e.circuit;
   try {
     if (fail.wasSet("circuit.edges")) {
-      c.loop = network::readLoop(c.net, c.edges);
+      e.loop = network::readLoop(c.net, c.edges);
     } else {
       try {
-        c.loop = network::readLoop(c.net, c.edges);
+        e.loop = network::readLoop(c.net, c.edges);
       } catch (const network::LoopError&) {
-        c.loop = network::readLoop(c.net, {});
+        e.loop = network::readLoop(c.net, {});
       }
     }
   } catch (const network::LoopError& error) {
@@ -35,15 +46,14 @@ void resolveLoop(Experiment& e, const KeyFailure& fail) {
   } catch (const network::NetworkError& error) {
     fail("circuit.net", error.what());
   }
-  c.edges = c.loop.edges;
-  c.perimeter = c.loop.perimeter;
+  const network::Loop& loop = e.loop;
   // netconvert writes lengths to 0.01 m, so their sum is exact to far below a millimetre.
-  if (c.stated_perimeter && std::abs(*c.stated_perimeter - c.perimeter) > 1e-6) {
+  if (c.perimeter && std::abs(*c.perimeter - loop.perimeter) > 1e-6) {
     fail("circuit.perimeter",
-         fmt::format("is {} m, but the loop of {} is {} m long ({} edges{})", *c.stated_perimeter, c.net.string(),
-                     c.perimeter, c.edges.size(),
-                     c.loop.internal_lanes ? fmt::format(" and {} junction lanes", c.loop.segments.size() - c.edges.size())
-                                           : ""));
+         fmt::format("is {} m, but the loop of {} is {} m long ({} edges{})", *c.perimeter, c.net.string(),
+                     loop.perimeter, loop.edges.size(),
+                     loop.internal_lanes ? fmt::format(" and {} junction lanes", loop.segments.size() - loop.edges.size())
+                                         : ""));
   }
   // One speed rule for jamlab's laws and SUMO's models, on every lane of the loop (junction-
   // internal ones included): robot.speed_limit, which SUMO's models would not reach on a
@@ -51,7 +61,7 @@ void resolveLoop(Experiment& e, const KeyFailure& fail) {
   // junction lanes slow (3.9-4.2 m/s on a ring of 60-100 m edges).
   auto refuseSlowLanes = [&](double limit, const std::string& key) {
     const std::initializer_list<std::string_view> deciding = {"robot.speed_limit"};
-    for (const network::Segment& segment : c.loop.segments) {
+    for (const network::Segment& segment : loop.segments) {
       if (segment.speed >= limit) continue;
       if (!segment.internal) {
         fail("circuit.net", fmt::format("edge '{}' of {} allows {} m/s, less than {} = {} m/s: SUMO's models would "
@@ -73,12 +83,23 @@ void resolveLoop(Experiment& e, const KeyFailure& fail) {
   }
 }
 
-LawContext lawContext(const Experiment& experiment) {
-  return {experiment.control, experiment.run.step_length, experiment.run.seed, experiment.source};
+namespace {
+
+// What a law of vehicles with these car parameters and this length reads.
+LawContext lawContextOf(const ExperimentSpec& e, const control::ControlParameters& parameters, double robot_length) {
+  LawContext context{parameters, e.run.step_length, e.run.seed, e.source};
+  context.parameters.robot_length = robot_length;  // the law's centre-to-centre reading needs it
+  return context;
 }
 
-LawContext lawContext(const Experiment& experiment, const FleetSettings& fleet) {
-  return {fleet.parameters, experiment.run.step_length, experiment.run.seed, experiment.source};
+}  // namespace
+
+LawContext lawContext(const ExperimentSpec& experiment) {
+  return lawContextOf(experiment, experiment.control, experiment.robot.length);
+}
+
+LawContext lawContext(const ExperimentSpec& experiment, const FleetSettings& fleet) {
+  return lawContextOf(experiment, fleet.parameters, fleet.robot.length);
 }
 
 }  // namespace jamlab::config

@@ -97,7 +97,8 @@ nlohmann::ordered_json resolvedConfiguration(const Experiment& experiment) {
     for (const auto& [name, value] : experiment.run.control.parameters) json["law"][name] = toJson(value);  // inf as "inf"
     recordUserLaw(experiment.run.control, json);
   }
-  for (const FleetSettings& f : experiment.fleets) {
+  for (std::size_t k = 0; k < experiment.fleets.size(); ++k) {
+    const FleetSettings& f = experiment.fleets[k];
     nlohmann::ordered_json fleet;
     fleet["name"] = f.name;
     fleet["count"] = f.count;
@@ -106,12 +107,13 @@ nlohmann::ordered_json resolvedConfiguration(const Experiment& experiment) {
       fleet["human_until"] = f.human_until;
       fleet["human_model"] = f.human_model.name();
     }
-    fleet["indices"] = f.members;
+    fleet["indices"] = experiment.fleet_members[k];
     // Its vehicle and law settings as the experiment's keys write them.
     const Experiment settings = fleetExperiment(experiment, f);
     const nlohmann::ordered_json all = resolvedConfiguration([&] {
       Experiment bare = settings;
       bare.fleets.clear();
+      bare.fleet_members.clear();
       return bare;
     }());
     for (const Binding& b : bindings()) {

@@ -9,6 +9,7 @@
 #include "circuit/scenario_files.hpp"
 #include "common/errors.hpp"
 #include "common/format_time.hpp"
+#include "config/law_contexts.hpp"
 #include "config/placement.hpp"
 
 namespace jamlab::sim {
@@ -90,15 +91,17 @@ std::vector<std::string> CircuitResults::warnings(double step_length) const {
 }
 
 CircuitScenario::CircuitScenario(const config::Experiment& experiment)
-    : experiment_(experiment), types_(vehicleTypes(experiment, experiment.circuit.robots)) {
-  const auto n = static_cast<std::size_t>(experiment.circuit.robots);
+    : experiment_(experiment),
+      law_parameters_(config::lawContext(experiment).parameters),
+      types_(vehicleTypes(experiment, experiment.robots)) {
+  const auto n = static_cast<std::size_t>(experiment.robots);
   stopped_steps_of_.assign(n, 0);
   stop_events_of_.assign(n, 0);
-  sensed_speed_.setZero(experiment.circuit.robots);
-  speed_change_.setZero(experiment.circuit.robots);
+  sensed_speed_.setZero(experiment.robots);
+  speed_change_.setZero(experiment.robots);
   if (experiment.circuit.placement == config::Placement::insert) {
     next_route_check_.assign(n, experiment.circuit.laps);
-    route_length_.assign(n, (experiment.circuit.laps + 2) * static_cast<int>(experiment.circuit.edges.size()));
+    route_length_.assign(n, (experiment.circuit.laps + 2) * static_cast<int>(experiment.loop.edges.size()));
   }
 }
 
@@ -108,8 +111,8 @@ void CircuitScenario::open(const std::filesystem::path& directory, const sumo::L
   const auto configuration = circuit::writeScenarioFiles(e, intended, directory);
   try {
     std::vector<std::string> segments;  // edges and internal lanes, so that a place on either resolves
-    for (const network::Segment& segment : e.circuit.loop.segments) segments.push_back(segment.id);
-    session_ = sumo::openSession({configuration, directory / "sumo.log", vehicleIds(e.circuit.robots), segments,
+    for (const network::Segment& segment : e.loop.segments) segments.push_back(segment.id);
+    session_ = sumo::openSession({configuration, directory / "sumo.log", vehicleIds(e.robots), segments,
                                   take_control, live_view, intended.size()});
   } catch (const sumo::LoadError& error) {
     // jamlab writes the rest of the scenario from checked input; the routes file carries the
@@ -126,7 +129,7 @@ void CircuitScenario::open(const std::filesystem::path& directory, const sumo::L
 
 void CircuitScenario::checkLoopMatchesNet(const std::vector<double>& intended) {
   const auto& c = experiment_.circuit;
-  const auto& segments = c.loop.segments;
+  const auto& segments = experiment_.loop.segments;
   std::vector<double> lengths;
   for (std::size_t k = 0; k < segments.size(); ++k) {
     // SUMO takes a lane's length from the file, as the loader did: a difference means a net
@@ -152,10 +155,10 @@ void CircuitScenario::checkLoopMatchesNet(const std::vector<double>& intended) {
   }
   // Robots that enter later (the insert placement) are left out until they do.
   const std::size_t entered = intended.size();
-  start_segments.resize(static_cast<std::size_t>(c.robots), 0);
-  start_lane_positions.resize(static_cast<std::size_t>(c.robots), 0.0);
+  start_segments.resize(static_cast<std::size_t>(experiment_.robots), 0);
+  start_lane_positions.resize(static_cast<std::size_t>(experiment_.robots), 0.0);
   loop_.emplace(std::move(lengths), std::move(start_segments), std::move(start_lane_positions));
-  for (std::size_t i = entered; i < static_cast<std::size_t>(c.robots); ++i) loop_->leaveOut(i);
+  for (std::size_t i = entered; i < static_cast<std::size_t>(experiment_.robots); ++i) loop_->leaveOut(i);
 }
 
 // With the insert placement the robots that entered first drive more laps than `laps` + 2,
@@ -164,7 +167,7 @@ void CircuitScenario::checkLoopMatchesNet(const std::vector<double>& intended) {
 void CircuitScenario::extendRoutes() {
   const auto& c = experiment_.circuit;
   if (c.placement != config::Placement::insert) return;
-  const auto loop_edges = static_cast<int>(c.edges.size());
+  const auto loop_edges = static_cast<int>(experiment_.loop.edges.size());
   for (Eigen::Index i = 0; i < ring_->size(); ++i) {
     const auto robot = static_cast<std::size_t>(i);
     if (!ring_->present(i) || ring_->laps(i) < next_route_check_[robot]) continue;
@@ -172,7 +175,9 @@ void CircuitScenario::extendRoutes() {
     const int index = session_->routeIndex(robot);
     if (route_length_[robot] - index >= (c.laps + 2) * loop_edges) continue;
     std::vector<std::string> route;
-    for (int k = 0; k < (c.laps + 3) * loop_edges; ++k) route.push_back(c.edges[static_cast<std::size_t>((index + k) % loop_edges)]);
+    for (int k = 0; k < (c.laps + 3) * loop_edges; ++k) {
+      route.push_back(experiment_.loop.edges[static_cast<std::size_t>((index + k) % loop_edges)]);
+    }
     session_->setRoute(robot, route);
     route_length_[robot] = static_cast<int>(route.size());
   }
@@ -188,20 +193,20 @@ void CircuitScenario::insertNext(double time) {
   Eigen::Index next = 0;
   while (next < ring_->size() && ring_->present(next)) ++next;
   if (next == ring_->size() || time < static_cast<double>(next) * c.insert_interval - 1e-9) return;
-  const double room = control::interRobotDistance(experiment_.control, ring_->roomAt(c.insert_position, types_.lengths[next]));
+  const double room = control::interRobotDistance(law_parameters_, ring_->roomAt(c.insert_position, types_.lengths[next]));
   if (room < config::insertGap(experiment_) - 1e-9) {
     failIfNeverEntering(next, time);
     return;
   }
   const auto robot = static_cast<std::size_t>(next);
-  const network::Where where = c.loop.locate(c.insert_position);
+  const network::Where where = experiment_.loop.locate(c.insert_position);
   session_->insert(robot, "loop", "robot", static_cast<int>(where.segment), where.position);
   const sumo::RobotPlace r = session_->place(robot);
   if (r.edge != static_cast<int>(where.segment) || std::abs(r.lane_position - where.position) > kPlacementTolerance) {
     throw SimulationError(fmt::format("SUMO inserted robot {} at {} m of segment {} instead of {} m of segment {}", next,
                                       r.lane_position, r.edge, where.position, where.segment));
   }
-  route_length_[robot] = (c.laps + 2) * static_cast<int>(c.edges.size());
+  route_length_[robot] = (c.laps + 2) * static_cast<int>(experiment_.loop.edges.size());
   lane_positions_[robot] = where.position;
   speeds_[robot] = 0.0;
   loop_->enter(robot, where.segment, where.position);
@@ -231,9 +236,9 @@ void CircuitScenario::sense(const StepContext& step) {
   if (ring_) {
     ring_->update(positions_);
   } else {
-    std::vector<bool> present(static_cast<std::size_t>(experiment_.circuit.robots));
+    std::vector<bool> present(static_cast<std::size_t>(experiment_.robots));
     for (std::size_t i = 0; i < present.size(); ++i) present[i] = session_->active(i);
-    ring_.emplace(experiment_.circuit.perimeter, types_.lengths, positions_, std::move(present));
+    ring_.emplace(experiment_.loop.perimeter, types_.lengths, positions_, std::move(present));
   }
   insertNext(step.time());
   extendRoutes();
@@ -282,7 +287,7 @@ Whereabouts CircuitScenario::whereabouts(std::size_t vehicle) const {
   const auto i = static_cast<Eigen::Index>(vehicle);
   // SUMO's edge: the tracker follows every change it makes.
   return {ring_->laps(i), ring_->position()[i], ring_->distance()[i],
-          experiment_.circuit.loop.segments[loop_->segment(vehicle)].id};
+          experiment_.loop.segments[loop_->segment(vehicle)].id};
 }
 
 bool CircuitScenario::finished(const StepContext&) const {
@@ -299,7 +304,7 @@ std::string CircuitScenario::shortOfGoal() const {
 // Done when its slowest robot has driven every lap (or the duration is up).
 Progress CircuitScenario::progress(const StepContext& step) const {
   const auto& c = experiment_.circuit;
-  const double lap_fraction = ring_->distance().minCoeff() / (c.perimeter * c.laps);
+  const double lap_fraction = ring_->distance().minCoeff() / (experiment_.loop.perimeter * c.laps);
   const double time_fraction = std::isfinite(experiment_.run.duration) ? step.time() / experiment_.run.duration : 0.0;
   int laps = c.laps;
   for (Eigen::Index i = 0; i < ring_->size(); ++i) laps = std::min(laps, ring_->laps(i));
@@ -331,15 +336,17 @@ CircuitResults CircuitScenario::circuitResults(const StepContext& step) const {
   r.teleports = step.teleports;
   r.oscillating_robot_steps = oscillating_robot_steps_;
   r.oscillating_fraction = step.steps > 0 ? static_cast<double>(oscillating_robot_steps_) / (robots * steps) : 0.0;
-  for (const config::FleetSettings& fleet : experiment_.fleets) {
+  for (std::size_t k = 0; k < experiment_.fleets.size(); ++k) {
+    const config::FleetSettings& fleet = experiment_.fleets[k];
+    const std::vector<int>& members = experiment_.fleet_members[k];
     CircuitResults::Group g;
     g.name = fleet.name;
     g.vehicles = fleet.count;
     double distance = 0.0;
     long long stopped = 0;
-    g.min_laps = ring_->laps(fleet.members.front());
+    g.min_laps = ring_->laps(members.front());
     g.max_laps = g.min_laps;
-    for (int i : fleet.members) {
+    for (int i : members) {
       distance += ring_->distance()[i];
       stopped += stopped_steps_of_[static_cast<std::size_t>(i)];
       g.stop_events += stop_events_of_[static_cast<std::size_t>(i)];

@@ -64,7 +64,7 @@ class CircuitScenario final : public Scenario {
  public:
   explicit CircuitScenario(const config::Experiment& experiment);
 
-  Eigen::Index vehicles() const override { return experiment_.circuit.robots; }
+  Eigen::Index vehicles() const override { return experiment_.robots; }
   void open(const std::filesystem::path& directory, const sumo::LiveView& live_view, bool take_control) override;
   sumo::Session& session() override { return *session_; }
   const sumo::Session& session() const { return *session_; }
@@ -77,7 +77,7 @@ class CircuitScenario final : public Scenario {
   void finish(const StepContext& step) override;
   nlohmann::ordered_json results(const StepContext& step) const override { return circuitResults(step).toJson(); }
   std::vector<std::string> warnings(const StepContext& step) const override;
-  std::optional<double> loopPerimeter() const override { return experiment_.circuit.perimeter; }
+  std::optional<double> loopPerimeter() const override { return experiment_.loop.perimeter; }
 
   CircuitResults circuitResults(const StepContext& step) const;
   const circuit::Ring& ring() const { return *ring_; }
@@ -89,6 +89,9 @@ class CircuitScenario final : public Scenario {
   void extendRoutes();
 
   const config::Experiment& experiment_;
+  // The experiment's car parameters as its law reads distances (robot_length set): the
+  // insert placement measures the room at the insert point so.
+  control::ControlParameters law_parameters_;
   VehicleTypes types_;
   std::unique_ptr<sumo::Session> session_;
   std::optional<circuit::LoopTracker> loop_;

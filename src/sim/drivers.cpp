@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "common/format_time.hpp"
+#include "config/law_contexts.hpp"
 
 namespace jamlab::sim {
 
@@ -104,7 +105,7 @@ void Perturbation::apply(const LawGroups& groups, const std::vector<bool>& prese
 }
 
 Behaviour::Behaviour(const config::Experiment& e, Eigen::Index vehicles)
-    : behaviour_(e.behaviour, e.control, e.run.step_length, e.run.seed, vehicles) {}
+    : behaviour_(e.behaviour, config::lawContext(e).parameters, e.run.step_length, e.run.seed, vehicles) {}
 
 void Behaviour::apply(const LawGroups& groups, const std::vector<bool>& present, StepContext& step) {
   control::Decisions& d = step.decisions;

@@ -47,8 +47,9 @@ VehicleTypes vehicleTypes(const config::Experiment& experiment, Eigen::Index veh
   types.speed_limits.setConstant(vehicles, experiment.control.speed_limit);
   types.braking_rates.setConstant(vehicles, experiment.control.braking_rate);
   types.max_decelerations.setConstant(vehicles, experiment.robot.max_deceleration);
-  for (const config::FleetSettings& fleet : experiment.fleets) {
-    for (int i : fleet.members) {
+  for (std::size_t k = 0; k < experiment.fleets.size(); ++k) {
+    const config::FleetSettings& fleet = experiment.fleets[k];
+    for (int i : experiment.fleet_members[k]) {
       types.lengths[i] = fleet.robot.length;
       types.speed_limits[i] = fleet.parameters.speed_limit;
       types.braking_rates[i] = fleet.parameters.braking_rate;
@@ -72,13 +73,14 @@ LawGroups::LawGroups(const config::Experiment& experiment, Eigen::Index vehicles
     all.law = laws::makeLaw(all.control, config::lawContext(experiment));
     all.driving = all.law != nullptr;  // SUMO hands every vehicle over when it opens (lawDrivesAllFromStart)
   }
-  for (const config::FleetSettings& fleet : experiment.fleets) {
+  for (std::size_t k = 0; k < experiment.fleets.size(); ++k) {
+    const config::FleetSettings& fleet = experiment.fleets[k];
     Group& group = groups_.emplace_back();
     group.name = fleet.name;
     group.control = fleet.control;
     group.law = laws::makeFleetLaw(group.control, config::lawContext(experiment, fleet), fleet.name);
     group.human_until = fleet.human_until;
-    for (int i : fleet.members) {
+    for (int i : experiment.fleet_members[k]) {
       group.members.push_back(i);
       group_of_[static_cast<std::size_t>(i)] = groups_.size() - 1;
     }

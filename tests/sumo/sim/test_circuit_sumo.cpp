@@ -11,6 +11,7 @@
 
 #include "common/errors.hpp"
 #include "config/experiment.hpp"
+#include "config/law_contexts.hpp"
 #include "sim/circuit_scenario.hpp"
 #include "sim/run.hpp"
 #include "support/csv.hpp"
@@ -159,7 +160,7 @@ TEST_P(CircuitStoppedDamper, FollowsEquationOne) {
   run.run();
   run.finish();
   EXPECT_EQ(run.results().collisions, 0);
-  const control::ControlLaw law(e.run.control.law, e.control, e.run.step_length);
+  const control::ControlLaw law(e.run.control.law, config::lawContext(e).parameters, e.run.step_length);
   int damped = 0;
   for (const Row& r : readTrajectory(dir / "trajectories.csv")) {
     if (r.damper != "stopped") continue;

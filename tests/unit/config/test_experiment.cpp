@@ -6,6 +6,7 @@
 
 #include "common/errors.hpp"
 #include "config/experiment.hpp"
+#include "config/law_contexts.hpp"
 #include "support/experiment_text.hpp"
 #include "support/files.hpp"
 
@@ -22,8 +23,10 @@ TEST(Experiment, DefaultsAreThoseOfTheDesign) {
   EXPECT_EQ(e.run.control.law, control::Law::acc1);
   EXPECT_EQ(e.run.step_length, 1.0);
   EXPECT_EQ(e.circuit.robots, 20);
+  EXPECT_EQ(e.robots, 20);
   EXPECT_EQ(e.circuit.laps, 200);
-  EXPECT_EQ(e.circuit.perimeter, 120.0);
+  EXPECT_FALSE(e.circuit.perimeter);  // not written: the loop read from the net has it
+  EXPECT_EQ(e.loop.perimeter, 120.0);
   EXPECT_EQ(e.circuit.placement, Placement::even);
   EXPECT_EQ(e.robot.length, 0.5);
   EXPECT_EQ(e.control.min_safety_distance, 3.0);
@@ -52,6 +55,7 @@ TEST(Experiment, FileValuesAndOverrides) {
       loadExperiment(dir / "x.toml", {"circuit.robots=14", "control=acc2", "robot.length=0.4", "output.trajectory=false",
                                       "jam.slow_speed=2", "jam.min_size=3"});
   EXPECT_EQ(e.circuit.robots, 14);
+  EXPECT_EQ(e.robots, 14);
   EXPECT_EQ(e.circuit.laps, 3);
   EXPECT_EQ(e.run.control.law, control::Law::acc2);
   EXPECT_EQ(e.robot.length, 0.4);
@@ -74,17 +78,18 @@ TEST(Experiment, IncludedFileKeysAndPathsAndTheIncludingFileWins) {
   writeFile(dir / "studies" / "exp.toml", "include = \"../rings/ring.toml\"\n[circuit]\nrobots = 7\n");
   const Experiment e = loadExperiment(dir / "studies" / "exp.toml");
   EXPECT_EQ(e.circuit.net, dir / "rings" / "square.net.xml");
-  EXPECT_EQ(e.circuit.edges, (std::vector<std::string>{"right", "bottom", "left", "top"}));
+  EXPECT_EQ(e.loop.edges, (std::vector<std::string>{"right", "bottom", "left", "top"}));
   EXPECT_EQ(e.circuit.perimeter, 120.0);
-  EXPECT_EQ(e.circuit.robots, 7);
+  EXPECT_EQ(e.loop.perimeter, 120.0);
+  EXPECT_EQ(e.robots, 7);
   // A net given without edges that has the loop top, right, bottom, left keeps it, so the
   // loop position keeps its origin at the start of top.
   writeFile(dir / "studies" / "own.toml", "[circuit]\nnet = \"../rings/square.net.xml\"\n");
   const Experiment own = loadExperiment(dir / "studies" / "own.toml");
-  EXPECT_EQ(own.circuit.edges, (std::vector<std::string>{"top", "right", "bottom", "left"}));
-  EXPECT_EQ(own.circuit.loop.segments.size(), 4u);
-  EXPECT_FALSE(own.circuit.loop.internal_lanes);
-  EXPECT_EQ(own.circuit.loop.segments[2].offset, 60.0);
+  EXPECT_EQ(own.loop.edges, (std::vector<std::string>{"top", "right", "bottom", "left"}));
+  EXPECT_EQ(own.loop.segments.size(), 4u);
+  EXPECT_FALSE(own.loop.internal_lanes);
+  EXPECT_EQ(own.loop.segments[2].offset, 60.0);
   // A net without those edges: its one loop, from its first edge in the file.
   const auto renamed = [&](const std::string& net, const std::string& name) {
     std::string text = jamlab::testing::readFile(net);
@@ -101,8 +106,12 @@ TEST(Experiment, IncludedFileKeysAndPathsAndTheIncludingFileWins) {
   renamed((dir / "rings" / "square.net.xml").string(), "sides.net.xml");
   writeFile(dir / "studies" / "sides.toml", "[circuit]\nnet = \"../rings/sides.net.xml\"\n");
   const Experiment sides = loadExperiment(dir / "studies" / "sides.toml");
-  EXPECT_EQ(sides.circuit.edges, (std::vector<std::string>{"side_bottom", "side_left", "side_top", "side_right"}));
-  EXPECT_EQ(sides.circuit.perimeter, 120.0);
+  EXPECT_EQ(sides.loop.edges, (std::vector<std::string>{"side_bottom", "side_left", "side_top", "side_right"}));
+  EXPECT_EQ(sides.loop.perimeter, 120.0);
+  // What the user wrote stays as written: the default edges, no perimeter.
+  EXPECT_EQ(sides.circuit.edges, (std::vector<std::string>{"top", "right", "bottom", "left"}));
+  EXPECT_FALSE(sides.circuit.perimeter);
+  EXPECT_EQ(config::resolvedConfiguration(sides)["circuit"]["edges"][0], "side_bottom");
   // The plant's net so renamed is no one loop (its main lane branches to the passing lanes).
   renamed(std::string(JAMLAB_SOURCE_DIR) + "/net/plant.net.xml", "branching.net.xml");
   const std::string branching = (dir / "rings" / "branching.net.xml").string();
@@ -183,7 +192,7 @@ TEST(Experiment, LawReadingsAndRobotBehaviourDefaultToTheLiteralReading) {
   EXPECT_EQ(e.control.trigger, control::DamperTrigger::stopped_leader);
   EXPECT_EQ(e.control.stopped_reference, control::StoppedReference::gap);
   EXPECT_EQ(e.control.objective_area, control::ObjectiveArea::kept);
-  EXPECT_EQ(e.control.robot_length, 0.5);
+  EXPECT_EQ(config::lawContext(e).parameters.robot_length, 0.5);
   EXPECT_EQ(e.behaviour.restart_wait, 0.0);
   EXPECT_EQ(e.behaviour.restart_probability, 0.0);
   EXPECT_FALSE(e.behaviour.restart_at_start);
@@ -229,7 +238,7 @@ TEST(Experiment, LawReadingsAndRobotBehaviourAreRead) {
             "braking_area_factor = 1.1\nbraking_from = 100\n");
   const Experiment e = loadExperiment(dir / "x.toml");
   EXPECT_EQ(e.control.inter_robot_distance, control::InterRobotDistance::centre);
-  EXPECT_EQ(e.control.robot_length, 0.4);
+  EXPECT_EQ(config::lawContext(e).parameters.robot_length, 0.4);
   EXPECT_EQ(e.control.trigger, control::DamperTrigger::congested_leader);
   EXPECT_EQ(e.control.stopped_reference, control::StoppedReference::room);
   EXPECT_EQ(e.control.objective_area, control::ObjectiveArea::removed);

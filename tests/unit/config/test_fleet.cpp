@@ -9,6 +9,7 @@
 
 #include "common/errors.hpp"
 #include "config/experiment.hpp"
+#include "config/law_contexts.hpp"
 #include "support/experiment_text.hpp"
 #include "support/files.hpp"
 
@@ -34,12 +35,14 @@ TEST(Fleet, GroupsTakeTheirVehiclesInDeclarationOrderWithTheirOwnSettings) {
   ScratchDirectory dir;
   const config::Experiment e = loadText(dir, ring(kTwoFleets));
   ASSERT_EQ(e.fleets.size(), 2u);
-  EXPECT_EQ(e.circuit.robots, 22);
+  EXPECT_EQ(e.robots, 22);
+  EXPECT_EQ(e.circuit.robots, 20);  // as written: not given, so the default, which the fleets' counts replace
   const config::FleetSettings& human = e.fleets[0];
   const config::FleetSettings& av = e.fleets[1];
-  EXPECT_EQ(human.members.front(), 0);
-  EXPECT_EQ(human.members.back(), 20);
-  EXPECT_EQ(av.members, std::vector<int>{21});
+  ASSERT_EQ(e.fleet_members.size(), 2u);
+  EXPECT_EQ(e.fleet_members[0].front(), 0);
+  EXPECT_EQ(e.fleet_members[0].back(), 20);
+  EXPECT_EQ(e.fleet_members[1], std::vector<int>{21});
   EXPECT_TRUE(human.control.drivenBySumo());
   EXPECT_EQ(human.control.sumo_model, "EIDM");
   EXPECT_EQ(av.control.law, control::Law::acc2);
@@ -47,7 +50,8 @@ TEST(Fleet, GroupsTakeTheirVehiclesInDeclarationOrderWithTheirOwnSettings) {
   EXPECT_EQ(av.human_model.sumo_model, "IDM");
   // The AV's own vehicle and law settings; the rest is the experiment's.
   EXPECT_EQ(av.robot.length, 5.0);
-  EXPECT_EQ(av.parameters.robot_length, 5.0);
+  EXPECT_EQ(config::lawContext(e, av).parameters.robot_length, 5.0);
+  EXPECT_EQ(config::lawContext(e, human).parameters.robot_length, 4.5);
   EXPECT_EQ(av.parameters.speed_limit, 12.0);
   EXPECT_EQ(av.parameters.moving_damper, 0.5);
   EXPECT_EQ(av.parameters.braking_rate, 4.5);
@@ -66,8 +70,9 @@ TEST(Fleet, IndicesPlaceAGroupAndTheOthersFillTheRest) {
   ScratchDirectory dir;
   const config::Experiment e = loadText(dir, ring("[[fleet]]\nname = \"human\"\ncount = 3\ncontrol = \"sumo:IDM\"\n"
                                               "[[fleet]]\nname = \"av\"\ncount = 2\ncontrol = \"acc1\"\nindices = [3, 1]\n"));
-  EXPECT_EQ(e.fleets[0].members, (std::vector<int>{0, 2, 4}));
-  EXPECT_EQ(e.fleets[1].members, (std::vector<int>{1, 3}));
+  EXPECT_EQ(e.fleet_members[0], (std::vector<int>{0, 2, 4}));
+  EXPECT_EQ(e.fleet_members[1], (std::vector<int>{1, 3}));
+  EXPECT_EQ(config::resolvedConfiguration(e)["circuit"]["robots"], 5);
 }
 
 TEST(Fleet, AnOverrideNamesTheFleet) {
