@@ -96,7 +96,7 @@ RunSummary runSummary(const config::Experiment& experiment, const std::string& s
 
 std::filesystem::path summaryPath(const std::filesystem::path& run_directory) { return run_directory / "summary.json"; }
 
-void writeSummary(const std::filesystem::path& run_directory, const RunSummary& summary) {
+nlohmann::ordered_json toJson(const RunSummary& summary) {
   nlohmann::ordered_json json;
   json["jamlab_version"] = summary.jamlab_version;
   json["jamlab_build"] = summary.jamlab_build;
@@ -106,9 +106,13 @@ void writeSummary(const std::filesystem::path& run_directory, const RunSummary& 
   json["seed"] = summary.seed;
   json["configuration"] = summary.configuration;
   json["results"] = summary.results;
+  return json;
+}
+
+void writeSummary(const std::filesystem::path& run_directory, const RunSummary& summary) {
   const std::filesystem::path path = summaryPath(run_directory);
   std::ofstream out(path);
-  out << json.dump(2) << '\n';
+  out << toJson(summary).dump(2) << '\n';
   out.close();
   if (!out) throw SimulationError(fmt::format("cannot write {}", path.string()));
 }

@@ -40,6 +40,10 @@ struct RunSummary {
 RunSummary runSummary(const config::Experiment& experiment, const std::string& sumo_version,
                       const std::string& sumo_library, nlohmann::ordered_json results);
 
+// The summary as summary.json holds it, its keys in the file's order (what writeSummary writes,
+// and what the Python package reads a summary as).
+nlohmann::ordered_json toJson(const RunSummary& summary);
+
 // `run_directory`/summary.json; throws SimulationError if it cannot be written.
 std::filesystem::path summaryPath(const std::filesystem::path& run_directory);
 void writeSummary(const std::filesystem::path& run_directory, const RunSummary& summary);

@@ -2,6 +2,7 @@
 // jam metrics of a trajectory, over the same code the jamlab program runs. The package's
 // Python side (src/python/jamlab) turns what it returns into dicts, DataFrames and arrays.
 
+#include <fmt/format.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
@@ -249,6 +250,19 @@ PYBIND11_MODULE(_jamlab, m) {
         return outcomeDict(runWhole(*experiment, destination));
       },
       py::arg("experiment"), py::arg("destination"));
+
+  m.def(
+      "summary_json",
+      [](const std::string& run_directory) {
+        const std::optional<output::RunSummary> summary = output::readSummary(run_directory);
+        if (!summary) {
+          throw InputError(fmt::format("{}: no summary jamlab wrote (missing, not JSON, or without its configuration "
+                                       "and results)",
+                                       output::summaryPath(run_directory).string()));
+        }
+        return output::toJson(*summary).dump();
+      },
+      py::arg("run_directory"), "A run's summary.json as output::RunSummary reads it (JSON text)");
 
   m.def(
       "analyze_json",

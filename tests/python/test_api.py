@@ -46,6 +46,17 @@ def test_summary_and_trajectory_as_python_objects(tmp_path):
     assert frame["command"].isna().sum() > 0  # SUMO-driven rows have no command
     assert result.summary["results"]["status"] == "completed"
     assert result.summary["configuration"]["circuit"]["robots"] == 8
+    # Read through output::RunSummary, the summary is the file's, key for key and value for value.
+    assert result.summary == summary(result.directory)
+    assert list(result.summary) == list(summary(result.directory))
+
+
+def test_a_directory_without_a_summary_jamlab_wrote_is_an_input_error(tmp_path):
+    with pytest.raises(jamlab.InputError, match="summary.json: no summary jamlab wrote"):
+        jamlab.results.read_summary(tmp_path)
+    (tmp_path / "summary.json").write_text('{"results": {}}')
+    with pytest.raises(jamlab.InputError, match="summary.json: no summary jamlab wrote"):
+        jamlab.results.read_summary(tmp_path)
 
 
 def test_trajectory_without_pandas(tmp_path, monkeypatch):

@@ -6,8 +6,16 @@ import os
 
 import numpy
 
+from . import _jamlab
+
 # trajectories.csv's columns that hold text; every other one is a number (empty: NaN).
 _TEXT_COLUMNS = {"edge", "damper", "group"}
+
+
+def read_summary(run_directory):
+    """A run's summary.json as a dict, read by its one reader (output::RunSummary, through the
+    extension); jamlab.InputError if there is none or it is not one jamlab wrote."""
+    return json.loads(_jamlab.summary_json(os.fspath(run_directory)))
 
 
 def read_trajectory(path):
@@ -52,8 +60,7 @@ class Result:
         self.warnings = list(outcome["warnings"])
         self._scratch = scratch                  # a temporary directory removed with this Result
         self._trajectory = None
-        with open(os.path.join(self.directory, "summary.json")) as file:
-            self.summary = json.load(file)
+        self.summary = read_summary(self.directory)
 
     @property
     def trajectory_path(self):

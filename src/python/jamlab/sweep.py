@@ -6,8 +6,8 @@ import os
 import numpy
 
 from . import _jamlab
-from .jamlab_files import read_results as _read_results_text, read_summary
-from .results import Result
+from .jamlab_files import read_results as _read_results_text
+from .results import Result, read_summary
 
 # results.csv's columns that hold text whatever their cells look like (docs/file-formats.md).
 _TEXT_COLUMNS = {"status", "error", "run"}
