@@ -228,9 +228,11 @@ def test_the_paper_mechanism_study_is_the_mechanism_presets_main_job_per_candida
         ("control", ["previous", "acc1", "acc2"]), ("circuit.robots", [1, 20])]
     assert s.seeds == [1, 2, 3, 4, 5]
     # Its start is the preset itself: every fitted value's start is the preset's value (the insertion
-    # interval is the preset's default, 8 s, which its file does not write).
+    # interval and which halts cost the dwell are jamlab's defaults, 8 s and safety_modes, which its
+    # file does not write).
     with open(os.path.join(shipped, "..", "mechanism", "circuit-acc1-20.toml"), "rb") as f:
         preset = tomllib.load(f)
+    defaults = {"circuit.insert_interval": 8, "robot.protective_stop": "safety_modes"}
     for p in s.fitted:
         section, name = p.key.split(".")
-        assert preset[section].get(name, 8 if p.key == "circuit.insert_interval" else None) == p.value, p.key
+        assert preset[section].get(name, defaults.get(p.key)) == p.value, p.key
