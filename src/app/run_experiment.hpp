@@ -69,7 +69,8 @@ void checkDestination(const std::filesystem::path& destination, std::string_view
 // One run held open between its steps, for a caller that acts between them (the Python
 // module's Session); runExperiment drives one to its end. Each step comes in the kernel's two
 // halves (sim::Run::decideStep, completeStep), so between them run().step() holds the
-// observations and the decisions about to be actuated, and run().command may replace some.
+// observations and the laws' decisions, and run().command may replace some before
+// completeStep takes them all the rest of the way to SUMO.
 class ExperimentRun {
  public:
   // Starts `<destination>.partial`, makes the scenario and the run and opens SUMO; InputError

@@ -113,8 +113,9 @@ int sweepHere(const sweep::SweepPlan& plan, int jobs) {
 
 // A run driven step by step from Python (the package's jamlab.Session). Each step is the
 // kernel's two halves: between them (after construction and after every step) the
-// observations and the decisions of the step about to be taken stand ready, and command()
-// replaces the decisions of the vehicles the user drives.
+// observations and the laws' decisions of the step about to be taken stand ready, and
+// command() replaces the decisions of the vehicles the user drives; the step then takes
+// every command, a law's or the user's, the same way (sim::Run::completeStep).
 class Session {
  public:
   Session(std::shared_ptr<config::Experiment> experiment, const std::string& destination)

@@ -46,7 +46,8 @@ void LeaderReadings::apply(const control::Decisions& last_decisions, control::Ob
   }
 }
 
-void DecelerationBound::apply(const LawGroups& groups, const std::vector<bool>& present, StepContext& step) {
+void DecelerationBound::apply(const LawGroups& groups, const std::vector<bool>& present, const std::vector<bool>& commanded,
+                              StepContext& step) {
   const double dt = step.step_length;
   Eigen::ArrayXd& command = step.decisions.command;
   const Eigen::ArrayXd& speed = step.observations.speed;
@@ -54,7 +55,7 @@ void DecelerationBound::apply(const LawGroups& groups, const std::vector<bool>& 
     if (!groups.lawDriven(vehicle) || !present[vehicle]) continue;
     const auto i = static_cast<Eigen::Index>(vehicle);
     command[i] = std::max(command[i], speed[i] - types_.max_decelerations[i] * dt);
-    if (!groups.userLaw(vehicle)) continue;
+    if (!groups.userLaw(vehicle) && !commanded[vehicle]) continue;
     const double deceleration = (speed[i] - command[i]) / dt;
     if (deceleration > types_.braking_rates[i] * (1.0 + 1e-9)) {  // a rounding error is not braking harder
       ++over_steps_;

@@ -61,12 +61,15 @@ class LeaderReadings {
 // equations as they are (ACC (II) commands 0.4 m/s² against b = 0.2 behind the braked
 // robot of the literal acc2-6-braked run): not checked, so that their outputs stay as they
 // were. Where robot.max_deceleration is set, every law's command is first raised to
-// speed − max_deceleration · Δt. Only the laws' commands: never a vehicle SUMO drives, nor
-// what noise, perturbation and behaviour add later.
+// speed − max_deceleration · Δt. Only the laws' commands (and those a caller gave in their
+// place, Run::command, checked as a user law's): never a vehicle SUMO drives, nor what
+// noise, perturbation and behaviour add later.
 class DecelerationBound {
  public:
   explicit DecelerationBound(const VehicleTypes& types) : types_(types) {}
-  void apply(const LawGroups& groups, const std::vector<bool>& present, StepContext& step);
+  // `commanded`: per vehicle, a caller's command stands in place of its law's this step.
+  void apply(const LawGroups& groups, const std::vector<bool>& present, const std::vector<bool>& commanded,
+             StepContext& step);
   std::vector<std::string> warnings() const;  // one sentence, or none
 
  private:

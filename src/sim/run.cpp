@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "common/errors.hpp"
@@ -30,7 +31,8 @@ Run::Run(const config::Experiment& experiment, Scenario& scenario, const std::fi
       noise_(experiment.noise.sigma, experiment.run.seed),
       perturbation_(experiment.perturbation),
       behaviour_(experiment, scenario.vehicles()),
-      present_(static_cast<std::size_t>(scenario.vehicles()), true) {
+      present_(static_cast<std::size_t>(scenario.vehicles()), true),
+      commanded_(present_.size(), false) {
   step_.step_length = experiment.run.step_length;
   step_.observations.resize(scenario.vehicles());
   scenario_.open(directory, live_view, groups_.lawDrivesAllFromStart());
@@ -63,10 +65,12 @@ void Run::command(const std::vector<int>& vehicles, const std::vector<double>& s
     d.mode[vehicle] = 0;
     d.damper[vehicle] = -1;
     d.stickiness[vehicle] = 0.0;
+    commanded_[static_cast<std::size_t>(vehicle)] = true;
   }
 }
 
 bool Run::completeStep() {
+  deliver();
   record();
   const double t = time();
   const auto& run = experiment_.run;
@@ -121,12 +125,15 @@ void Run::observe() {
   o.step_length = step_.step_length;
 }
 
-void Run::decide() {
-  groups_.decide(step_, scenario_.session());
-  deceleration_.apply(groups_, present_, step_);
+void Run::decide() { groups_.decide(step_, scenario_.session()); }
+
+// After the laws and any command(), so that a command from either takes the same way.
+void Run::deliver() {
+  deceleration_.apply(groups_, present_, commanded_, step_);
   noise_.apply(groups_, present_, step_.decisions);
   perturbation_.apply(groups_, present_, step_);
   behaviour_.apply(groups_, present_, step_);
+  std::fill(commanded_.begin(), commanded_.end(), false);
 }
 
 void Run::record() {

@@ -1,8 +1,8 @@
 #pragma once
 // The stepping kernel: the one run loop every scenario runs in. Each step reads like a table of
 // contents: observe (the scenario's sensing as the law sees it: delayed, with the readings of
-// the leader), decide (the law groups, the bound on their braking, then speed noise,
-// perturbation and the robots' own behaviour), record (a trajectory row per present
+// the leader), decide (the law groups), deliver (the bound on the commands' braking, then
+// speed noise, perturbation and the robots' own behaviour), record (a trajectory row per present
 // vehicle), actuate (command every speed, let SUMO advance one step), sense (the scenario
 // reads the new state), after-step (the scenario's own events). A vehicle not present in
 // SUMO (not inserted yet, or gone) is skipped: neutral observations, its command held, no row.
@@ -38,15 +38,19 @@ class Run {
   void run();
 
   // The step in two halves, for a caller that acts between them (app::ExperimentRun, the
-  // Python session): decideStep observes and decides; completeStep records, actuates and
-  // senses, returning as advance() does.
+  // Python session): decideStep observes and lets the laws decide; completeStep takes every
+  // command the rest of its way (the bound on its braking, speed noise, the perturbation,
+  // the robots' behaviour), records, actuates and senses, returning as advance() does.
   void decideStep();
   bool completeStep();
   // Between the halves: the caller drives `vehicles` this step at `speeds` [m/s], in place
-  // of their law's decision or SUMO's model (mode 0, no damper in the trajectory). A vehicle
-  // a law drives goes at exactly that speed; one SUMO's model drives keeps SUMO's own
-  // limits on it, as under the perturbation. InputError for an index out of range, a
-  // vehicle not present, or a speed that is not finite and >= 0.
+  // of their law's decision or SUMO's model, as a law's command that shows no mode (mode 0,
+  // no damper), and completeStep treats it as it treats a law's: on a vehicle a law drives
+  // it gets robot.max_deceleration, the check against robot.braking_rate (as a user law's),
+  // the perturbation and the robots' behaviour (speed noise acts in mode 3 only, so not on
+  // it); a vehicle SUMO's model drives keeps SUMO's own limits on it, as under the
+  // perturbation. InputError for an index out of range, a vehicle not present, or a speed
+  // that is not finite and >= 0.
   void command(const std::vector<int>& vehicles, const std::vector<double>& speeds);
   // Flushes the trajectory; the scenario writes its own files and closes SUMO.
   void finish();
@@ -61,6 +65,7 @@ class Run {
  private:
   void observe();
   void decide();
+  void deliver();
   void record();
   void actuate();
 
@@ -74,7 +79,8 @@ class Run {
   SpeedNoise noise_;
   Perturbation perturbation_;
   Behaviour behaviour_;
-  std::vector<bool> present_;  // per vehicle, this step
+  std::vector<bool> present_;    // per vehicle, this step
+  std::vector<bool> commanded_;  // per vehicle: command() drove it this step
   std::optional<output::TrajectoryWriter> trajectory_;
   long long standstill_steps_ = 0;  // consecutive steps with every present vehicle standing still
 };

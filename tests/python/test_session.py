@@ -8,6 +8,7 @@ import pytest
 
 import jamlab
 from conftest import HERE, RING, summary_without_run_facts
+from wave_law import wave
 
 AV = 7  # the ring's last car, of group "av": IDM until 20 s, then ACC (I)
 HUMAN = 0
@@ -134,3 +135,47 @@ def test_a_python_law_in_a_session_runs_in_this_interpreter(tmp_path):
     assert module.calls == int((30.0 - 20.0) / 0.5) + 1
     av = s.result.trajectory.query(f"robot == {AV} and time > 20.0")
     assert (av["command"] == 2.0).all()
+
+
+
+AVS = [6, 7]  # the ring's "av" group
+
+
+def drive_by_law_and_by_session(tmp_path, overrides):
+    """The AVs driven at wave(t) from 20 s by a python: law, and by command() in a session
+    (their law ACC (I)): the two Results."""
+    law = os.path.join(HERE, "wave_law.py")
+    by_law = jamlab.run(jamlab.load(RING, set={**overrides, "fleet.av.control": f"python:{law}:Wave"}),
+                        out=tmp_path / "law")
+    with jamlab.Session(jamlab.load(RING, set=overrides), out=tmp_path / "session") as s:
+        s.step(int(20.0 / 0.5))  # the AVs' law drives them from 20 s
+        while True:
+            s.command(AVS, [wave(s.time)] * len(AVS))
+            if not s.step():
+                break
+    assert s.result.summary["results"]["collisions"] == 0 == by_law.summary["results"]["collisions"]
+    return by_law, s.result
+
+
+def test_a_command_takes_the_way_of_a_law_command(tmp_path):
+    # What the step does to a law's command (robot.max_deceleration's bound, the actuation
+    # lag) it does to the session's, so the trajectories are the same bytes.
+    by_law, by_session = drive_by_law_and_by_session(
+        tmp_path, {"robot.actuation_delay": 1.0, "fleet.av.robot.max_deceleration": 1.0})  # s, m/s^2
+    assert read(by_session.trajectory_path) == read(by_law.trajectory_path)
+    # Both settings acted on these commands, so the equality above says something.
+    av = by_session.trajectory.query("robot == 7 and time >= 20.0")
+    waves = av["time"].map(wave)
+    bounded = waves < av["speed"] - 0.5  # braking harder than 1 m/s^2 for 0.5 s
+    assert bounded.sum() > 0
+    assert numpy.allclose(av["command"][bounded], av["speed"][bounded] - 0.5)
+    lagged = waves > av["speed"] + 0.1
+    assert (av["command"][lagged] < waves[lagged] - 0.1).sum() > 0
+
+
+def test_a_command_braking_harder_than_the_car_is_warned_of_as_a_law_command(tmp_path):
+    # 8 to 1 m/s in a step of 0.5 s is 14 m/s^2 against braking_rate = 3.
+    by_law, by_session = drive_by_law_and_by_session(tmp_path, {})
+    assert read(by_session.trajectory_path) == read(by_law.trajectory_path)
+    assert any(w.startswith("a law braked harder than robot.braking_rate") for w in by_law.warnings)
+    assert by_session.warnings == by_law.warnings

@@ -56,9 +56,10 @@ class Session:
 
     def command(self, vehicles, speeds):
         """Drives `vehicles` (indices) at `speeds` [m/s] during the step about to be taken, in
-        place of their law or SUMO's model. A vehicle a law drives goes at exactly that speed;
-        one SUMO's model drives keeps SUMO's own limits on it. Give it again every step the
-        user drives it. jamlab.InputError for an index out of range, a vehicle not on the
+        place of their law or SUMO's model. On a vehicle a law drives, the speed takes the way
+        a law's command takes (robot.max_deceleration, the perturbation, the robots' behaviour;
+        as a python: law's returning speeds only, docs/python.md); one SUMO's model drives
+        keeps SUMO's own limits on it. Give it again every step the user drives it. jamlab.InputError for an index out of range, a vehicle not on the
         road, or a speed not finite and >= 0."""
         vehicles = numpy.atleast_1d(numpy.asarray(vehicles)).astype(int, casting="same_kind").tolist()
         speeds = numpy.atleast_1d(numpy.asarray(speeds, dtype=float)).tolist()
