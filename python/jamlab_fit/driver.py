@@ -10,6 +10,7 @@ import argparse
 import fcntl
 import os
 import signal
+import sqlite3
 import subprocess
 import sys
 import tempfile
@@ -71,16 +72,19 @@ def check_configurations(study, jamlab):
             values[p.name] = choice
             corners[f"{p.name}-{n}"] = values
     with tempfile.TemporaryDirectory(prefix="jamlab-fit-check-") as directory:
+        paths = {}
         for name, values in corners.items():
-            path = os.path.join(directory, f"{name}.toml")
-            with open(path, "w") as f:
-                f.write(runs.sweep_text(study, values, study.seeds))
-            checked = subprocess.run([jamlab, "sweep", path, "--check", "--out", os.path.join(directory, "out")],
-                                     capture_output=True, text=True)
-            if checked.returncode != 0:
-                lines = [line for line in checked.stderr.splitlines() if line.strip()] or ["(no message)"]
-                message = lines[-1].removeprefix("jamlab: error: ").replace(path, f"{study.path} at its {name} corner")
-                raise StudyError(message)
+            paths[name] = os.path.join(directory, f"{name}.toml")
+            with open(paths[name], "w") as f:
+                f.write(runs.sweep_text(study, values, study.seeds, out=name))
+        # One `jamlab sweep --check` of every corner: jamlab starts once.
+        checked = subprocess.run([jamlab, "sweep", *paths.values(), "--check"], capture_output=True, text=True)
+        if checked.returncode != 0:
+            lines = [line for line in checked.stderr.splitlines() if line.strip()] or ["(no message)"]
+            message = lines[-1].removeprefix("jamlab: error: ")
+            for name, path in paths.items():
+                message = message.replace(path, f"{study.path} at its {name} corner")
+            raise StudyError(message)
 
 
 def make_sampler(optuna, study, seed):
@@ -93,7 +97,19 @@ def make_sampler(optuna, study, seed):
         x0 = {p.name: p.value for p in study.fitted if p.kind != "categorical" and p.value is not None}
         return optuna.samplers.CmaEsSampler(x0=x0 or None, seed=seed, n_startup_trials=min(study.startup, 1),
                                             warn_independent_sampling=False)
-    return optuna.samplers.GridSampler(outputs.grid(study), seed=seed)
+    return _grid_sampler(optuna)(outputs.grid(study), seed=seed)
+
+
+def _grid_sampler(optuna):
+    class Grid(optuna.samplers.GridSampler):
+        """Optuna's grid sampler, except that telling the grid's last trial does not raise: Optuna's
+        calls study.stop(), which is refused outside study.optimize(). The fit stops at the end of
+        the grid itself (outputs.grid_exhausted)."""
+
+        def after_trial(self, study, trial, state, values):
+            pass
+
+    return Grid
 
 
 def suggest(trial, p):
@@ -102,6 +118,24 @@ def suggest(trial, p):
     if p.kind == "int":
         return trial.suggest_int(p.name, p.low, p.high, log=p.log)
     return trial.suggest_float(p.name, float(p.low), float(p.high), log=p.log)
+
+
+def open_storage(optuna, path):
+    """The study's SQLite database, one connection kept open (SQLAlchemy's default for a file opens
+    and closes one per query), in write-ahead-log mode with commits not synced one by one: each
+    commit cost about 20 ms of fsync otherwise, and a trial makes five or more. A killed fit loses
+    nothing (the log is written before a commit returns); a power cut may lose the last commits,
+    and those trials run again, their finished runs reused."""
+    import sqlalchemy.pool
+
+    def connect():
+        connection = sqlite3.connect(path)
+        connection.execute("PRAGMA journal_mode = WAL")
+        connection.execute("PRAGMA synchronous = NORMAL")
+        return connection
+
+    return optuna.storages.RDBStorage(f"sqlite:///{path}", engine_kwargs={
+        "creator": connect, "poolclass": sqlalchemy.pool.SingletonThreadPool})
 
 
 def stored_study(optuna, study, storage, sampler, out):
@@ -249,7 +283,7 @@ def fit(arguments, study, objective, budget, optuna, started):
         fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
     except BlockingIOError:
         raise StudyError(f"{out}: another jamlab fit is running into it") from None
-    storage = optuna.storages.RDBStorage(f"sqlite:///{os.path.join(out, 'study.sqlite3')}")
+    storage = open_storage(optuna, os.path.join(out, "study.sqlite3"))
     optuna.logging.set_verbosity(optuna.logging.WARNING)
     stored = stored_study(optuna, study, storage, make_sampler(optuna, study, study.sampler_seed), out)
     runner = runs.Runner(arguments.jamlab, arguments.jobs, arguments.slurm_arg if arguments.slurm else None)
