@@ -30,16 +30,19 @@ def test_a_short_training_improves_on_the_untrained_policy(tmp_path):
     assert rows[0].startswith("iteration,") and len(rows) == 1 + 4
 
 
-def test_the_policy_as_a_law_drives_as_the_agent_did(tmp_path):
+@pytest.mark.parametrize("robot", [{}, {"robot.actuation_delay": 0.3}], ids=["plain", "actuation-lag"])
+def test_the_policy_as_a_law_drives_as_the_agent_did(tmp_path, robot):
     # A policy that speeds up as its gap opens, under the environment's gap guard, which the
-    # law applies by the same parameters.
-    short = {"duration": 90.0, "fleet.av.human_until": 60.0, "seed": 5}
+    # law applies by the same parameters; with the robots' actuation lag (s), which acts on
+    # the agent's commands as on the law's.
+    short = {"duration": 90.0, "fleet.av.human_until": 60.0, "seed": 5, **robot}
     env = jamlab.RingEnv(set=short, control_step=0.5, safety="gap_guard")
     law = {"w_v": -0.2, "w_lead": 0.1, "w_gap": 0.5, "w_bias": 1.5, "mu_v": 1.2, "mu_lead": 1.5, "mu_gap": 40.0,
            "sd_v": 1.6, "sd_lead": 2.6, "sd_gap": 30.0, "a_min": -4.5, "a_max": 1.0, "control_step": 0.5,
            "perimeter": 260.0, "gap_guard": 1.0, **{f"guard_{k}": v for k, v in env.safety.parameters().items()}}
-    assert env.safety.parameters() == {"deceleration": 4.5, "leader_deceleration": 4.5, "margin": 2.0,
-                                       "reaction": 0.1}  # the ring's robot.braking_rate, min_safety_distance, step
+    # The ring's robot.braking_rate, min_safety_distance, and its step plus the lag.
+    assert env.safety.parameters() == pytest.approx({"deceleration": 4.5, "leader_deceleration": 4.5, "margin": 2.0,
+                                                     "reaction": 0.1 + robot.get("robot.actuation_delay", 0.0)})
     agent = LinearPolicy(law, {"speed_limit": env.speed_limit, "step_length": env.step_length})
     state, info = env.reset(seed=5)
     speeds = {info["time"]: state[0]}
