@@ -70,6 +70,26 @@ def test_trajectory_without_pandas(tmp_path, monkeypatch):
     assert len(arrays["speed"]) == 8 * 11
 
 
+def test_the_package_reads_a_trajectory_through_the_scripts_reader(tmp_path, monkeypatch):
+    # One reader of trajectories.csv for the package and the scripts: scripts/jamlab_files.py,
+    # the build's copy of it byte for byte, is what jamlab.read_trajectory parses the file with.
+    with open(jamlab.jamlab_files.__file__, "rb") as copied:
+        assert copied.read() == read(os.path.join(SOURCE, "scripts", "jamlab_files.py"))
+    result = jamlab.run(jamlab.load(RING, set={"duration": 5.0}), out=tmp_path / "run")
+    header, rows = jamlab.jamlab_files.read_trajectory(result.trajectory_path)
+    read_by_the_scripts_reader = []
+    reader = jamlab.jamlab_files.read_trajectory
+    monkeypatch.setattr(jamlab.jamlab_files, "read_trajectory",
+                        lambda path: read_by_the_scripts_reader.append(path) or reader(path))
+    frame = jamlab.read_trajectory(result.trajectory_path)
+    assert read_by_the_scripts_reader == [result.trajectory_path]
+    assert list(frame.columns) == header and len(frame) == len(rows) == 8 * 11
+    assert list(frame["edge"]) == [row["edge"] for row in rows]
+    assert list(frame["s"]) == [float(row["s"]) for row in rows]
+    with pytest.raises(jamlab.jamlab_files.FileProblem, match="trajectories.csv: no such file"):
+        jamlab.read_trajectory(tmp_path / "trajectories.csv")
+
+
 def test_a_temporary_run_directory_goes_with_its_result():
     result = jamlab.run(jamlab.load(RING, set={"duration": 5.0}))
     directory = result.directory

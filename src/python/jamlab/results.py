@@ -1,12 +1,11 @@
 """What a run leaves: its summary and trajectory (docs/file-formats.md), read as Python objects."""
 
-import csv
 import json
 import os
 
 import numpy
 
-from . import _jamlab
+from . import _jamlab, jamlab_files
 
 # trajectories.csv's columns that hold text; every other one is a number (empty: NaN).
 _TEXT_COLUMNS = {"edge", "damper", "group"}
@@ -19,35 +18,35 @@ def read_summary(run_directory):
 
 
 def read_trajectory(path):
-    """A trajectories.csv as a pandas DataFrame when pandas is installed, else as a dict of
-    numpy arrays (text columns as arrays of str, numbers as float64 with NaN for empty cells
-    but time, robot and lap as in the file)."""
+    """A trajectories.csv, read by the project's one reader of it (scripts/jamlab_files.py), as a
+    pandas DataFrame when pandas is installed (text columns as str; numbers as int64, or float64
+    with NaN for empty cells, as pandas.read_csv would type them), else as a dict of numpy arrays
+    (text columns as arrays of str, numbers as float64 with NaN for empty cells but robot and lap
+    as int64). jamlab_files.FileProblem if it is missing or not CSV."""
+    header, rows = jamlab_files.read_trajectory(path)
+    cells = {name: [row[name] for row in rows] for name in header}
     try:
         import pandas
     except ImportError:
-        pandas = None
-    if pandas is not None:
-        return pandas.read_csv(path, dtype={name: str for name in _TEXT_COLUMNS}, keep_default_na=False,
-                               na_values={name: [""] for name in _numeric_columns(path)})
-    with open(path, newline="") as file:
-        rows = csv.reader(file)
-        header = next(rows)
-        columns = list(zip(*rows)) or [()] * len(header)
-    arrays = {}
-    for name, cells in zip(header, columns):
-        if name in _TEXT_COLUMNS:
-            arrays[name] = numpy.array(cells, dtype=str)
-        elif name in ("robot", "lap"):
-            arrays[name] = numpy.array(cells, dtype=numpy.int64)
-        else:
-            arrays[name] = numpy.array([float(c) if c else numpy.nan for c in cells], dtype=numpy.float64)
-    return arrays
+        return {name: _column(name, cells[name]) for name in header}
+    return pandas.DataFrame({name: _series(pandas, name, cells[name]) for name in header}, columns=header)
 
 
-def _numeric_columns(path):
-    with open(path, newline="") as file:
-        header = next(csv.reader(file))
-    return [name for name in header if name not in _TEXT_COLUMNS]
+def _series(pandas, name, cells):
+    """One trajectories.csv column as pandas.read_csv types it: text columns as str; numbers as
+    int64 when every cell is a whole number, else float64 with NaN for the empty cells."""
+    if name in _TEXT_COLUMNS:
+        return pandas.Series(cells, dtype=str)
+    return pandas.to_numeric(pandas.Series([cell or None for cell in cells], dtype=object))
+
+
+def _column(name, cells):
+    """One trajectories.csv column as a numpy array, for the dict read_trajectory gives without pandas."""
+    if name in _TEXT_COLUMNS:
+        return numpy.array(cells, dtype=str)
+    if name in ("robot", "lap"):
+        return numpy.array(cells, dtype=numpy.int64)
+    return numpy.array([float(c) if c else numpy.nan for c in cells], dtype=numpy.float64)
 
 
 class Result:
