@@ -252,6 +252,7 @@ int main(int argc, char** argv) {
       if (slurm_task >= 0) return sweep::slurm::runTask(plan, slurm_task, slurm.runs_per_task, workers, app::runInWorker(sweep_limits));
       return app::sweepHere(plans, workers, sweep_limits);
     }
-    return app::runInterruptibly(request);
+    // SecondSignal::kills: a second Ctrl-C ends a run that no longer gets to its next step.
+    return app::runInterruptibly(request, interrupt::SecondSignal::kills);
   });
 }

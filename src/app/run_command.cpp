@@ -74,9 +74,8 @@ int runCommand(const RunRequest& request) {
 
 }  // namespace
 
-int runInterruptibly(const RunRequest& request) {
-  // SecondSignal::kills: a second Ctrl-C ends a run that no longer gets to its next step.
-  interrupt::install(interrupt::SecondSignal::kills);
+int runInterruptibly(const RunRequest& request, interrupt::SecondSignal second) {
+  interrupt::install(second);
   watchRunLimits(request.limits);
   return runCommand(request);
 }

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "common/interrupt.hpp"
 #include "common/run_limits.hpp"
 #include "sumo/session.hpp"
 
@@ -20,9 +21,10 @@ struct RunRequest {
   RunLimits limits;  // --run-timeout, --run-memory; none by default
 };
 
-// Runs the request, stopping cleanly at the end of a step on SIGINT or SIGTERM (a second
-// one kills at once), and ending the process with exit status 124 past a limit it sets
-// (common/run_limits.hpp). Throws InputError for bad input.
-int runInterruptibly(const RunRequest& request);
+// Runs the request, stopping cleanly at the end of a step on SIGINT or SIGTERM (what a
+// second one does: `second`; `jamlab run` is killed at once, a sweep's worker is not), and
+// ending the process with exit status 124 past a limit it sets (common/run_limits.hpp).
+// Throws InputError for bad input.
+int runInterruptibly(const RunRequest& request, interrupt::SecondSignal second);
 
 }  // namespace jamlab::app

@@ -12,7 +12,10 @@ namespace jamlab::app {
 sweep::RunCommand runInWorker(const RunLimits& limits) {
   return [limits](const sweep::RunArguments& a) {
     return withErrorsReported(
-        [&] { return runInterruptibly({a.experiment, a.overrides, a.override_base, a.out, {}, limits}); });
+        [&] {
+          return runInterruptibly({a.experiment, a.overrides, a.override_base, a.out, {}, limits},
+                                  interrupt::SecondSignal::repeats_are_caught);
+        });
   };
 }
 

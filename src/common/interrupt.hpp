@@ -17,13 +17,23 @@ enum class SecondSignal {
   // the flag at once, not when a worker next ends (a signal to the sweep alone, as a
   // notebook's interrupt sends it to the Python module's).
   is_caught,
+  // Caught as the first was, a call waiting resumes (SA_RESTART): a sweep's worker. Ctrl-C
+  // in the terminal or a Slurm cancel signals the sweep and its workers at once, and the
+  // sweep passes the signal on, so a worker may get it twice; it stops after its step all the
+  // same, saying so, and removes its partial directory. A worker stuck in a step is ended by
+  // its sweep (a second signal to the sweep kills its workers).
+  repeats_are_caught,
 };
 
-// Clears the flag and installs the handler for SIGINT and SIGTERM.
+// Clears the flag, installs the handler for SIGINT and SIGTERM and unblocks them: one that
+// came while they were blocked (a sweep's worker starting) is caught now.
 void install(SecondSignal second);
 
 // The signal that asked to stop (SIGINT or SIGTERM), 0 while none has.
 int signal();
 inline bool requested() { return signal() != 0; }
+
+// How many SIGINT and SIGTERM have come since install (a second one may escalate).
+int count();
 
 }  // namespace jamlab::interrupt

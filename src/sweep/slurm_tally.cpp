@@ -24,11 +24,16 @@ std::string describe(const JobRecord& job, long task, const TaskState& state) {
 
 // What a run its task ended without left to say: the record of its worker's death, which
 // its task wrote (how, when, in which law, the log's last line), else its log's last line.
+// A run with neither that had begun writing its directory was killed outright, its task
+// with it (SIGKILL: Slurm's KillWait ran out after a cancel or time limit, or the node died).
 std::string runsOwnRecord(const SweepPlan& plan, std::size_t run) {
   const std::string death = deathRecord(plan, run);
   if (!death.empty()) return death;
   const std::string last = lastLine(runLog(plan, run));
-  return last.empty() ? "did not start" : last;
+  if (!last.empty()) return last;
+  std::error_code ignored;
+  return fs::exists(partialDirectory(plan, run), ignored) ? "started, then killed before it could say why (SIGKILL?)"
+                                                          : "did not start";
 }
 
 }  // namespace

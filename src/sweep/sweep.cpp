@@ -99,13 +99,19 @@ pid_t startRun(const SweepPlan& plan, const SweepRun& run, const RunCommand& run
                const crash::SharedBeacon& beacon) {
   const RunArguments arguments{plan.experiment, run.overrides, plan.override_base, plan.out / "runs" / run.name};
   std::fflush(nullptr);  // nothing buffered in the sweep is written twice
+  // The worker starts with SIGINT and SIGTERM blocked: one that comes before its run has
+  // installed its handler waits for it, and stops the run as any later one does.
+  sigset_t interrupts, previous;
+  sigemptyset(&interrupts);
+  sigaddset(&interrupts, SIGINT);
+  sigaddset(&interrupts, SIGTERM);
+  sigprocmask(SIG_BLOCK, &interrupts, &previous);
   const pid_t pid = fork();
+  if (pid != 0) sigprocmask(SIG_SETMASK, &previous, nullptr);
   if (pid < 0) throw SimulationError("sweep: cannot start a worker process");
   if (pid == 0) {
     prctl(PR_SET_PDEATHSIG, SIGKILL);  // a sweep killed outright takes its runs with it
     beacon.useInThisProcess();
-    std::signal(SIGINT, SIG_DFL);      // the run installs its own handlers
-    std::signal(SIGTERM, SIG_DFL);
     const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     if (fd >= 0) {
       dup2(fd, STDOUT_FILENO);
@@ -118,10 +124,26 @@ pid_t startRun(const SweepPlan& plan, const SweepRun& run, const RunCommand& run
   return pid;
 }
 
-fs::path markerOf(const SweepPlan& plan, std::size_t run) {
-  fs::path partial = plan.out / "runs" / plan.runs[run].name;
-  partial += ".partial";
-  return partial / crash::kMarkerName;
+fs::path markerOf(const SweepPlan& plan, std::size_t run) { return partialDirectory(plan, run) / crash::kMarkerName; }
+
+// The sweep was asked to stop: its workers stop after their step, each saying so in its log
+// and removing its partial directory. A second signal to the sweep kills those still running
+// (a run stuck in a step, which never gets to its next), and their partial directories go too.
+void stopWorkers(std::span<const SweepPlan> plans, const std::vector<Worker>& running) {
+  for (const Worker& w : running) kill(w.pid, SIGTERM);
+  bool killed = false;
+  for (const Worker& w : running) {
+    for (;;) {
+      if (!killed && interrupt::count() > 1) {
+        for (const Worker& k : running) kill(k.pid, SIGKILL);
+        killed = true;
+      }
+      if (waitpid(w.pid, nullptr, 0) >= 0 || errno != EINTR) break;
+    }
+  }
+  if (!killed) return;
+  std::error_code ignored;  // a partial directory its worker removed before the kill
+  for (const Worker& w : running) fs::remove_all(partialDirectory(plans[w.run.plan], w.run.run), ignored);
 }
 
 // Why a worker's run failed. A run that ended said why on its log's last line (its
@@ -179,6 +201,12 @@ std::string runLabel(std::span<const SweepPlan> plans, const PlannedRun& r) {
 }  // namespace
 
 std::string deathRecord(const SweepPlan& plan, std::size_t run) { return lastLine(markerOf(plan, run)); }
+
+fs::path partialDirectory(const SweepPlan& plan, std::size_t run) {
+  fs::path partial = plan.out / "runs" / plan.runs[run].name;
+  partial += ".partial";
+  return partial;
+}
 
 std::string failedText(const SweepPlan& plan, const WorkerOutcome& outcome) {
   if (outcome.deaths.empty()) return fmt::format("{} failed", outcome.errors.size());
@@ -406,12 +434,7 @@ std::vector<WorkerOutcome> runWorkers(std::span<const SweepPlan> plans, const st
     progress();
   }
   if (interrupt::requested()) {
-    for (const Worker& w : running) kill(w.pid, SIGTERM);
-    // Each has removed its partial directory once it has ended; a second signal does not stop the waiting.
-    for (const Worker& w : running) {
-      while (waitpid(w.pid, nullptr, 0) < 0 && errno == EINTR) {
-      }
-    }
+    stopWorkers(plans, running);
     for (WorkerOutcome& outcome : outcomes) outcome.interrupted = true;
   }
   return outcomes;

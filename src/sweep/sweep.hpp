@@ -82,7 +82,8 @@ struct RunArguments {
 };
 
 // What a worker does: `jamlab run` on these arguments, returning its exit status. Called in
-// the forked worker, with stdout and stderr on the run's log.
+// the forked worker, with stdout and stderr on the run's log, and SIGINT and SIGTERM blocked
+// until it installs its handler (interrupt::install), so one that comes sooner waits for it.
 using RunCommand = std::function<int(const RunArguments& arguments)>;
 
 // Finished run directories that may not stand in for their run (sweep::mayReuse: another
@@ -151,6 +152,9 @@ std::string failedText(const SweepPlan& plan, const WorkerOutcome& outcome);
 // The record a run's worker left in its partial directory when it died (the sweep's or a
 // Slurm task's): how, when, in which law, its log's last line. Empty if there is none.
 std::string deathRecord(const SweepPlan& plan, std::size_t run);
+
+// Where a run is written until it completes (`runs/<name>.partial`, output::RunDirectory).
+std::filesystem::path partialDirectory(const SweepPlan& plan, std::size_t run);
 
 // Runs what is not finished yet of every plan with `workers` worker processes in all and
 // writes each plan's results.csv. Returns 0 if every run succeeded, 1 if any failed, 130 if
