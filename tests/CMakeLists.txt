@@ -85,7 +85,7 @@ add_test(NAME slurm_cluster_start COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm/clus
 add_test(NAME slurm_cluster_stop COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm/cluster stop ${JAMLAB_SLURM_CLUSTER})
 set_tests_properties(slurm_cluster_start PROPERTIES FIXTURES_SETUP slurm_cluster LABELS slurm)
 set_tests_properties(slurm_cluster_stop PROPERTIES FIXTURES_CLEANUP slurm_cluster LABELS slurm)
-add_executable(jamlab_slurm_tests slurm/test_slurm.cpp)
+add_executable(jamlab_slurm_tests slurm/test_slurm.cpp slurm/test_slurm_together.cpp)
 # support/csv.hpp reads with common/csv.hpp.
 target_include_directories(jamlab_slurm_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(jamlab_slurm_tests PRIVATE GTest::gtest_main fmt::fmt jamlab_settings)

@@ -2,9 +2,9 @@
 [set] for the values and [[vary]] over the study's own axes (if any) and the seeds, so the runs are ordinary run directories with
 the sweep's reuse rules (never a stale result), its workers and its Slurm job arrays.
 
-Locally a batch's candidates run as one `jamlab sweep` of all their sweep files, which share its -j
-workers: jamlab's start-up (loading libsumo, about 0.3 s) is paid once a batch, not once a candidate.
-On Slurm each candidate is a job array of its own, all submitted at once.
+A batch's candidates run as one `jamlab sweep` of all their sweep files: locally they share its -j
+workers, and jamlab's start-up (loading libsumo, about 0.3 s) is paid once a batch, not once a
+candidate; with --slurm they are one job array (`jamlab sweep --slurm --wait`) over all their runs.
 """
 
 import csv
@@ -125,27 +125,25 @@ class Interrupted(Exception):
 
 
 class Runner:
-    """Runs candidates' sweeps: locally as one sweep process with `workers` slots, or on Slurm."""
+    """Runs candidates' sweeps as one sweep process: locally with `workers` slots, or as one Slurm array."""
 
     def __init__(self, jamlab, workers, slurm_arguments):
         self.jamlab, self.workers, self.slurm = jamlab, workers, slurm_arguments
 
     def sweeps(self, candidates):
         """(command, candidates, log) of each sweep process to start for `candidates`."""
-        if self.slurm is not None:
-            return [([self.jamlab, "sweep", c.sweep_file, "--out", c.directory, "--slurm", "--wait"] + self.slurm,
-                     [c], c.own_log()) for c in candidates]
         files = [c.sweep_file for c in candidates]
+        where = ["--slurm", "--wait"] + self.slurm if self.slurm is not None else ["-j", str(self.workers)]
         first = candidates[0]
         log = first.own_log() if len(candidates) == 1 else os.path.join(os.path.dirname(first.directory), "batch.log")
-        return [([self.jamlab, "sweep"] + files + ["-j", str(self.workers)], candidates, log)]
+        return [([self.jamlab, "sweep"] + files + where, candidates, log)]
 
     def run(self, candidates, stop):
         """Runs every candidate's sweep; `stop()` returns a signal number once the fit is asked to stop."""
         for candidate in candidates:
             candidate.prepare()
         self._wait(self.sweeps(candidates), stop)
-        if len(candidates) > 1 and self.slurm is None and candidates[0].exit_status == 2:
+        if len(candidates) > 1 and candidates[0].exit_status == 2:
             # A candidate jamlab refuses (bad input) stops the sweep of them all before any run:
             # each alone then, so that only that one fails, with its reason.
             for candidate in candidates:

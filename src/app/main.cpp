@@ -3,7 +3,7 @@
 //   jamlab run experiments/<name>.toml [--set key=value]... [--out DIR] [--gui [--gui-delay MS]]
 //              [--run-timeout S] [--run-memory SIZE]
 //   jamlab sweep experiments/<sweep>.toml [-j N] [--out DIR] [--check] [--run-timeout S] [--run-memory SIZE]
-//   jamlab sweep A.toml B.toml ... [-j N] [--check]   (several sweeps sharing the workers)
+//   jamlab sweep A.toml B.toml ... [-j N] [--check] [--slurm ...]   (several sweeps sharing the workers or one array)
 //   jamlab fit experiments/fit/<study>.toml [--trials N] [-j N] [--out DIR] [--slurm ...]
 //   jamlab analyze trajectories.csv [--perimeter M] [--slow-speed V] [--cluster-gap G] [--min-duration T]
 //                  [--min-size N] [--braking B] [--from T0] [--until T1] [--json]
@@ -195,7 +195,7 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   fit->add_option("--out", fit_request.out, "Fit directory (default: the study's `out`, else runs/fit-<study name>)");
   CLI::Option* fit_on_slurm =
-      fit->add_flag("--slurm", fit_request.slurm, "Run each candidate's runs as a Slurm job array (sbatch)");
+      fit->add_flag("--slurm", fit_request.slurm, "Run each batch's runs as one Slurm job array (sbatch)");
   // Each given as `jamlab sweep --slurm` takes it (docs/cluster.md).
   for (const char* name : {"--partition", "--time", "--cpus-per-task", "--mem", "--runs-per-task", "--max-running",
                            "--sbatch-arg", "--poll"}) {
@@ -225,12 +225,9 @@ int main(int argc, char** argv) {
         throw InputError("--runs-per-task: needs --slurm");
       }
       if (slurm.wait && !use_slurm && !collect) throw InputError("--wait: needs --slurm or --collect");
-      if (sweep_files.size() > 1) {
-        // Several sweeps share the workers; what names or drives one sweep's directory is refused.
-        for (const auto& [option, given] : {std::pair{"--out", !sweep_out.empty()}, std::pair{"--slurm", use_slurm},
-                                            std::pair{"--collect", collect}, std::pair{"--slurm-task", slurm_task >= 0}}) {
-          if (given) throw InputError(fmt::format("{}: takes one sweep file, got {}", option, sweep_files.size()));
-        }
+      // Several sweeps share the workers (or one Slurm array), each into its own `out`.
+      if (sweep_files.size() > 1 && !sweep_out.empty()) {
+        throw InputError(fmt::format("--out: takes one sweep file, got {}", sweep_files.size()));
       }
       std::vector<sweep::SweepPlan> plans;
       for (const fs::path& file : sweep_files) {
@@ -245,11 +242,12 @@ int main(int argc, char** argv) {
         }
         return 0;
       }
-      const sweep::SweepPlan& plan = plans.front();
       slurm.run_limits = sweep_limits;
-      if (use_slurm) return sweep::slurm::submit(plan, slurm, fs::read_symlink("/proc/self/exe"));
-      if (collect) return sweep::slurm::collect(plan, slurm.wait, slurm.poll_seconds);
-      if (slurm_task >= 0) return sweep::slurm::runTask(plan, slurm_task, slurm.runs_per_task, workers, app::runInWorker(sweep_limits));
+      if (use_slurm) return sweep::slurm::submit(plans, slurm, fs::read_symlink("/proc/self/exe"));
+      if (collect) return sweep::slurm::collect(plans, slurm.wait, slurm.poll_seconds);
+      if (slurm_task >= 0) {
+        return sweep::slurm::runTask(plans, slurm_task, slurm.runs_per_task, workers, app::runInWorker(sweep_limits));
+      }
       return app::sweepHere(plans, workers, sweep_limits);
     }
     return app::runInterruptibly(request);

@@ -3,15 +3,16 @@
 // one job array (sbatch), each array task runs a fixed slice of the sweep's runs with the
 // same worker code as a local sweep (runWorkers), into the same run directories (the
 // cluster's shared file system), and squeue (sacct where accounting keeps ended jobs) says
-// where each task stands. Everything lives in the sweep directory:
+// where each task stands. Several sweeps may share one array. Everything lives in the sweep directory:
 //   slurm/sweep.sbatch    the batch script, to read, edit and submit by hand
-//   slurm/job.json        the last array's job id and runs per task (for --collect)
-//   slurm/<job>_<task>.out what a task printed
-// Task i runs runs i*R .. i*R+R-1 (R runs per task, in results.csv's order) that are not
-// finished yet, so the slices follow from the sweep file alone and a resubmission only
-// lists the tasks that still have runs to do.
+//   slurm/job.json        the last array's job id, runs per task and the sweep's place in it (for --collect)
+//   slurm/<job>_<task>.out what a task printed (of an array of several sweeps, in the first one's)
+// Task i runs runs i*R .. i*R+R-1 (R runs per task, in results.csv's order, the sweeps one
+// after the other) that are not finished yet, so the slices follow from the sweep files alone
+// and a resubmission only lists the tasks that still have runs to do.
 
 #include <filesystem>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -35,21 +36,23 @@ struct SlurmOptions {
   RunLimits run_limits;                       // --run-timeout, --run-memory of each run, handed to the tasks
 };
 
-// `jamlab sweep FILE --slurm`: submits the unfinished runs as one array (or, with dry_run,
-// writes the batch script only) and, with wait, follows it and writes results.csv.
-// Returns 0 if all is done (or submitted) and no run failed, 1 otherwise, 130 if the wait
-// was interrupted (the array keeps running). Throws InputError if Slurm is missing, the
-// controller does not answer, or an array of this sweep is still queued or running.
-int submit(const SweepPlan& plan, const SlurmOptions& options, const std::filesystem::path& jamlab_binary);
+// `jamlab sweep FILE... --slurm`: submits the unfinished runs as one array (or, with dry_run,
+// writes the batch script only) and, with wait, follows it and writes results.csv. Several
+// sweep files make one array over their runs, one sweep after the other, each sweep keeping
+// its directory, job record and results.csv. Returns 0 if all is done (or submitted) and no
+// run failed, 1 otherwise, 130 if the wait was interrupted (the array keeps running). Throws
+// InputError if Slurm is missing, the controller does not answer, or an array of one of these
+// sweeps is still queued or running.
+int submit(std::span<const SweepPlan> plans, const SlurmOptions& options, const std::filesystem::path& jamlab_binary);
 
-// `jamlab sweep FILE --collect`: results.csv from whatever has finished; runs of tasks
-// still queued or running are "missing", runs whose task ended without them "failed", each
-// with Slurm's state and the run's own last line. With wait, it first follows the recorded
-// array until no task is queued or running. Returns 0 if every run completed, else 1.
-int collect(const SweepPlan& plan, bool wait, double poll_seconds);
+// `jamlab sweep FILE... --collect`: each sweep's results.csv from whatever has finished; runs
+// of tasks still queued or running are "missing", runs whose task ended without them "failed",
+// each with Slurm's state and the run's own last line. With wait, it first follows the recorded
+// arrays until no task is queued or running. Returns 0 if every run completed, else 1.
+int collect(std::span<const SweepPlan> plans, bool wait, double poll_seconds);
 
-// One array task (`jamlab sweep FILE --slurm-task I`, as the batch script calls it).
-int runTask(const SweepPlan& plan, long task, int runs_per_task, int workers, const RunCommand& run_command);
+// One array task (`jamlab sweep FILE... --slurm-task I`, as the batch script calls it).
+int runTask(std::span<const SweepPlan> plans, long task, int runs_per_task, int workers, const RunCommand& run_command);
 
 // A local sweep's guard: throws InputError if the sweep's last Slurm array still has tasks
 // queued or running (both would write the same run directories).

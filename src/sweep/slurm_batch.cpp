@@ -43,29 +43,70 @@ void checkSbatchValue(std::string_view option, const std::string& value) {
   }
 }
 
+// The header comment: what the array runs and where.
+std::string describeArray(std::span<const SweepPlan> plans, const SlurmOptions& options, const fs::path& script_file) {
+  const int r = options.runs_per_task;
+  const std::string slice = r == 1 ? "run i" : fmt::format("runs i*{} .. i*{}+{}", r, r, r - 1);
+  const fs::path out = fs::absolute(plans.front().out).lexically_normal();
+  const std::string collect = collectCommand(plans);
+  if (plans.size() == 1) {
+    return fmt::format(
+        "# jamlab sweep {} as one Slurm job array, written by `jamlab sweep --slurm`.\n"
+        "# Array task i runs the sweep's {} (in results.csv's order) unless finished already,\n"
+        "# {} at once, each into {}/runs/<run> with its log in logs/<run>.log, as a local sweep does.\n"
+        "# Submit it by hand with `sbatch {}`; `{}` then writes results.csv.\n",
+        fs::absolute(plans.front().source).lexically_normal().string(), slice, options.cpus_per_task, out.string(),
+        script_file.string(), collect);
+  }
+  std::string text = fmt::format(
+      "# jamlab sweep of {} sweep files as one Slurm job array, written by `jamlab sweep --slurm`.\n"
+      "# Array task i runs {} of their runs, one sweep after the other, each in its\n"
+      "# results.csv's order, unless finished already, {} at once, each into its sweep's runs/<run>\n"
+      "# with its log in logs/<run>.log, as a local sweep does. The sweeps and their directories:\n",
+      plans.size(), slice, options.cpus_per_task);
+  for (const SweepPlan& plan : plans) {
+    text += fmt::format("#   {} -> {}\n", fs::absolute(plan.source).lexically_normal().string(),
+                        fs::absolute(plan.out).lexically_normal().string());
+  }
+  return text + fmt::format("# The tasks' output goes to {}/slurm.\n"
+                            "# Submit it by hand with `sbatch {}`; `{}` then writes each sweep's results.csv.\n",
+                            out.string(), script_file.string(), collect);
+}
+
+// The line that runs one task: the sweep files (one with its --out; several each with its own `out`).
+std::string taskCommand(std::span<const SweepPlan> plans, const SlurmOptions& options, const fs::path& jamlab_binary) {
+  std::string command;
+  if (plans.size() > 1) {
+    // A sweep file without `out` sweeps into runs/<name> under the directory it was submitted from.
+    command += fmt::format("cd {}\n", shellQuoted(fs::current_path().string()));
+  }
+  command += fmt::format("exec {} sweep", shellQuoted(fs::absolute(jamlab_binary).string()));
+  for (const SweepPlan& plan : plans) {
+    command += fmt::format(" {}", shellQuoted(fs::absolute(plan.source).lexically_normal().string()));
+  }
+  if (plans.size() == 1) {
+    command += fmt::format(" --out {}", shellQuoted(fs::absolute(plans.front().out).lexically_normal().string()));
+  }
+  command += fmt::format(" --slurm-task \"$SLURM_ARRAY_TASK_ID\" --runs-per-task {} -j \"${{SLURM_CPUS_PER_TASK:-1}}\"",
+                         options.runs_per_task);
+  for (const std::string& argument : options.run_limits.arguments()) command += fmt::format(" {}", shellQuoted(argument));
+  return command + "\n";
+}
+
 }  // namespace
 
-std::string batchScript(const SweepPlan& plan, const SlurmOptions& options, const std::vector<long>& tasks,
+std::string batchScript(std::span<const SweepPlan> plans, const SlurmOptions& options, const std::vector<long>& tasks,
                         const fs::path& jamlab_binary) {
-  const fs::path out = fs::absolute(plan.out).lexically_normal();
-  const fs::path source = fs::absolute(plan.source).lexically_normal();
+  // The tasks' output goes to the first sweep's slurm/ directory.
+  const fs::path out = fs::absolute(plans.front().out).lexically_normal();
   checkSbatchValue("--out", out.string());
   if (out.string().find('%') != std::string::npos) {
     throw InputError(fmt::format("--out {}: sbatch's --output would read its '%' as a pattern", out.string()));
   }
   std::string job_name = "jamlab-";
-  for (char c : sweepName(plan)) job_name += std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '-' ? c : '_';
+  for (char c : sweepsName(plans)) job_name += std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '-' ? c : '_';
 
-  const int r = options.runs_per_task;
-  const std::string slice = r == 1 ? "run i" : fmt::format("runs i*{} .. i*{}+{}", r, r, r - 1);
-  std::string script = "#!/bin/bash\n";
-  script += fmt::format(
-      "# jamlab sweep {} as one Slurm job array, written by `jamlab sweep --slurm`.\n"
-      "# Array task i runs the sweep's {} (in results.csv's order) unless finished already,\n"
-      "# {} at once, each into {}/runs/<run> with its log in logs/<run>.log, as a local sweep does.\n"
-      "# Submit it by hand with `sbatch {}`; `{}` then writes results.csv.\n",
-      source.string(), slice, options.cpus_per_task, out.string(), (out / "slurm" / "sweep.sbatch").string(),
-      collectCommand(plan));
+  std::string script = "#!/bin/bash\n" + describeArray(plans, options, out / "slurm" / "sweep.sbatch");
   script += fmt::format("#SBATCH --job-name={}\n", job_name);
   script += fmt::format("#SBATCH --array={}{}\n", arrayRanges(tasks),
                         options.max_running > 0 ? fmt::format("%{}", options.max_running) : "");
@@ -88,16 +129,7 @@ std::string batchScript(const SweepPlan& plan, const SlurmOptions& options, cons
   if (const char* sumo_home = std::getenv("SUMO_HOME")) {
     script += fmt::format("export SUMO_HOME={}\n", shellQuoted(sumo_home));
   }
-  std::string limits;
-  for (const std::string& argument : options.run_limits.arguments()) {
-    limits += ' ';
-    limits += shellQuoted(argument);
-  }
-  script += fmt::format(
-      "exec {} sweep {} --out {} --slurm-task \"$SLURM_ARRAY_TASK_ID\" --runs-per-task {} -j \"${{SLURM_CPUS_PER_TASK:-1}}\"{}\n",
-      shellQuoted(fs::absolute(jamlab_binary).string()), shellQuoted(source.string()), shellQuoted(out.string()),
-      options.runs_per_task, limits);
-  return script;
+  return script + taskCommand(plans, options, jamlab_binary);
 }
 
 }  // namespace jamlab::sweep::slurm

@@ -28,6 +28,17 @@ std::string collectCommand(const SweepPlan& plan) {
                      fs::absolute(plan.out).lexically_normal().string());
 }
 
+std::string collectCommand(std::span<const SweepPlan> plans) {
+  if (plans.size() == 1) return collectCommand(plans.front());
+  std::string command = "jamlab sweep";
+  for (const SweepPlan& plan : plans) command += fmt::format(" {}", fs::absolute(plan.source).lexically_normal().string());
+  return command + " --collect";
+}
+
+long taskOf(const JobRecord& job, std::size_t run) {
+  return static_cast<long>((job.first_run + run) / static_cast<std::size_t>(job.runs_per_task));
+}
+
 void writeAtomically(const fs::path& file, const std::string& text) {
   fs::path partial = file;
   partial += fmt::format(".{}.partial", getpid());
@@ -44,16 +55,20 @@ std::optional<JobRecord> readJobRecord(const SweepPlan& plan) {
   const auto json = nlohmann::json::parse(in, nullptr, false);
   if (!json.is_object() || !json.contains("job_id") || !json["job_id"].is_string() ||
       !json.contains("runs_per_task") || !json["runs_per_task"].is_number_integer() ||
-      json["runs_per_task"].get<long>() < 1) {
-    throw InputError(fmt::format("{}: not a job record jamlab wrote (job_id, runs_per_task)", jobFile(plan).string()));
+      json["runs_per_task"].get<long>() < 1 ||
+      (json.contains("first_run") && !json["first_run"].is_number_unsigned())) {
+    throw InputError(
+        fmt::format("{}: not a job record jamlab wrote (job_id, runs_per_task, first_run)", jobFile(plan).string()));
   }
-  return JobRecord{json["job_id"].get<std::string>(), json["runs_per_task"].get<long>()};
+  return JobRecord{json["job_id"].get<std::string>(), json["runs_per_task"].get<long>(),
+                   json.value("first_run", std::size_t{0})};
 }
 
 void writeJobRecord(const SweepPlan& plan, const JobRecord& record) {
   nlohmann::ordered_json json;
   json["job_id"] = record.job_id;
   json["runs_per_task"] = record.runs_per_task;
+  json["first_run"] = record.first_run;
   writeAtomically(jobFile(plan), json.dump(2) + "\n");
 }
 

@@ -58,7 +58,7 @@ Tally tally(const SweepPlan& plan, const std::optional<JobRecord>& job, const Ar
       t.missing[k] = "not submitted to Slurm";
       continue;
     }
-    const long task = static_cast<long>(k) / job->runs_per_task;
+    const long task = taskOf(*job, k);
     if (!array.known) {
       t.missing[k] = fmt::format("{}: state unknown ({})", taskName(*job, task), array.error);
       continue;

@@ -164,12 +164,6 @@ std::string deathsText(const SweepPlan& plan, const std::map<std::size_t, std::s
   return text;
 }
 
-// How progress lines name the sweeps: one by its file's stem, several by the first's and a count.
-std::string sweepsName(std::span<const SweepPlan> plans) {
-  const std::string first = plans.front().source.stem().string();
-  return plans.size() == 1 ? first : fmt::format("{} and {} more", first, plans.size() - 1);
-}
-
 // A run as messages name it: among several sweeps, with its sweep file (the stems may repeat).
 std::string runLabel(std::span<const SweepPlan> plans, const PlannedRun& r) {
   const std::string& name = plans[r.plan].runs[r.run].name;
@@ -339,6 +333,11 @@ std::string StaleRuns::describe() const {
                            : what + "; not in results.csv, left as they are (--prune removes them)");
   }
   return fmt::format("{}", fmt::join(lines, "\n"));
+}
+
+std::string sweepsName(std::span<const SweepPlan> plans) {
+  const std::string first = plans.front().source.stem().string();
+  return plans.size() == 1 ? first : fmt::format("{} and {} more", first, plans.size() - 1);
 }
 
 bool runFinished(const SweepPlan& plan, std::size_t run) {

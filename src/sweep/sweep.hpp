@@ -124,6 +124,9 @@ struct Progress {
 };
 std::string progressLine(const std::string& sweep_name, const Progress& progress);
 
+// How progress lines name the sweeps: one by its file's stem, several by the first's and a count.
+std::string sweepsName(std::span<const SweepPlan> plans);
+
 // A run of one of the sweeps a pool of workers serves: plans[plan].runs[run].
 struct PlannedRun {
   std::size_t plan;

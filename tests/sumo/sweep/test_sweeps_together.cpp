@@ -96,14 +96,16 @@ TEST(SweepsTogether, BadInputInOneStopsAllBeforeAnythingIsWritten) {
   EXPECT_FALSE(fs::exists(dir / "b"));
 }
 
-TEST(SweepsTogether, OneSweepsOptionsAndASharedDirectoryAreRefused) {
+// --out names one sweep's directory; several sweeps (also as one Slurm array) each sweep into their own.
+TEST(SweepsTogether, OutAndASharedDirectoryAreRefused) {
   ScratchDirectory dir;
   writeSweeps(dir);
-  for (const std::string option : {"--out elsewhere", "--slurm", "--collect"}) {
-    const Outcome outcome = sweepCommand(dir, "a.toml b.toml " + option);
-    EXPECT_EQ(outcome.status, 2) << option;
-    EXPECT_EQ(outcome.err, "jamlab: error: " + option.substr(0, option.find(' ')) + ": takes one sweep file, got 2\n");
-  }
+  const Outcome outcome = sweepCommand(dir, "a.toml b.toml --out elsewhere");
+  EXPECT_EQ(outcome.status, 2);
+  EXPECT_EQ(outcome.err, "jamlab: error: --out: takes one sweep file, got 2\n");
+  const Outcome shared_on_slurm = sweepCommand(dir, "a.toml a.toml --slurm --dry-run");
+  EXPECT_EQ(shared_on_slurm.status, 2);
+  EXPECT_NE(shared_on_slurm.err.find("both sweep into"), std::string::npos) << shared_on_slurm.err;
   writeFile(dir / "c.toml", readFile(dir / "a.toml"));  // also into a/
   const Outcome shared = sweepCommand(dir, "a.toml c.toml --check");
   EXPECT_EQ(shared.status, 2);
