@@ -109,9 +109,12 @@ void RobotBehaviour::apply(double time, const Observations& observations, Decisi
     if (protective_stop_dwell_steps_ > 0) {
       // Counted from the halt: the halt step itself drives its command, the next dwell steps 0.
       // A robot sensed at >= stopped has moved (moved_), so "has moved" needs no test of its own.
+      // A halt with no robot sensed ahead is mode 2 stopping at the robot's destination (a
+      // station, a planned stop), not a safety field tripping: it costs nothing.
       const int mode = decisions.mode[i];
       const bool protective = mode == 1 || (mode == 2 && p.protective_stop == ProtectiveStop::safety_modes);
-      const bool safety_halt = v >= stopped && command < stopped && protective;
+      const bool for_a_robot = observations.gap[i] < kNoLeader;
+      const bool safety_halt = v >= stopped && command < stopped && protective && for_a_robot;
       if (dwelling_[robot] > 0) {
         --dwelling_[robot];
         command = 0.0;

@@ -52,7 +52,8 @@ struct RobotBehaviourParameters {
   // safety halt (its command falls below stopped_speed from a speed at or above it, in a
   // decision of mode 1 or 2) is held at 0 for this many steps after the halt, as an AGV's
   // safety field releases only after a dwell. A robot its own damper (mode 3) slowed to rest
-  // is not held.
+  // is not held, nor is one that stops at its destination (a station) with no robot sensed
+  // ahead: that is a planned stop, not a safety field tripping.
   double protective_stop_dwell = 0.0;
   // Which halts are protective: both safety modes (the robot braked to rest in mode 1 or 2), or
   // only mode 1, the robot's minimum safety distance breached (a safety scanner's protective

@@ -229,6 +229,20 @@ TEST(ProtectiveStopDwell, DamperCreepDownToRestIsNotHeld) {
   EXPECT_NEAR(robots.step(0.0002, 0.0502, 3, 5.0), 0.0502, kTight);
 }
 
+// Mode 2 bringing a robot to rest with no robot sensed ahead stops it at its destination (a
+// plant station): a planned stop, released at once; the same halt behind a robot is held.
+TEST(ProtectiveStopDwell, AStopAtTheDestinationIsNotHeld) {
+  RobotBehaviourParameters p;
+  p.protective_stop_dwell = 2.0;
+  Robots robots(p);
+  EXPECT_NEAR(robots.step(0.15, 0.0, 2, kNoLeader), 0.0, kTight);  // at its station
+  EXPECT_NEAR(robots.step(0.0, 0.05, 3, kNoLeader), 0.05, kTight);  // released at once
+  EXPECT_NEAR(robots.step(0.05, 0.0, 2, 3.05), 0.0, kTight);        // behind a robot
+  EXPECT_EQ(robots.step(0.0, 0.05, 3, 5.0), 0.0);
+  EXPECT_EQ(robots.step(0.0, 0.05, 3, 5.0), 0.0);
+  EXPECT_NEAR(robots.step(0.0, 0.05, 3, 5.0), 0.05, kTight);
+}
+
 // Never at the start: a robot at rest that mode 2 keeps at rest was not moving, so it is no
 // halt; nor is a command that stays at stopped_speed, or a mode-2 step from below it.
 TEST(ProtectiveStopDwell, NoHaltWithoutMovingFirst) {
