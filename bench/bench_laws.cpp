@@ -35,16 +35,16 @@ void BM_Law(benchmark::State& state, const LawMaker& make) {
 }
 
 std::unique_ptr<control::SpeedLaw> builtin(const config::Experiment& experiment) {
-  return laws::makeLaw(experiment.run.control, config::lawContext(experiment));  // acc1
+  return laws::makeLaw(experiment.law, config::lawContext(experiment));  // acc1
 }
 
 // A law library as `control = "plugin:<file>"` makes it.
 LawMaker plugin(const char* library) {
   return [library](const config::Experiment& experiment) {
-    config::LawChoice choice;
+    config::ResolvedLaw choice;
     choice.kind = config::LawChoice::Kind::plugin;
     choice.library = library;
-    choice.library_sha256 = config::sha256OfFile(library);
+    choice.sha256 = config::sha256OfFile(library);
     return laws::makeLaw(choice, config::lawContext(experiment));
   };
 }

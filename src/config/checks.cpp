@@ -19,13 +19,24 @@ namespace fs = std::filesystem;
 
 bool byOverride(std::string_view where) { return where.find(" (--set ") != std::string_view::npos; }
 
-std::optional<std::pair<std::string, std::string>> settleLawTable(LawChoice& control, bool control_by_override,
-                                                                  bool law_by_override) {
-  if (control.parameters.empty() || control.userLaw()) return std::nullopt;
-  if (control_by_override && !law_by_override) {
-    control.leaveOutParameters();
-    return std::nullopt;
-  }
+LawOverrides lawOverrides(const Origins& origins, std::string_view prefix) {
+  const std::string control_key = std::string(prefix) + "control";
+  const std::string law_prefix = std::string(prefix) + std::string(kLawParameterPrefix);
+  const auto control_at = origins.find(control_key);
+  LawOverrides overrides;
+  overrides.control = control_at != origins.end() && byOverride(control_at->second);
+  overrides.law = std::any_of(origins.begin(), origins.end(), [&](const auto& origin) {
+    return origin.first.rfind(law_prefix, 0) == 0 && byOverride(origin.second);
+  });
+  return overrides;
+}
+
+bool leavesOutLawTable(const LawChoice& control, LawOverrides overrides) {
+  return !control.parameters.empty() && !control.userLaw() && overrides.control && !overrides.law;
+}
+
+std::optional<std::pair<std::string, std::string>> lawTableProblem(const LawChoice& control, LawOverrides overrides) {
+  if (control.parameters.empty() || control.userLaw() || leavesOutLawTable(control, overrides)) return std::nullopt;
   return std::pair{"law." + control.parameters.begin()->first,
                    fmt::format("the control {} takes no [law] parameters (only a user law does)", control.name())};
 }
@@ -189,14 +200,7 @@ void validate(Experiment& e, const Origins& origins) {
                                                              [](const FleetSettings& f) { return f.control.userLaw(); });
     if (any_user_law) fail("robot.sensing_range", "applies to jamlab's built-in laws (previous, acc1, acc2) only");
   }
-  const auto control_at = origins.find("control");
-  const bool law_by_override = std::any_of(origins.begin(), origins.end(), [](const auto& origin) {
-    return origin.first.rfind(kLawParameterPrefix, 0) == 0 && byOverride(origin.second);
-  });
-  if (const auto refused = settleLawTable(e.run.control, control_at != origins.end() && byOverride(control_at->second),
-                                          law_by_override)) {
-    fail(refused->first, refused->second);
-  }
+  if (const auto refused = lawTableProblem(e.run.control, lawOverrides(origins, ""))) fail(refused->first, refused->second);
   assignFleetMembers(e, fail);
   // SUMO's models alone: the settings of jamlab's laws would do nothing.
   const bool law_driven = e.fleets.empty() ? !e.run.control.drivenBySumo()

@@ -1,7 +1,8 @@
 #pragma once
 // An experiment as it runs: what the user wrote (ExperimentSpec, spec.hpp) and what the
 // loader derived from it, each derived value here and never written back into the spec: the
-// circuit's loop read from its net, the number of vehicles, the vehicles of each [[fleet]].
+// circuit's loop read from its net, the number of vehicles, the vehicles of each [[fleet]],
+// the laws as the run takes them.
 // Unknown keys, wrong types and bad values are InputErrors naming the file and the key, all
 // raised while loading, before any output exists.
 
@@ -28,6 +29,10 @@ struct Experiment : ExperimentSpec {
   // fleet_members[k]: the vehicle indices fleets[k] holds, increasing (indices, else the next
   // free ones in declaration order).
   std::vector<std::vector<int>> fleet_members;
+  // What drives the robots (run.control with the [law] table that applies, a user law's
+  // digest); with fleets, fleet_laws[k] drives fleets[k] and `law` nothing.
+  ResolvedLaw law;
+  std::vector<ResolvedLaw> fleet_laws;
 };
 
 // The insert placement's gap [m, an inter-robot distance]: circuit.insert_gap, or d_min.

@@ -61,7 +61,7 @@ void leaves(const toml::table& table, const std::string& prefix,
 
 }  // namespace
 
-void readFleets(const FleetInput& input, ExperimentSpec& e) {
+void readFleets(const FleetInput& input, const Origins& origins, ExperimentSpec& e) {
   for (std::size_t k = 0; k < input.tables.size(); ++k) {
     const toml::table& table = input.tables[k].first;
     const Origin& origin = input.tables[k].second;  // not a structured binding: the lambdas below capture it
@@ -75,14 +75,10 @@ void readFleets(const FleetInput& input, ExperimentSpec& e) {
       applyFleetKey(key, Value(*node, origin, named), origin, fleet, settings);
     }
     if (fleet.name.empty()) throw InputError(fmt::format("{}: fleet[{}].name: is missing", origin.where, k));
-    bool control_by_override = false;
-    bool law_by_override = false;
     for (const FleetInput::Override& o : input.overrides) {
       if (o.fleet != fleet.name) continue;
-      const std::string named = fmt::format("fleet.{}.{}", o.fleet, o.key);
+      const std::string named = fleetKeyPrefix(o.fleet) + o.key;
       applyFleetKey(o.key, Value(*o.value.get("v"), o.origin, named), o.origin, fleet, settings);
-      control_by_override = control_by_override || o.key == "control";
-      law_by_override = law_by_override || o.key.rfind(kLawParameterPrefix, 0) == 0;
     }
     if (fleet.count == 0) throw InputError(fmt::format("{}: fleet[{}].count: is missing", origin.where, k));
     for (std::size_t j = 0; j < e.fleets.size(); ++j) {
@@ -109,7 +105,7 @@ void readFleets(const FleetInput& input, ExperimentSpec& e) {
       fail("robot.max_deceleration",
            fmt::format("bounds a jamlab law's command, but control = \"{}\" is SUMO's", fleet.control.name()));
     }
-    if (const auto refused = settleLawTable(fleet.control, control_by_override, law_by_override)) {
+    if (const auto refused = lawTableProblem(fleet.control, lawOverrides(origins, fleetKeyPrefix(fleet.name)))) {
       fail(refused->first, refused->second);
     }
     if (const auto problem = accelerationProfileProblem(settings.control)) fail(problem->key, problem->problem);

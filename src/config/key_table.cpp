@@ -12,7 +12,6 @@
 #include <system_error>
 
 #include "common/errors.hpp"
-#include "config/file_digest.hpp"
 #include "config/sumo_vocabulary.hpp"
 #include "plant/geometry.hpp"
 
@@ -34,12 +33,11 @@ std::string_view placementName(Placement p) {
   return "?";
 }
 
-void recordUserLaw(const LawChoice& choice, nlohmann::ordered_json& json) {
-  if (choice.kind == LawChoice::Kind::plugin) {
-    json["law_library"] = {{"path", choice.library.string()}, {"sha256", choice.library_sha256}};
-  } else if (choice.kind == LawChoice::Kind::python) {
-    json["python_law"] = {
-        {"script", choice.python_script.string()}, {"class", choice.python_class}, {"sha256", choice.python_script_sha256}};
+void recordUserLaw(const ResolvedLaw& law, nlohmann::ordered_json& json) {
+  if (law.kind == LawChoice::Kind::plugin) {
+    json["law_library"] = {{"path", law.library.string()}, {"sha256", law.sha256}};
+  } else if (law.kind == LawChoice::Kind::python) {
+    json["python_law"] = {{"script", law.python_script.string()}, {"class", law.python_class}, {"sha256", law.sha256}};
   }
 }
 
@@ -94,19 +92,17 @@ Binding bind(std::string_view key, Access access, Read read) {
 }
 
 // A user law's file (plugin library or Python script; parseLawChoice resolved it against the
-// value's origin) must be there when the experiment is loaded, and its SHA-256 is taken: the
-// resolved configuration records it, so a sweep never reuses a run of another version of the
-// law. The law itself (ABI, class, parameters) is checked when it is made (laws::makeLaw).
-void digestUserLaw(const Value& v, LawChoice& choice) {
-  if (choice.kind != LawChoice::Kind::plugin && choice.kind != LawChoice::Kind::python) return;
+// value's origin) must be there when the experiment is loaded; the resolve stage takes its
+// digest (ResolvedLaw::sha256). The law itself (ABI, class, parameters) is checked when it is
+// made (laws::makeLaw).
+void requireUserLawFile(const Value& v, const LawChoice& choice) {
+  if (!choice.userLaw()) return;
   const bool plugin = choice.kind == LawChoice::Kind::plugin;
-  const fs::path& file = plugin ? choice.library : choice.python_script;
   std::error_code ec;
-  if (!fs::is_regular_file(file, ec)) {
-    v.fail(plugin ? fmt::format("plugin {}: no such law library (build it first: docs/laws.md)", file.string())
-                  : fmt::format("python law script {}: no such readable file", file.string()));
+  if (!fs::is_regular_file(choice.userLawFile(), ec)) {
+    v.fail(plugin ? fmt::format("plugin {}: no such law library (build it first: docs/laws.md)", choice.library.string())
+                  : fmt::format("python law script {}: no such readable file", choice.python_script.string()));
   }
-  (plugin ? choice.library_sha256 : choice.python_script_sha256) = sha256OfFile(file);
 }
 
 // For "did you mean": the number of one-letter edits from a to b.
@@ -142,7 +138,7 @@ const std::vector<Binding>& bindings() {
       Binding{"control",
               [](const Value& v, ExperimentSpec& e) {
                 if (const auto problem = parseLawChoice(v.text(), e.run.control, v.base())) v.fail(*problem);
-                digestUserLaw(v, e.run.control);
+                requireUserLawFile(v, e.run.control);
               },
               [](const Experiment& e) -> nlohmann::ordered_json { return controlName(e.run); }},
       bind("sumo.sigma", JAMLAB_FIELD(run.sumo_sigma),

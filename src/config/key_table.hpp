@@ -17,6 +17,8 @@ namespace jamlab::config {
 inline constexpr std::string_view kSumoParameterPrefix = "sumo.parameters.";
 inline constexpr std::string_view kLawParameterPrefix = "law.";
 inline constexpr std::string_view kFleetPrefix = "fleet.";
+// How `--set` names the keys of the fleet `fleet`: "fleet.<name>.".
+inline std::string fleetKeyPrefix(std::string_view fleet) { return std::string(kFleetPrefix) + std::string(fleet) + "."; }
 
 struct Binding {
   std::string_view key;
@@ -42,7 +44,7 @@ bool fleetMaySet(std::string_view key);
 nlohmann::ordered_json toJson(double x);
 
 // What a user law was made from, into the resolved configuration `json` (summary.json).
-void recordUserLaw(const LawChoice& choice, nlohmann::ordered_json& json);
+void recordUserLaw(const ResolvedLaw& law, nlohmann::ordered_json& json);
 
 std::string_view placementName(Placement p);
 

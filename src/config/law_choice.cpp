@@ -15,9 +15,10 @@ std::string LawChoice::name() const {
   return "?";
 }
 
-void LawChoice::leaveOutParameters() {
-  for (const auto& [parameter, value] : parameters) left_out.push_back(parameter);
-  parameters.clear();
+const std::filesystem::path& LawChoice::userLawFile() const {
+  static const std::filesystem::path none;
+  if (kind == Kind::plugin) return library;
+  return kind == Kind::python ? python_script : none;
 }
 
 namespace {
@@ -46,7 +47,6 @@ std::optional<std::string> parsePythonLaw(std::string_view text, LawChoice& choi
   choice.kind = LawChoice::Kind::python;
   choice.python_script = std::filesystem::absolute(base / std::filesystem::path(rest.substr(0, colon))).lexically_normal();
   choice.python_class = std::string(class_name);
-  choice.python_script_sha256.clear();
   choice.sumo_model.clear();
   return std::nullopt;
 }
@@ -57,7 +57,6 @@ std::optional<std::string> parsePluginLaw(std::string_view text, LawChoice& choi
   if (library.empty()) return "plugin: names no library (plugin:<file>, e.g. plugin:laws/follower_stopper.so)";
   choice.kind = LawChoice::Kind::plugin;
   choice.library = std::filesystem::absolute(base / std::filesystem::path(library)).lexically_normal();
-  choice.library_sha256.clear();
   choice.sumo_model.clear();
   return std::nullopt;
 }

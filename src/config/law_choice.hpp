@@ -23,33 +23,37 @@ struct LawChoice {
   Kind kind = Kind::builtin;
   control::Law law = control::Law::acc1;  // kind builtin
   std::string sumo_model;                 // kind sumo: one of kSumoModels
-  // Kind plugin: the library, absolute (resolved against the directory of the file that names
-  // it), and the SHA-256 of its bytes when the experiment was loaded (hex; summary.json records
-  // both, so a sweep redoes a run whose library changed).
+  // Kind plugin: the library, absolute (resolved against the directory of the file that names it).
   std::filesystem::path library;
-  std::string library_sha256;
-  // Kind python: the script (absolute, resolved likewise), the class in it, and the SHA-256 of
-  // the script's bytes when the experiment was loaded, recorded for the same reason.
+  // Kind python: the script (absolute, resolved likewise) and the class in it.
   std::filesystem::path python_script;
   std::string python_class;
-  std::string python_script_sha256;
-  // The [law] table (`law.<name> = number`): a user law's own parameters, each checked
-  // against the ones the law declares when it is loaded.
+  // The [law] table as written (`law.<name> = number`): a user law's own parameters, each
+  // checked against the ones the law declares when it is loaded.
   std::map<std::string, double> parameters;
-  // The names of a [law] table the experiment's files gave, left out because an override
-  // (`--set`, a sweep's axis) named this control, which takes no parameters: what the run's
-  // warning lists (config::ineffectiveSettings). A user law and another control can so be
-  // swept over one experiment file.
-  std::vector<std::string> left_out;
 
   bool drivenBySumo() const { return kind == Kind::sumo; }
   // A law of the user's (plugin, python): the controls that take a [law] table.
   bool userLaw() const { return kind == Kind::plugin || kind == Kind::python; }
-  // Moves the [law] table's names into left_out and clears it.
-  void leaveOutParameters();
+  // The file of a user law (the library or the script); empty for the others.
+  const std::filesystem::path& userLawFile() const;
   // As the experiment file writes it: "acc1", "sumo:IDM", "plugin:<absolute file>",
   // "python:<absolute file>:<class>".
   std::string name() const;
+};
+
+// A control as the run takes it (config::Experiment::law, and each fleet's), derived by the
+// loader from the choice as written: `parameters` are the [law] table that applies to it.
+struct ResolvedLaw : LawChoice {
+  // The names of a [law] table the experiment's files gave, left out of `parameters` because an
+  // override (`--set`, a sweep's axis) named this control, which takes no parameters: what the
+  // run's warning lists (config::ineffectiveSettings). A user law and another control can so be
+  // swept over one experiment file.
+  std::vector<std::string> left_out;
+  // A user law's file's SHA-256 when the experiment was loaded (hex; empty for the other
+  // controls): summary.json records it, so a sweep redoes a run whose law changed, and a
+  // plugin is refused if its library changed before it is loaded.
+  std::string sha256;
 };
 
 // SUMO's car-following models a circuit can run instead of jamlab's laws (carFollowModel).

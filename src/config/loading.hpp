@@ -3,7 +3,8 @@
 // the user wrote (ExperimentSpec), fleets.cpp its [[fleet]] tables; resolve.cpp turns it
 // into the resolved experiment, through checks.cpp's checks across keys, which decide on the
 // way what later checks read: the fleets' members and the robot count (fleets.cpp), the
-// circuit's loop (resolve.cpp), the robots' places (placement.cpp). Internal to the loader.
+// circuit's loop (resolve.cpp), the robots' places (placement.cpp); then the laws as the run
+// takes them (resolve.cpp). Internal to the loader.
 
 #include <filesystem>
 #include <functional>
@@ -40,19 +41,27 @@ struct FleetInput {
 };
 
 // Each [[fleet]] table, then the overrides of it, over a copy of the experiment's settings.
-void readFleets(const FleetInput& input, ExperimentSpec& e);
+void readFleets(const FleetInput& input, const Origins& origins, ExperimentSpec& e);
 
 // Whether `where`, as an Origin names it, is an override (`--set`, a sweep's axis or [set])
 // rather than a file.
 bool byOverride(std::string_view where);
 
+// Whether overrides named a control and gave keys of its [law] table: of the experiment
+// (`prefix` empty) or of a fleet (`prefix` "fleet.<name>.", as `--set` names its keys).
+struct LawOverrides {
+  bool control = false;
+  bool law = false;
+};
+LawOverrides lawOverrides(const Origins& origins, std::string_view prefix);
+
 // The [law] table of a control that takes none (a built-in law, a SUMO model). The table goes
 // with the files' control: where an override named this control and no override gave a [law]
-// key, the table is left out (LawChoice::left_out, warned by ineffectiveSettings) so a user law
-// and another control can be swept over one file. Otherwise the refusal: the [law] key at
-// fault and the problem.
-std::optional<std::pair<std::string, std::string>> settleLawTable(LawChoice& control, bool control_by_override,
-                                                                  bool law_by_override);
+// key, the table is left out (ResolvedLaw::left_out, warned by ineffectiveSettings; resolve.cpp)
+// so a user law and another control can be swept over one file. Otherwise lawTableProblem
+// gives the refusal: the [law] key at fault and the problem.
+bool leavesOutLawTable(const LawChoice& control, LawOverrides overrides);
+std::optional<std::pair<std::string, std::string>> lawTableProblem(const LawChoice& control, LawOverrides overrides);
 
 // A failed check across keys: InputError "<where>: <key>: <problem>", where naming where the
 // deciding key was set: a `--set` of `key` or of a `related` key (the last word, so the

@@ -149,13 +149,14 @@ Experiment loadExperimentText(std::string_view text, const fs::path& file, const
         toml::table value;
         value.insert("v", node);
         fleets.overrides.push_back({rest.substr(0, dot), rest.substr(dot + 1), std::move(value), from_override});
+        origins[name] = from_override.where;
         continue;
       }
       applyKey(name, Value(node, from_override, name), from_override, e);
       origins[name] = from_override.where;
     }
   }
-  readFleets(fleets, e);
+  readFleets(fleets, origins, e);
   return resolve(std::move(e), origins);
 }
 

@@ -1,18 +1,37 @@
 // The resolve stage: what the user wrote (ExperimentSpec) becomes the experiment as it runs,
 // with what the loader derives from it beside it, never written back: the robot count, the
 // fleets' members (fleets.cpp), the circuit's loop (its edges in driving order, lengths and
-// junction lanes, read from the net: the one net file the loader opens); and what the laws read.
+// junction lanes, read from the net: the one net file the loader opens); the laws as the run
+// takes them (the [law] table that applies, a user law's digest); and what the laws read.
 
 #include <fmt/format.h>
 
 #include <cmath>
 #include <utility>
 
+#include "config/file_digest.hpp"
+#include "config/key_table.hpp"
 #include "config/law_contexts.hpp"
 #include "config/loading.hpp"
 #include "network/loop_network.hpp"
 
 namespace jamlab::config {
+namespace {
+
+// The control as the run takes it: the [law] table that applies (leavesOutLawTable's rule),
+// a user law's digest.
+ResolvedLaw resolveLaw(const LawChoice& control, LawOverrides overrides) {
+  ResolvedLaw law;
+  static_cast<LawChoice&>(law) = control;
+  if (leavesOutLawTable(control, overrides)) {
+    for (const auto& [parameter, value] : control.parameters) law.left_out.push_back(parameter);
+    law.parameters.clear();
+  }
+  if (law.userLaw()) law.sha256 = sha256OfFile(law.userLawFile());
+  return law;
+}
+
+}  // namespace
 
 Experiment resolve(ExperimentSpec spec, const Origins& origins) {
   Experiment e;
@@ -20,6 +39,10 @@ Experiment resolve(ExperimentSpec spec, const Origins& origins) {
   // With [[fleet]] groups their counts decide (assignFleetMembers).
   e.robots = e.run.scenario == ScenarioKind::plant ? e.plant.robots : e.circuit.robots;
   validate(e, origins);
+  e.law = resolveLaw(e.run.control, lawOverrides(origins, ""));
+  for (const FleetSettings& fleet : e.fleets) {
+    e.fleet_laws.push_back(resolveLaw(fleet.control, lawOverrides(origins, fleetKeyPrefix(fleet.name))));
+  }
   return e;
 }
 

@@ -18,7 +18,7 @@ std::string controlName(const RunSettings& run) {
 namespace {
 
 // "law.v_des, law.max_accel left out: control acc1, named by an override, takes no [law] parameters ..."
-std::string leftOutWarning(const LawChoice& control) {
+std::string leftOutWarning(const ResolvedLaw& control) {
   std::vector<std::string> keys;
   for (const std::string& name : control.left_out) keys.push_back(std::string(kLawParameterPrefix) + name);
   return fmt::format("{} left out: control {}, named by an override, takes no [law] parameters (the file's are for "
@@ -30,9 +30,11 @@ std::string leftOutWarning(const LawChoice& control) {
 
 std::vector<std::string> ineffectiveSettings(const Experiment& e) {
   std::vector<std::string> warnings;
-  if (e.fleets.empty() && !e.run.control.left_out.empty()) warnings.push_back(leftOutWarning(e.run.control));
-  for (const FleetSettings& f : e.fleets) {
-    if (!f.control.left_out.empty()) warnings.push_back(fmt::format("fleet {}: {}", f.name, leftOutWarning(f.control)));
+  if (e.fleets.empty() && !e.law.left_out.empty()) warnings.push_back(leftOutWarning(e.law));
+  for (std::size_t k = 0; k < e.fleets.size(); ++k) {
+    if (!e.fleet_laws[k].left_out.empty()) {
+      warnings.push_back(fmt::format("fleet {}: {}", e.fleets[k].name, leftOutWarning(e.fleet_laws[k])));
+    }
   }
   // A top-level sumo.sigma is every fleet's default: it does nothing only if no fleet that
   // takes it is driven by Krauss. A fleet's own sumo.sigma is its alone.
@@ -52,7 +54,6 @@ std::vector<std::string> ineffectiveSettings(const Experiment& e) {
     // top-level user law.
     std::vector<std::string> top_level_law;
     for (const auto& [name, value] : e.run.control.parameters) top_level_law.push_back(std::string(kLawParameterPrefix) + name);
-    for (const std::string& name : e.run.control.left_out) top_level_law.push_back(std::string(kLawParameterPrefix) + name);
     if (!top_level_law.empty()) {
       warnings.push_back(fmt::format("{} {} nothing: with [[fleet]] groups a [law] table is each fleet's own "
                                      "(fleet.<name>.law.*)",
@@ -94,8 +95,8 @@ nlohmann::ordered_json resolvedConfiguration(const Experiment& experiment) {
     // What drove each group is its fleet's control; the top-level one drives nothing.
     json.erase("control");
   } else {
-    for (const auto& [name, value] : experiment.run.control.parameters) json["law"][name] = toJson(value);  // inf as "inf"
-    recordUserLaw(experiment.run.control, json);
+    for (const auto& [name, value] : experiment.law.parameters) json["law"][name] = toJson(value);  // inf as "inf"
+    recordUserLaw(experiment.law, json);
   }
   for (std::size_t k = 0; k < experiment.fleets.size(); ++k) {
     const FleetSettings& f = experiment.fleets[k];
@@ -124,8 +125,8 @@ nlohmann::ordered_json resolvedConfiguration(const Experiment& experiment) {
       }
     }
     fleet["sumo"]["parameters"] = f.sumo_parameters;
-    for (const auto& [name, value] : f.control.parameters) fleet["law"][name] = toJson(value);
-    recordUserLaw(f.control, fleet);
+    for (const auto& [name, value] : experiment.fleet_laws[k].parameters) fleet["law"][name] = toJson(value);
+    recordUserLaw(experiment.fleet_laws[k], fleet);
     json["fleet"].push_back(std::move(fleet));
   }
   return json;

@@ -6,12 +6,13 @@
 namespace jamlab::laws {
 
 void checkPluginLaws(const config::Experiment& experiment) {
-  if (experiment.run.control.kind == config::LawChoice::Kind::plugin) {
-    makeLaw(experiment.run.control, config::lawContext(experiment));
+  if (experiment.law.kind == config::LawChoice::Kind::plugin) {
+    makeLaw(experiment.law, config::lawContext(experiment));
   }
-  for (const config::FleetSettings& fleet : experiment.fleets) {
-    if (fleet.control.kind == config::LawChoice::Kind::plugin) {
-      makeFleetLaw(fleet.control, config::lawContext(experiment, fleet), fleet.name);
+  for (std::size_t k = 0; k < experiment.fleets.size(); ++k) {
+    const config::FleetSettings& fleet = experiment.fleets[k];
+    if (experiment.fleet_laws[k].kind == config::LawChoice::Kind::plugin) {
+      makeFleetLaw(experiment.fleet_laws[k], config::lawContext(experiment, fleet), fleet.name);
     }
   }
 }

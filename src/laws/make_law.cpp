@@ -8,7 +8,7 @@
 
 namespace jamlab::laws {
 
-std::unique_ptr<control::SpeedLaw> makeLaw(const config::LawChoice& choice, const config::LawContext& context) {
+std::unique_ptr<control::SpeedLaw> makeLaw(const config::ResolvedLaw& choice, const config::LawContext& context) {
   switch (choice.kind) {
     case config::LawChoice::Kind::builtin:
       return std::make_unique<control::BuiltinLaw>(control::ControlLaw(choice.law, context.parameters, context.step_length));
@@ -21,7 +21,7 @@ std::unique_ptr<control::SpeedLaw> makeLaw(const config::LawChoice& choice, cons
   return nullptr;
 }
 
-std::unique_ptr<control::SpeedLaw> makeFleetLaw(const config::LawChoice& choice, const config::LawContext& context,
+std::unique_ptr<control::SpeedLaw> makeFleetLaw(const config::ResolvedLaw& choice, const config::LawContext& context,
                                                 std::string_view fleet) {
   try {
     return makeLaw(choice, context);

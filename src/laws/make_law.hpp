@@ -14,10 +14,10 @@ namespace jamlab::laws {
 
 // The law `choice` names, with the context's car parameters and step. A choice SUMO drives
 // has no law: nullptr. Throws InputError naming the control when the law cannot be made.
-std::unique_ptr<control::SpeedLaw> makeLaw(const config::LawChoice& choice, const config::LawContext& context);
+std::unique_ptr<control::SpeedLaw> makeLaw(const config::ResolvedLaw& choice, const config::LawContext& context);
 
 // The law of the [[fleet]] group `fleet`: makeLaw, its InputError prefixed "fleet <name>: ".
-std::unique_ptr<control::SpeedLaw> makeFleetLaw(const config::LawChoice& choice, const config::LawContext& context,
+std::unique_ptr<control::SpeedLaw> makeFleetLaw(const config::ResolvedLaw& choice, const config::LawContext& context,
                                                 std::string_view fleet);
 
 }  // namespace jamlab::laws

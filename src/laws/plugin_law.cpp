@@ -44,16 +44,16 @@ void checkSameAsLoadedBefore(const std::filesystem::path& library, const std::st
 
 }  // namespace
 
-PluginLaw::PluginLaw(const config::LawChoice& choice, const config::LawContext& context) : library_(choice.library) {
+PluginLaw::PluginLaw(const config::ResolvedLaw& choice, const config::LawContext& context) : library_(choice.library) {
   const std::string lib = library_.string();
   const auto fail = [&](const std::string& problem) { throw InputError(fmt::format("plugin {}: {}", lib, problem)); };
 
   // The digest summary.json records is that of the file loaded now.
-  if (choice.library_sha256.empty()) {
+  if (choice.sha256.empty()) {
     throw std::logic_error("PluginLaw: the choice of " + lib + " carries no digest (the experiment loader takes it)");
   }
   const std::string sha256 = config::sha256OfFile(library_);
-  if (sha256 != choice.library_sha256) {
+  if (sha256 != choice.sha256) {
     fail("the library changed since the experiment was loaded (rebuilt during the run?); run again");
   }
   checkSameAsLoadedBefore(library_, sha256);

@@ -21,7 +21,7 @@ class PluginLaw final : public control::SpeedLaw {
   // cannot be loaded, a function is missing, the ABI version differs, the library changed
   // since the experiment was loaded, a [law] key is not a declared parameter, or create
   // returns an error.
-  PluginLaw(const config::LawChoice& choice, const config::LawContext& context);
+  PluginLaw(const config::ResolvedLaw& choice, const config::LawContext& context);
   ~PluginLaw() override;
   PluginLaw(const PluginLaw&) = delete;
   PluginLaw& operator=(const PluginLaw&) = delete;

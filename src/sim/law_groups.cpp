@@ -69,7 +69,7 @@ LawGroups::LawGroups(const config::Experiment& experiment, Eigen::Index vehicles
   if (experiment.fleets.empty()) {
     Group& all = groups_.emplace_back();
     for (Eigen::Index i = 0; i < vehicles; ++i) all.members.push_back(i);
-    all.control = experiment.run.control;
+    all.control = experiment.law;
     all.law = laws::makeLaw(all.control, config::lawContext(experiment));
     all.driving = all.law != nullptr;  // SUMO hands every vehicle over when it opens (lawDrivesAllFromStart)
   }
@@ -77,7 +77,7 @@ LawGroups::LawGroups(const config::Experiment& experiment, Eigen::Index vehicles
     const config::FleetSettings& fleet = experiment.fleets[k];
     Group& group = groups_.emplace_back();
     group.name = fleet.name;
-    group.control = fleet.control;
+    group.control = experiment.fleet_laws[k];
     group.law = laws::makeFleetLaw(group.control, config::lawContext(experiment, fleet), fleet.name);
     group.human_until = fleet.human_until;
     for (int i : experiment.fleet_members[k]) {

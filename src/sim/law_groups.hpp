@@ -54,7 +54,7 @@ class LawGroups {
   struct Group {
     std::string name;                        // the fleet's; empty without fleets
     std::vector<Eigen::Index> members;       // vehicle indices, increasing
-    config::LawChoice control;               // what drives it (after human_until)
+    config::ResolvedLaw control;             // what drives it (after human_until)
     std::unique_ptr<control::SpeedLaw> law;  // nullptr: SUMO's model drives it throughout
     double human_until = 0.0;                // s; SUMO's model drives it before
     bool driving = false;                    // its law drives it now (its speed taken from SUMO)

@@ -3,6 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
+#include <string>
+#include <vector>
 
 #include "common/errors.hpp"
 #include "config/experiment.hpp"
@@ -154,6 +157,26 @@ TEST(ExperimentErrors, LawParametersNeedAUserLaw) {
   EXPECT_NE(loadError(dir, "control = 'sumo:IDM'\n", {"law.v_target=7"}).find("law.v_target: the control sumo:IDM"),
             std::string::npos);
   EXPECT_NE(loadError(dir, "[law]\ngain = 'high'\n").find("law.gain: expected a number"), std::string::npos);
+}
+
+// A [law] table an override's control takes no part of is left out of the law the run takes,
+// not of what the user wrote; likewise a user law's digest is the resolved law's.
+TEST(Experiment, TheLawAsTheRunTakesItIsDerivedBesideTheSpec) {
+  ScratchDirectory dir;
+  writeFile(dir / "law.py", "class Law:\n    pass\n");
+  const std::string text = "control = 'python:law.py:Law'\n[law]\ngain = 0.5\nwindow = 3\n";
+  const Experiment swept = loadText(dir, text, {"control=acc2"});
+  EXPECT_EQ(swept.run.control.parameters, (std::map<std::string, double>{{"gain", 0.5}, {"window", 3.0}}));
+  EXPECT_EQ(swept.law.law, control::Law::acc2);
+  EXPECT_TRUE(swept.law.parameters.empty());
+  EXPECT_EQ(swept.law.left_out, (std::vector<std::string>{"gain", "window"}));
+  EXPECT_TRUE(swept.law.sha256.empty());
+
+  const Experiment user = loadText(dir, text);
+  EXPECT_EQ(user.law.parameters, user.run.control.parameters);
+  EXPECT_TRUE(user.law.left_out.empty());
+  // sha256sum of "class Law:\n    pass\n"
+  EXPECT_EQ(user.law.sha256, "2c42c991f9d6a1a32a8df720e84a8bb547b543fc137dd40a1863eba1406f606e");
 }
 
 TEST(ExperimentErrors, WrongTypeNamesKeyAndType) {

@@ -80,7 +80,7 @@ constexpr double kInf = control::kNoLeader;
 TEST(FollowerStopperPlugin, CommandsTheFourRegionsAsHandWorked) {
   ScratchDirectory dir;
   const auto experiment = pluginExperiment(dir, kFollowerStopper, "[law]\nv_des = 4.0\n");
-  const auto law = makeLaw(experiment.run.control, config::lawContext(experiment));
+  const auto law = makeLaw(experiment.law, config::lawContext(experiment));
   // Δv⁻ = 0: Δx_1 = 4.5, Δx_2 = 5.25, Δx_3 = 6 m; U = 4, v = min(v_lead, U) = 3.
   // Vehicle 4: v_own 6, v_lead 4, Δv⁻ = −2: Δx_1 = 4.5 + 4/3, Δx_2 = 5.25 + 2 = 7.25, Δx_3 = 6 + 4 = 10.
   const auto d = decide(*law, observe(0.0, {{3.0, kInf, 0.0},
@@ -103,7 +103,7 @@ TEST(FollowerStopperPlugin, NeverCommandsMoreThanTheSpeedLimit) {
   ScratchDirectory dir;
   // v_des at its default, 15 m/s, above the 2.1 m/s robots' limit.
   const auto experiment = pluginExperiment(dir, kFollowerStopper, "", "speed_limit = 2.1\n");
-  const auto law = makeLaw(experiment.run.control, config::lawContext(experiment));
+  const auto law = makeLaw(experiment.law, config::lawContext(experiment));
   const auto d = decide(*law, observe(0.0, {{2.1, kInf, 0.0}, {2.0, 5.9, 2.1}}));
   EXPECT_DOUBLE_EQ(d.command[0], 2.1);
   EXPECT_DOUBLE_EQ(d.command[1], 2.1);  // region 3 from v = min(2.1, U) = U holds U
@@ -112,7 +112,7 @@ TEST(FollowerStopperPlugin, NeverCommandsMoreThanTheSpeedLimit) {
 TEST(FollowerStopperPlugin, ReachesItsCommandAtMostAtMaxAccel) {
   ScratchDirectory dir;
   const auto experiment = pluginExperiment(dir, kFollowerStopper, "[law]\nv_des = 4.0\nmax_accel = 0.5\n");
-  const auto law = makeLaw(experiment.run.control, config::lawContext(experiment));
+  const auto law = makeLaw(experiment.law, config::lawContext(experiment));
   // Free road: U = 4, cut to 1 + 0.5 · 1 s; braking (gap below Δx_1) is not limited.
   const auto d = decide(*law, observe(0.0, {{1.0, kInf, 0.0}, {5.0, 4.0, 5.0}}));
   EXPECT_DOUBLE_EQ(d.command[0], 1.5);
@@ -122,7 +122,7 @@ TEST(FollowerStopperPlugin, ReachesItsCommandAtMostAtMaxAccel) {
 TEST(FollowerStopperPlugin, DeclaresThePapersParameters) {
   ScratchDirectory dir;
   const auto experiment = pluginExperiment(dir, kFollowerStopper);
-  const PluginLaw law(experiment.run.control, config::lawContext(experiment));
+  const PluginLaw law(experiment.law, config::lawContext(experiment));
   std::vector<std::string> names;
   for (const auto& p : law.declaredParameters()) names.emplace_back(p.name);
   EXPECT_EQ(names, (std::vector<std::string>{"v_des", "dx1_0", "dx2_0", "dx3_0", "d1", "d2", "d3", "max_accel"}));
@@ -133,7 +133,7 @@ TEST(FollowerStopperPlugin, DeclaresThePapersParameters) {
 TEST(PiSaturationPlugin, BlendsAsHandWorkedOverTwoSteps) {
   ScratchDirectory dir;
   const auto experiment = pluginExperiment(dir, kPiSaturation);
-  const auto law = makeLaw(experiment.run.control, config::lawContext(experiment));
+  const auto law = makeLaw(experiment.law, config::lawContext(experiment));
   // Step 1, v_cmd,0 = 0. Vehicle 0, no leader: U = 2, v_target = 3, α = 1, β = 1/2: 1.5.
   // Vehicle 1: Δx = 10, U = 2, v_target = 2 + 3/23; Δv = 1, Δx_s = 4, α = 1: v_target / 2.
   // Vehicle 2: Δx = 5, U = 2 = v_target; Δv = −1, Δx_s = 4, α = 1/2, β = 3/4: 3/4 (1 + 1/2).
@@ -155,7 +155,7 @@ TEST(PiSaturationPlugin, AveragesOverItsWindowOnly) {
   // The default 38 s window: U = 4, v_target = 5: 5/2 + 2.75/2 = 3.875.
   for (const auto& [window, expected] : {std::pair{"[law]\nwindow = 2.0\n", 4.375}, std::pair{"", 3.875}}) {
     const auto experiment = pluginExperiment(dir, kPiSaturation, window);
-    const auto law = makeLaw(experiment.run.control, config::lawContext(experiment));
+    const auto law = makeLaw(experiment.law, config::lawContext(experiment));
     double command = 0.0;
     double time = 0.0;
     for (double speed : speeds) command = decide(*law, observe(time++, {{speed, kInf, 0.0}})).command[0];
@@ -166,7 +166,7 @@ TEST(PiSaturationPlugin, AveragesOverItsWindowOnly) {
 TEST(PiSaturationPlugin, CapsItsCommandAtTheSpeedLimit) {
   ScratchDirectory dir;
   const auto experiment = pluginExperiment(dir, kPiSaturation, "", "speed_limit = 2.1\n");
-  const auto law = makeLaw(experiment.run.control, config::lawContext(experiment));
+  const auto law = makeLaw(experiment.law, config::lawContext(experiment));
   double command = 0.0;
   for (int step = 0; step < 50; ++step) {
     command = decide(*law, observe(step, {{2.1, kInf, 0.0}})).command[0];
@@ -178,7 +178,7 @@ TEST(PiSaturationPlugin, CapsItsCommandAtTheSpeedLimit) {
 TEST(PiSaturationPlugin, SendsItsCommandAtMostAtMaxAccelButKeepsItsOwnState) {
   ScratchDirectory dir;
   const auto experiment = pluginExperiment(dir, kPiSaturation, "[law]\nmax_accel = 0.2\n");
-  const auto law = makeLaw(experiment.run.control, config::lawContext(experiment));
+  const auto law = makeLaw(experiment.law, config::lawContext(experiment));
   // No leader (α = 1, β = 1/2). Step 1, own 0: v_cmd = 1/2, sent min(1/2, 0 + 0.2).
   // Step 2, own 0.2: U = 0.1, v_cmd = 1.1/2 + 1/4 = 0.8, sent 0.2 + 0.2.
   // Step 3, own 5: U = 5.2/3, v_cmd = (5.2/3 + 1)/2 + 0.8/2 = 5.3/3, from the uncut 0.8.
@@ -192,7 +192,7 @@ TEST(PiSaturationPlugin, SendsItsCommandAtMostAtMaxAccelButKeepsItsOwnState) {
 TEST(PiSaturationPlugin, AChangedNumberOfVehiclesFailsTheRunNamingTheLibrary) {
   ScratchDirectory dir;
   const auto experiment = pluginExperiment(dir, kPiSaturation);
-  const auto law = makeLaw(experiment.run.control, config::lawContext(experiment));
+  const auto law = makeLaw(experiment.law, config::lawContext(experiment));
   decide(*law, observe(0.0, {{1.0, kInf, 0.0}, {1.0, kInf, 0.0}}));
   try {
     decide(*law, observe(1.0, {{1.0, kInf, 0.0}}));
@@ -207,7 +207,7 @@ TEST(PiSaturationPlugin, AChangedNumberOfVehiclesFailsTheRunNamingTheLibrary) {
 TEST(PluginLaw, HandsTheLawItsParametersAndObservationsAndTakesBackAllFourOutputs) {
   ScratchDirectory dir;
   const auto experiment = pluginExperiment(dir, kTestLaw, "[law]\nspeed = 1.25\n");
-  const auto law = makeLaw(experiment.run.control, config::lawContext(experiment));
+  const auto law = makeLaw(experiment.law, config::lawContext(experiment));
   EXPECT_EQ(law->name(), "plugin:" + kTestLaw.string());
   const auto d = decide(*law, observe(7.0, {{1.0, 3.0, 1.0}, {1.0, kInf, 0.0}}));
   EXPECT_DOUBLE_EQ(d.command[0], 1.25);
@@ -221,9 +221,9 @@ TEST(PluginLaw, HandsTheLawItsParametersAndObservationsAndTakesBackAllFourOutput
 TEST(PluginLaw, EachRunGetsItsOwnInstance) {
   ScratchDirectory dir;
   const auto slow = pluginExperiment(dir, kTestLaw, "[law]\nspeed = 0.5\n");
-  const auto slow_law = makeLaw(slow.run.control, config::lawContext(slow));
+  const auto slow_law = makeLaw(slow.law, config::lawContext(slow));
   const auto fast = pluginExperiment(dir, kTestLaw, "[law]\nspeed = 2.0\n");
-  const auto fast_law = makeLaw(fast.run.control, config::lawContext(fast));
+  const auto fast_law = makeLaw(fast.law, config::lawContext(fast));
   EXPECT_DOUBLE_EQ(decide(*slow_law, observe(0.0, {{0.0, kInf, 0.0}})).command[0], 0.5);
   EXPECT_DOUBLE_EQ(decide(*fast_law, observe(0.0, {{0.0, kInf, 0.0}})).command[0], 2.0);
 }
@@ -231,7 +231,7 @@ TEST(PluginLaw, EachRunGetsItsOwnInstance) {
 TEST(PluginLaw, ADecideErrorFailsTheRunWithTheLawsMessage) {
   ScratchDirectory dir;
   const auto experiment = pluginExperiment(dir, kTestLaw, "[law]\nfail_at = 3.0\n");
-  const auto law = makeLaw(experiment.run.control, config::lawContext(experiment));
+  const auto law = makeLaw(experiment.law, config::lawContext(experiment));
   decide(*law, observe(2.0, {{1.0, kInf, 0.0}}));
   try {
     decide(*law, observe(3.0, {{1.0, kInf, 0.0}}));
@@ -245,7 +245,7 @@ TEST(PluginLaw, ADecideErrorFailsTheRunWithTheLawsMessage) {
 TEST(PluginLaw, ANegativeCommandIsCaughtLikeAnyLaws) {
   ScratchDirectory dir;
   const auto experiment = pluginExperiment(dir, kTestLaw, "[law]\nspeed = -1.0\n");
-  const auto law = makeLaw(experiment.run.control, config::lawContext(experiment));
+  const auto law = makeLaw(experiment.law, config::lawContext(experiment));
   EXPECT_THROW(decide(*law, observe(0.0, {{1.0, kInf, 0.0}})), SimulationError);
 }
 
@@ -256,7 +256,7 @@ TEST(PluginLaw, ResolvesTheLibraryAgainstTheExperimentsDirectory) {
   writeFile(dir / "exp.toml", "control = \"plugin:laws/mine.so\"\n");
   const auto experiment = config::loadExperiment(dir / "exp.toml");
   EXPECT_EQ(experiment.run.control.library, fs::absolute(dir / "laws" / "mine.so").lexically_normal());
-  EXPECT_NO_THROW(makeLaw(experiment.run.control, config::lawContext(experiment)));
+  EXPECT_NO_THROW(makeLaw(experiment.law, config::lawContext(experiment)));
 }
 
 TEST(PluginLaw, EveryRefusalIsOneLineNamingTheLibrary) {
@@ -269,26 +269,26 @@ TEST(PluginLaw, EveryRefusalIsOneLineNamingTheLibrary) {
   writeFile(dir / "not_a_library.so", "hello\n");
   const std::string text_file = (dir / "not_a_library.so").string();
   const auto not_loadable = pluginExperiment(dir, dir / "not_a_library.so");
-  const std::string refused = inputError([&] { makeLaw(not_loadable.run.control, config::lawContext(not_loadable)); });
+  const std::string refused = inputError([&] { makeLaw(not_loadable.law, config::lawContext(not_loadable)); });
   EXPECT_EQ(refused.rfind("plugin " + text_file + ": cannot load the library: " + text_file, 0), 0u) << refused;
 
   const auto without_destroy = pluginExperiment(dir, kTestLawWithoutDestroy);
-  EXPECT_EQ(inputError([&] { makeLaw(without_destroy.run.control, config::lawContext(without_destroy)); }),
+  EXPECT_EQ(inputError([&] { makeLaw(without_destroy.law, config::lawContext(without_destroy)); }),
             "plugin " + kTestLawWithoutDestroy.string() +
                 ": the library exports no jamlab_law_destroy() (include/jamlab/law_plugin.h)");
 
   const auto other_abi = pluginExperiment(dir, kTestLawOtherAbi);
-  EXPECT_EQ(inputError([&] { makeLaw(other_abi.run.control, config::lawContext(other_abi)); }),
+  EXPECT_EQ(inputError([&] { makeLaw(other_abi.law, config::lawContext(other_abi)); }),
             "plugin " + kTestLawOtherAbi.string() +
                 ": the library was built for law ABI version 99, this jamlab speaks version 1 (rebuild it against "
                 "this jamlab's include/jamlab/law_plugin.h)");
 
   const auto create_fails = pluginExperiment(dir, kTestLaw, "[law]\nfail_create = 2\n");
-  EXPECT_EQ(inputError([&] { makeLaw(create_fails.run.control, config::lawContext(create_fails)); }),
+  EXPECT_EQ(inputError([&] { makeLaw(create_fails.law, config::lawContext(create_fails)); }),
             "plugin " + kTestLaw.string() + ": create failed: asked to fail (fail_create = 2)");
 
   const auto unknown = pluginExperiment(dir, kTestLaw, "[law]\nspeeed = 2\n");
-  EXPECT_EQ(inputError([&] { makeLaw(unknown.run.control, config::lawContext(unknown)); }),
+  EXPECT_EQ(inputError([&] { makeLaw(unknown.law, config::lawContext(unknown)); }),
             file + ": law.speeed: plugin " + kTestLaw.string() +
                 " declares no parameter 'speeed' (it declares: speed, fail_create, fail_at)");
 
@@ -304,7 +304,7 @@ TEST(PluginLaw, ALibraryChangedAfterTheExperimentWasLoadedIsRefused) {
   fs::copy_file(kTestLaw, dir / "law.so");
   const auto experiment = pluginExperiment(dir, dir / "law.so");
   std::ofstream(dir / "law.so", std::ios::app) << "appended";
-  EXPECT_EQ(inputError([&] { makeLaw(experiment.run.control, config::lawContext(experiment)); }),
+  EXPECT_EQ(inputError([&] { makeLaw(experiment.law, config::lawContext(experiment)); }),
             "plugin " + (dir / "law.so").string() +
                 ": the library changed since the experiment was loaded (rebuilt during the run?); run again");
 }

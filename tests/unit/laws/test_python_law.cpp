@@ -309,7 +309,7 @@ TEST(PythonLaw, TheExperimentResolvesTheScriptBesideItAndRecordsItsHash) {
   EXPECT_EQ(configuration["law"]["gain"], 2.5);
   // sha256 of the script's bytes (as `sha256sum` prints it).
   EXPECT_EQ(configuration["python_law"]["sha256"].get<std::string>().size(), 64u);
-  EXPECT_NE(makeLaw(e.run.control, config::lawContext(e)), nullptr);
+  EXPECT_NE(makeLaw(e.law, config::lawContext(e)), nullptr);
 
   // A sweep reuses a run only while the script is the same.
   output::writeSummary(dir.path(), output::runSummary(e, sumo::version(), "libsumo", {{"status", "completed"}}));
