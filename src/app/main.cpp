@@ -250,6 +250,7 @@ int main(int argc, char** argv) {
       }
       return app::sweepHere(plans, workers, sweep_limits);
     }
-    return app::runInterruptibly(request);
+    // SecondSignal::kills: a second Ctrl-C ends a run that no longer gets to its next step.
+    return app::runInterruptibly(request, interrupt::SecondSignal::kills);
   });
 }
