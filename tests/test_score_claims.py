@@ -9,6 +9,7 @@ one thing; congestions are found by the real `jamlab analyze`.
 """
 
 import csv
+import importlib.util
 import json
 import math
 import pathlib
@@ -382,6 +383,24 @@ class Claims(unittest.TestCase):
     def test_the_report_section_quotes_the_paper_beside_each_definition(self):
         self.assertIn("| **S4** | IV-B: \"The average velocities of the 20 robots were 0.21", self.markdown)
         self.assertIn("| 1 | **yes**: largest spread 0.50% at N=1 |", self.markdown)
+
+
+class FitObjective(unittest.TestCase):
+    """experiments/fit/paper-mechanism/claims.py, study 3's objective: the scorer's claims a seed
+    misses, in a fit's process (not the scorer's own), on one combination at a time."""
+
+    def unmet(self, option, seeds=(1,)):
+        spec = importlib.util.spec_from_file_location(
+            "paper_mechanism_claims", ROOT / "experiments" / "fit" / "paper-mechanism" / "claims.py")
+        module = importlib.util.module_from_spec(spec)
+        spec.loader.exec_module(module)
+        with tempfile.TemporaryDirectory() as scratch:
+            sweep = make_sweep(pathlib.Path(scratch), options={option: OPTIONS[option]})
+            return module.unmet_claims(sweep, list(seeds))
+
+    def test_it_counts_the_claims_a_seed_misses(self):
+        self.assertEqual(self.unmet("meets"), {1: 0.0})
+        self.assertEqual(self.unmet("s3_late"), {1: 1.0})
 
 
 class Seeds(unittest.TestCase):

@@ -5,11 +5,15 @@ scorer's own, unchanged: the fit searches against them, and a value it chooses i
 
 import importlib.util
 import pathlib
+import sys
 
 ROOT = pathlib.Path(__file__).resolve().parents[3]
 
 
 def _scorer():
+    # The scorer imports its neighbour jamlab_files, found beside it only when run as a script.
+    if str(ROOT / "scripts") not in sys.path:
+        sys.path.insert(0, str(ROOT / "scripts"))
     spec = importlib.util.spec_from_file_location("score_claims", ROOT / "scripts" / "score_claims.py")
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
