@@ -145,7 +145,7 @@ target_link_libraries(jamlab_sweep PUBLIC jamlab_config nlohmann_json::nlohmann_
 # The commands the program and the Python module share: one run (any scenario, through
 # sim::Run) into its run directory and how it ends; `jamlab run` (its result line and
 # progress); `jamlab sweep` on this machine; `jamlab analyze`'s output. The program itself is
-# main.cpp over them, with `jamlab fit`.
+# main.cpp over them, with `jamlab fit` and its sweep server.
 add_library(jamlab_app
   app/run_experiment.cpp
   app/run_command.cpp
@@ -157,7 +157,7 @@ target_link_libraries(jamlab_app PUBLIC jamlab_analysis jamlab_common jamlab_con
                                         jamlab_sweep fmt::fmt nlohmann_json::nlohmann_json
                       PRIVATE jamlab_scenario jamlab_settings)
 
-add_executable(jamlab app/main.cpp app/fit_command.cpp)
+add_executable(jamlab app/main.cpp app/fit_command.cpp app/sweep_server.cpp)
 target_link_libraries(jamlab PRIVATE jamlab_app jamlab_common jamlab_output jamlab_sumo jamlab_sweep CLI11::CLI11 fmt::fmt
                                      jamlab_settings)
 # `jamlab fit` execs its Python driver (python/, Optuna) with Debian's Python, found beside the

@@ -131,8 +131,9 @@ set_tests_properties(law_plugins_out_of_tree PROPERTIES LABELS "sumo;slow" ENVIR
 
 # `jamlab fit` (tests/fit, pytest through tests/fit/run-pytest): the study file, objective parts
 # worked out by hand, the result fields it knows against real runs, and whole fits of a small
-# ring (outputs, bad input, failed trials, resume after SIGINT and kill -9, a changed study).
-foreach(suite units fields cli studies)
+# ring (outputs, bad input, failed trials, resume after SIGINT and kill -9, a changed study),
+# and the fit's sweep server.
+foreach(suite units fields cli studies server)
   add_test(NAME fit_${suite} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fit/run-pytest ${CMAKE_CURRENT_SOURCE_DIR}/fit/test_${suite}.py)
   set_tests_properties(fit_${suite} PROPERTIES LABELS "fit;sumo" ENVIRONMENT
                        "SUMO_HOME=${SUMO_HOME};JAMLAB_BINARY=$<TARGET_FILE:jamlab>;PYTHONDONTWRITEBYTECODE=1")

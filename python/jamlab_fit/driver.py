@@ -316,6 +316,8 @@ def fit(arguments, study, objective, budget, optuna, started):
         outputs.write_trials(study, stored, out)
         print(f"jamlab: fit interrupted by {interrupted}; {out} resumes where it stopped", file=sys.stderr)
         return 128 + interrupted.signal_number
+    finally:
+        runner.close()
     return outputs.write_all(study, stored, out, budget, time.monotonic() - started, holdout)
 
 

@@ -3,8 +3,9 @@
 the sweep's reuse rules (never a stale result), its workers and its Slurm job arrays.
 
 A batch's candidates run as one `jamlab sweep` of all their sweep files: locally they share its -j
-workers, and jamlab's start-up (loading libsumo, about 0.3 s) is paid once a batch, not once a
-candidate; with --slurm they are one job array (`jamlab sweep --slurm --wait`) over all their runs.
+workers; with --slurm they are one job array (`jamlab sweep --slurm --wait`) over all their runs.
+Each such sweep is a request to the fit's one `jamlab sweep-server`, which forks it, so jamlab's
+start-up (the loader mapping libsumo, 0.2-0.3 s) is paid once a fit, not once a batch.
 """
 
 import csv
@@ -12,9 +13,9 @@ import ctypes
 import json
 import math
 import os
+import select
 import signal
 import subprocess
-import time
 
 PR_SET_PDEATHSIG = 1
 
@@ -125,51 +126,64 @@ class Interrupted(Exception):
 
 
 class Runner:
-    """Runs candidates' sweeps as one sweep process: locally with `workers` slots, or as one Slurm array."""
+    """Runs candidates' sweeps as one sweep each time (locally with `workers` slots, or as one Slurm
+    array) through one `jamlab sweep-server` a fit: jamlab starts once a fit, each sweep being forked
+    from the server as exactly what `jamlab sweep` runs (src/app/sweep_server.hpp)."""
 
     def __init__(self, jamlab, workers, slurm_arguments):
         self.jamlab, self.workers, self.slurm = jamlab, workers, slurm_arguments
+        self.server = None
 
-    def sweeps(self, candidates):
-        """(command, candidates, log) of each sweep process to start for `candidates`."""
+    def arguments(self, candidates):
+        """The `jamlab sweep` arguments and the log of the sweep of `candidates`."""
         files = [c.sweep_file for c in candidates]
         where = ["--slurm", "--wait"] + self.slurm if self.slurm is not None else ["-j", str(self.workers)]
         first = candidates[0]
         log = first.own_log() if len(candidates) == 1 else os.path.join(os.path.dirname(first.directory), "batch.log")
-        return [([self.jamlab, "sweep"] + files + where, candidates, log)]
+        return files + where, log
 
     def run(self, candidates, stop):
         """Runs every candidate's sweep; `stop()` returns a signal number once the fit is asked to stop."""
         for candidate in candidates:
             candidate.prepare()
-        self._wait(self.sweeps(candidates), stop)
+        self._sweep(candidates, stop)
         if len(candidates) > 1 and candidates[0].exit_status == 2:
             # A candidate jamlab refuses (bad input) stops the sweep of them all before any run:
             # each alone then, so that only that one fails, with its reason.
             for candidate in candidates:
-                self._wait(self.sweeps([candidate]), stop)
+                self._sweep([candidate], stop)
 
-    def _wait(self, sweeps, stop):
-        running = {}  # Popen -> candidates
+    def close(self):
+        """Ends the server (at the end of its input)."""
+        if self.server is not None:
+            self.server.stdin.close()
+            self.server.wait()
+            self.server = None
+
+    def _sweep(self, candidates, stop):
+        arguments, log = self.arguments(candidates)
+        for candidate in candidates:
+            candidate.log = log
+        if self.server is None:
+            self.server = subprocess.Popen([self.jamlab, "sweep-server"], stdin=subprocess.PIPE, stdout=subprocess.PIPE,
+                                           text=True, start_new_session=True, preexec_fn=_die_with_parent)
+        server = self.server
+        server.stdin.write(json.dumps({"arguments": arguments, "log": log}) + "\n")
+        server.stdin.flush()
         try:
-            for command, group, log in sweeps:
-                with open(log, "w") as f:
-                    process = subprocess.Popen(command, stdin=subprocess.DEVNULL, stdout=f, stderr=subprocess.STDOUT,
-                                               start_new_session=True, preexec_fn=_die_with_parent)
-                for candidate in group:
-                    candidate.log = log
-                running[process] = group
-            while running:
+            while not select.select([server.stdout], [], [], 0.05)[0]:
                 if (signal_number := stop()) is not None:
                     raise Interrupted(signal_number)
-                for process in [p for p in running if p.poll() is not None]:
-                    for candidate in running.pop(process):
-                        candidate.exit_status = process.returncode
-                if running:
-                    time.sleep(0.02)
-        finally:
-            # Interrupted: each sweep stops its runs (each removes its partial directory) and exits.
-            for process in running:
-                process.send_signal(signal.SIGINT)
-            for process in running:
-                process.wait()
+        except Interrupted:
+            # The server passes the signal on to the sweep, which stops its runs (each removes its
+            # partial directory); then it answers and exits.
+            server.send_signal(signal.SIGINT)
+            self.close()
+            raise
+        answer = server.stdout.readline()
+        if not answer:  # the server died (a signal): the batch's sweep with it
+            status = server.wait()
+            self.server = None
+            answer = json.dumps({"status": 128 - status if status < 0 else status})
+        for candidate in candidates:
+            candidate.exit_status = json.loads(answer)["status"]

@@ -29,6 +29,7 @@
 #include "app/report_errors.hpp"
 #include "app/run_command.hpp"
 #include "app/sweep_command.hpp"
+#include "app/sweep_server.hpp"
 #include "common/crash_report.hpp"
 #include "common/errors.hpp"
 #include "common/parse_number.hpp"
@@ -43,10 +44,18 @@ namespace {
 namespace fs = std::filesystem;
 using namespace jamlab;
 
-}  // namespace
+int jamlabCommand(int argc, char** argv);
 
-int main(int argc, char** argv) {
-  crash::installFatalSignalReport();  // a run that dies says how (common/crash_report.hpp)
+int runCommandLine(const std::vector<std::string>& arguments) {
+  std::vector<std::string> copies = arguments;
+  std::vector<char*> argv;
+  for (std::string& a : copies) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  return jamlabCommand(static_cast<int>(copies.size()), argv.data());
+}
+
+// The whole command line: main's, and each request of `jamlab sweep-server` in its forked process.
+int jamlabCommand(int argc, char** argv) {
   CLI::App app{"jamlab: congestion experiments with circulating robots in SUMO"};
   app.require_subcommand(1);
   app.set_version_flag("--version", [] {
@@ -186,6 +195,10 @@ int main(int argc, char** argv) {
   analyze->add_option("--until", analysis_request.until, "s; analyze the rows up to this time (default: the last)");
   analyze->add_flag("--json", analysis_as_json, "Print the metrics as JSON");
 
+  // `jamlab fit`'s one sweep process (app/sweep_server.hpp); no user's command, so not in --help.
+  CLI::App* sweep_server =
+      app.add_subcommand("sweep-server", "Run `jamlab sweep` command lines read from stdin (jamlab fit)")->group("");
+
   app::FitRequest fit_request;
   CLI::App* fit = app.add_subcommand("fit", "Fit parameters to an objective with Optuna over sweeps (docs/fit.md)");
   fit->add_option("study", fit_request.study, "Study file (TOML)")->required();
@@ -220,6 +233,7 @@ int main(int argc, char** argv) {
   return app::withErrorsReported([&] {
     if (analyze->parsed()) return app::analyzeTrajectory(analysis_request, analysis_as_json);
     if (fit->parsed()) return app::runFit(fit_request);
+    if (sweep_server->parsed()) return app::serveSweeps(runCommandLine);
     if (sweep->parsed()) {
       if (runs_per_task->count() > 0 && !use_slurm && slurm_task < 0) {
         throw InputError("--runs-per-task: needs --slurm");
@@ -252,4 +266,11 @@ int main(int argc, char** argv) {
     }
     return app::runInterruptibly(request);
   });
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  crash::installFatalSignalReport();  // a run that dies says how (common/crash_report.hpp)
+  return jamlabCommand(argc, argv);
 }

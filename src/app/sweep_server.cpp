@@ -1,0 +1,155 @@
+#include "app/sweep_server.hpp"
+
+#include <fcntl.h>
+#include <fmt/format.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <csignal>
+#include <cstdio>
+#include <cstring>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <utility>
+
+#include "common/errors.hpp"
+
+namespace jamlab::app {
+namespace {
+
+// The request under way (0 between requests) and the signal that asked the server to stop.
+// The handler passes the signal on itself: no window between a check and a wait loses it.
+volatile std::sig_atomic_t request_pid = 0;
+volatile std::sig_atomic_t stop_signal = 0;
+
+extern "C" void onStop(int signal) {
+  stop_signal = signal;
+  if (request_pid > 0) kill(static_cast<pid_t>(request_pid), signal);
+}
+
+void installStopHandler() {
+  struct sigaction action {};
+  action.sa_handler = onStop;
+  sigemptyset(&action.sa_mask);
+  action.sa_flags = 0;  // no SA_RESTART: a read waiting for the next request fails with EINTR
+  sigaction(SIGINT, &action, nullptr);
+  sigaction(SIGTERM, &action, nullptr);
+}
+
+struct Request {
+  std::vector<std::string> arguments;
+  std::string log;
+};
+
+Request parseRequest(const std::string& line, std::size_t number) {
+  const auto json = nlohmann::json::parse(line, nullptr, false);
+  const bool valid = json.is_object() && json.contains("arguments") && json["arguments"].is_array() &&
+                     json.contains("log") && json["log"].is_string() && !json["log"].get<std::string>().empty() &&
+                     std::all_of(json["arguments"].begin(), json["arguments"].end(),
+                                 [](const nlohmann::json& a) { return a.is_string(); });
+  if (!valid) {
+    throw InputError(fmt::format(
+        "sweep-server: request {} is not {{\"arguments\": [strings], \"log\": \"file\"}} on one line", number));
+  }
+  return {json["arguments"].get<std::vector<std::string>>(), json["log"].get<std::string>()};
+}
+
+// The next line of stdin; none at its end or once a signal asked the server to stop.
+std::optional<std::string> nextLine(std::string& buffer) {
+  while (stop_signal == 0) {
+    if (const auto newline = buffer.find('\n'); newline != std::string::npos) {
+      std::string line = buffer.substr(0, newline);
+      buffer.erase(0, newline + 1);
+      return line;
+    }
+    char chunk[4096];
+    const ssize_t n = read(STDIN_FILENO, chunk, sizeof chunk);
+    if (n > 0) {
+      buffer.append(chunk, static_cast<std::size_t>(n));
+    } else if (n == 0 && buffer.find_first_not_of(" \t\r") != std::string::npos) {
+      return std::exchange(buffer, {});  // a last request without its newline
+    } else if (n == 0 || errno != EINTR) {
+      return std::nullopt;
+    }
+  }
+  return std::nullopt;
+}
+
+// In the forked process: the request's own output, the signals' default actions (as in a
+// fresh process), and death with the server.
+[[noreturn]] void runInChild(const Request& request, pid_t server, const CommandLine& run_command_line) {
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+  prctl(PR_SET_PDEATHSIG, SIGKILL);
+  if (getppid() != server) _exit(128 + SIGKILL);  // the server died before prctl
+  const int log = open(request.log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (log < 0) {
+    fmt::print(stderr, "jamlab: error: sweep-server: cannot write {}: {}\n", request.log, std::strerror(errno));
+    _exit(kExitInputError);
+  }
+  const int nothing = open("/dev/null", O_RDONLY | O_CLOEXEC);
+  dup2(nothing, STDIN_FILENO);
+  dup2(log, STDOUT_FILENO);
+  dup2(log, STDERR_FILENO);
+  close(nothing);
+  close(log);
+  sigset_t stops;
+  sigemptyset(&stops);
+  sigaddset(&stops, SIGINT);
+  sigaddset(&stops, SIGTERM);
+  sigprocmask(SIG_UNBLOCK, &stops, nullptr);  // a signal passed on before now acts at once
+  std::vector<std::string> arguments{"jamlab", "sweep"};
+  arguments.insert(arguments.end(), request.arguments.begin(), request.arguments.end());
+  const int status = run_command_line(arguments);
+  std::fflush(nullptr);
+  _exit(status);
+}
+
+// Runs one request in a forked process and returns its exit status (128 + a signal that ended it).
+int serve(const Request& request, const CommandLine& run_command_line) {
+  // Blocked across the fork: a signal waits until the child has the default actions, or the
+  // parent knows whom to pass it on to.
+  sigset_t stops, previous;
+  sigemptyset(&stops);
+  sigaddset(&stops, SIGINT);
+  sigaddset(&stops, SIGTERM);
+  sigprocmask(SIG_BLOCK, &stops, &previous);
+  const pid_t server = getpid();
+  std::fflush(nullptr);
+  const pid_t pid = fork();
+  if (pid < 0) {
+    sigprocmask(SIG_SETMASK, &previous, nullptr);
+    throw SimulationError(fmt::format("sweep-server: cannot fork: {}", std::strerror(errno)));
+  }
+  if (pid == 0) runInChild(request, server, run_command_line);
+  request_pid = pid;
+  sigprocmask(SIG_SETMASK, &previous, nullptr);
+  if (stop_signal != 0) kill(pid, stop_signal);  // one that came before the fork
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0) {
+    if (errno != EINTR) throw SimulationError(fmt::format("sweep-server: waitpid: {}", std::strerror(errno)));
+  }
+  request_pid = 0;
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+}  // namespace
+
+int serveSweeps(const CommandLine& run_command_line) {
+  installStopHandler();
+  std::string buffer;
+  std::size_t number = 0;
+  while (const std::optional<std::string> line = nextLine(buffer)) {
+    const Request request = parseRequest(*line, ++number);
+    const int status = serve(request, run_command_line);
+    fmt::print("{}\n", nlohmann::json{{"status", status}}.dump());
+    std::fflush(stdout);
+    if (stop_signal != 0) break;
+  }
+  return stop_signal != 0 ? 128 + stop_signal : 0;
+}
+
+}  // namespace jamlab::app
