@@ -10,34 +10,17 @@
 #include <cerrno>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <utility>
 
 #include "common/errors.hpp"
+#include "common/interrupt.hpp"
 
 namespace jamlab::app {
 namespace {
-
-// The request under way (0 between requests) and the signal that asked the server to stop.
-// The handler passes the signal on itself: no window between a check and a wait loses it.
-volatile std::sig_atomic_t request_pid = 0;
-volatile std::sig_atomic_t stop_signal = 0;
-
-extern "C" void onStop(int signal) {
-  stop_signal = signal;
-  if (request_pid > 0) kill(static_cast<pid_t>(request_pid), signal);
-}
-
-void installStopHandler() {
-  struct sigaction action {};
-  action.sa_handler = onStop;
-  sigemptyset(&action.sa_mask);
-  action.sa_flags = 0;  // no SA_RESTART: a read waiting for the next request fails with EINTR
-  sigaction(SIGINT, &action, nullptr);
-  sigaction(SIGTERM, &action, nullptr);
-}
 
 struct Request {
   std::vector<std::string> arguments;
@@ -59,7 +42,7 @@ Request parseRequest(const std::string& line, std::size_t number) {
 
 // The next line of stdin; none at its end or once a signal asked the server to stop.
 std::optional<std::string> nextLine(std::string& buffer) {
-  while (stop_signal == 0) {
+  while (!interrupt::requested()) {
     if (const auto newline = buffer.find('\n'); newline != std::string::npos) {
       std::string line = buffer.substr(0, newline);
       buffer.erase(0, newline + 1);
@@ -78,11 +61,10 @@ std::optional<std::string> nextLine(std::string& buffer) {
   return std::nullopt;
 }
 
-// In the forked process: the request's own output, the signals' default actions (as in a
-// fresh process), and death with the server.
+// In the forked process: the request's own output and death with the server. SIGINT and
+// SIGTERM stay blocked until the sweep installs its handler (interrupt::install unblocks them),
+// as a sweep's workers do: one passed on sooner waits for it.
 [[noreturn]] void runInChild(const Request& request, pid_t server, const CommandLine& run_command_line) {
-  std::signal(SIGINT, SIG_DFL);
-  std::signal(SIGTERM, SIG_DFL);
   prctl(PR_SET_PDEATHSIG, SIGKILL);
   if (getppid() != server) _exit(128 + SIGKILL);  // the server died before prctl
   const int log = open(request.log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
@@ -96,50 +78,34 @@ std::optional<std::string> nextLine(std::string& buffer) {
   dup2(log, STDERR_FILENO);
   close(nothing);
   close(log);
-  sigset_t stops;
-  sigemptyset(&stops);
-  sigaddset(&stops, SIGINT);
-  sigaddset(&stops, SIGTERM);
-  sigprocmask(SIG_UNBLOCK, &stops, nullptr);  // a signal passed on before now acts at once
   std::vector<std::string> arguments{"jamlab", "sweep"};
   arguments.insert(arguments.end(), request.arguments.begin(), request.arguments.end());
-  const int status = run_command_line(arguments);
-  std::fflush(nullptr);
-  _exit(status);
+  // As `jamlab sweep` ends: flushed, static objects destroyed, no return into the server.
+  std::exit(run_command_line(arguments));
 }
 
 // Runs one request in a forked process and returns its exit status (128 + a signal that ended it).
 int serve(const Request& request, const CommandLine& run_command_line) {
-  // Blocked across the fork: a signal waits until the child has the default actions, or the
-  // parent knows whom to pass it on to.
-  sigset_t stops, previous;
-  sigemptyset(&stops);
-  sigaddset(&stops, SIGINT);
-  sigaddset(&stops, SIGTERM);
-  sigprocmask(SIG_BLOCK, &stops, &previous);
   const pid_t server = getpid();
-  std::fflush(nullptr);
-  const pid_t pid = fork();
-  if (pid < 0) {
-    sigprocmask(SIG_SETMASK, &previous, nullptr);
-    throw SimulationError(fmt::format("sweep-server: cannot fork: {}", std::strerror(errno)));
-  }
+  std::fflush(nullptr);  // nothing buffered in the server is written twice
+  const pid_t pid = interrupt::forkHoldingInterrupts();
+  if (pid < 0) throw SimulationError(fmt::format("sweep-server: cannot fork: {}", std::strerror(errno)));
   if (pid == 0) runInChild(request, server, run_command_line);
-  request_pid = pid;
-  sigprocmask(SIG_SETMASK, &previous, nullptr);
-  if (stop_signal != 0) kill(pid, stop_signal);  // one that came before the fork
+  interrupt::passOnTo(pid);
+  if (interrupt::requested()) kill(pid, interrupt::signal());  // one that came before passOnTo
   int status = 0;
   while (waitpid(pid, &status, 0) < 0) {
     if (errno != EINTR) throw SimulationError(fmt::format("sweep-server: waitpid: {}", std::strerror(errno)));
   }
-  request_pid = 0;
+  interrupt::passOnTo(0);
   return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
 }
 
 }  // namespace
 
 int serveSweeps(const CommandLine& run_command_line) {
-  installStopHandler();
+  // No SA_RESTART: a read waiting for the next request fails with EINTR.
+  interrupt::install(interrupt::SecondSignal::is_caught);
   std::string buffer;
   std::size_t number = 0;
   while (const std::optional<std::string> line = nextLine(buffer)) {
@@ -147,9 +113,9 @@ int serveSweeps(const CommandLine& run_command_line) {
     const int status = serve(request, run_command_line);
     fmt::print("{}\n", nlohmann::json{{"status", status}}.dump());
     std::fflush(stdout);
-    if (stop_signal != 0) break;
+    if (interrupt::requested()) break;
   }
-  return stop_signal != 0 ? 128 + stop_signal : 0;
+  return interrupt::requested() ? 128 + interrupt::signal() : 0;
 }
 
 }  // namespace jamlab::app

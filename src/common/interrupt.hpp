@@ -4,6 +4,8 @@
 // workers' exits, `--slurm --wait` between its queries). A signal handler may safely touch
 // nothing but a sig_atomic_t, so that is all the handler does.
 
+#include <sys/types.h>
+
 namespace jamlab::interrupt {
 
 // What a second SIGINT or SIGTERM does once the first has set the flag, and what a call
@@ -35,5 +37,13 @@ inline bool requested() { return signal() != 0; }
 
 // How many SIGINT and SIGTERM have come since install (a second one may escalate).
 int count();
+
+// fork() with SIGINT and SIGTERM blocked in the child until it installs its handler (install
+// unblocks them), so that one coming sooner waits for it; the parent's mask is as it was.
+pid_t forkHoldingInterrupts();
+
+// While a process is named (0: none), the handler also passes each SIGINT and SIGTERM on to
+// it, with no window between a check and a wait to lose one (the sweep server's request).
+void passOnTo(pid_t pid);
 
 }  // namespace jamlab::interrupt

@@ -101,13 +101,7 @@ pid_t startRun(const SweepPlan& plan, const SweepRun& run, const RunCommand& run
   std::fflush(nullptr);  // nothing buffered in the sweep is written twice
   // The worker starts with SIGINT and SIGTERM blocked: one that comes before its run has
   // installed its handler waits for it, and stops the run as any later one does.
-  sigset_t interrupts, previous;
-  sigemptyset(&interrupts);
-  sigaddset(&interrupts, SIGINT);
-  sigaddset(&interrupts, SIGTERM);
-  sigprocmask(SIG_BLOCK, &interrupts, &previous);
-  const pid_t pid = fork();
-  if (pid != 0) sigprocmask(SIG_SETMASK, &previous, nullptr);
+  const pid_t pid = interrupt::forkHoldingInterrupts();
   if (pid < 0) throw SimulationError("sweep: cannot start a worker process");
   if (pid == 0) {
     prctl(PR_SET_PDEATHSIG, SIGKILL);  // a sweep killed outright takes its runs with it
