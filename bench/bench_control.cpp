@@ -14,7 +14,7 @@ using namespace jamlab;
 
 void BM_ControlLaw(benchmark::State& state, control::Law law) {
   const auto n = static_cast<Eigen::Index>(state.range(0));
-  const control::ControlLaw control_law(law, {}, 1.0);
+  const control::ControlLaw control_law(law, {}, 0.5, 1.0);  // the paper's 0.5 m robots
   const control::Observations in = bench::randomRing(n);
   control::Decisions out;
   out.resize(n);

@@ -30,7 +30,7 @@ void runLaw(benchmark::State& state, control::SpeedLaw& law) {
 }
 
 void BM_BuiltinAcc1(benchmark::State& state) {
-  control::BuiltinLaw law(control::ControlLaw(control::Law::acc1, {}, 0.5));
+  control::BuiltinLaw law(control::ControlLaw(control::Law::acc1, {}, 0.5, 0.5));  // 0.5 m robots, Δt = 0.5 s
   runLaw(state, law);
 }
 BENCHMARK(BM_BuiltinAcc1)->Arg(20)->Arg(1000);

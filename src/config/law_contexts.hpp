@@ -1,8 +1,7 @@
 #pragma once
 // What the run's law, or a [[fleet]] group's, reads of an experiment (laws::makeLaw), and
 // what else reads the distance between robots as the laws measure it (the robots'
-// behaviour, the insert placement): the car parameters with robot_length set from
-// robot.length, which the spec's parameters leave unset.
+// behaviour, the insert placement): the car parameters with the robots' length, robot.length.
 
 #include "config/law_context.hpp"
 #include "config/spec.hpp"

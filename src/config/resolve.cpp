@@ -110,9 +110,7 @@ namespace {
 
 // What a law of vehicles with these car parameters and this length reads.
 LawContext lawContextOf(const ExperimentSpec& e, const control::ControlParameters& parameters, double robot_length) {
-  LawContext context{parameters, e.run.step_length, e.run.seed, e.source};
-  context.parameters.robot_length = robot_length;  // the law's centre-to-centre reading needs it
-  return context;
+  return LawContext{parameters, robot_length, e.run.step_length, e.run.seed, e.source};
 }
 
 }  // namespace

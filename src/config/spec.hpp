@@ -139,8 +139,8 @@ struct FleetSettings {
   // robot.accelerations, robot.acceleration_band_speeds, robot.braking_rate,
   // robot.min_safety_distance, robot.response_time, damper.* (but damper.trigger).
   RobotSettings robot;
-  // Its law's car parameters as written; their robot_length is not set here (lawContext,
-  // law_contexts.hpp, gives the law robot.length).
+  // Its law's car parameters as written (lawContext, law_contexts.hpp, gives the law them with
+  // robot.length).
   control::ControlParameters parameters;
   double sumo_sigma = 0.0;                        // vType sigma (Krauss)
   std::map<std::string, double> sumo_parameters;  // further vType attributes
@@ -158,8 +158,8 @@ struct ExperimentSpec {
   CircuitSettings circuit;
   PlantSettings plant;
   RobotSettings robot;
-  // The law's car parameters as written (robot.*, damper.*); their robot_length is not set
-  // here: what reads the distance between robots takes lawContext's (law_contexts.hpp).
+  // The law's car parameters as written (robot.*, damper.*); what reads the distance between
+  // robots takes them with robot.length through lawContext (law_contexts.hpp).
   control::ControlParameters control;
   // Restart penalty, sporadic braking, release delay, actuation lag: all off by default.
   control::RobotBehaviourParameters behaviour;

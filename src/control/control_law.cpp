@@ -123,8 +123,8 @@ void Decisions::resize(Eigen::Index robots) {
   stickiness.resize(robots);
 }
 
-ControlLaw::ControlLaw(Law law, ControlParameters parameters, double step)
-    : law_(law), parameters_(std::move(parameters)), step_(step) {
+ControlLaw::ControlLaw(Law law, ControlParameters parameters, double robot_length, double step)
+    : law_(law), parameters_(std::move(parameters)), robot_length_(robot_length), step_(step) {
   if (!(step_ > 0.0)) {
     throw std::invalid_argument("control step must be positive");
   }
@@ -156,10 +156,10 @@ double ControlLaw::speedToStopWithin(double distance) const {
 ControlLaw::Decision ControlLaw::decideOne(const Observations& o, Eigen::Index i) const {
   const ControlParameters& p = parameters_;
   const double v = o.speed[i];
-  const double gap = seenGap(p, o.gap[i]);  // a leader beyond the sensing range is no leader
+  const double gap = seenGap(p, robot_length_, o.gap[i]);  // a leader beyond the sensing range is no leader
   const double leader_speed = o.leader_speed[i];
   const double dt = step_;
-  const double distance = interRobotDistance(p, gap);  // m, as every mode and damper measures it
+  const double distance = interRobotDistance(p, robot_length_, gap);  // m, as every mode and damper measures it
   const bool has_leader = std::isfinite(gap);
   const bool leader_stopped = has_leader && leader_speed < p.stopped_speed;
 
@@ -167,10 +167,10 @@ ControlLaw::Decision ControlLaw::decideOne(const Observations& o, Eigen::Index i
   Damper damper = Damper::none;
   double damper_distance = distance;  // m
   if (law_ == Law::acc1 && p.trigger == DamperTrigger::stopped_ahead) {
-    const double stopped_ahead = seenGap(p, o.stopped_ahead[i]);
+    const double stopped_ahead = seenGap(p, robot_length_, o.stopped_ahead[i]);
     if (std::isfinite(stopped_ahead)) {
       damper = Damper::stopped;
-      damper_distance = interRobotDistance(p, stopped_ahead);
+      damper_distance = interRobotDistance(p, robot_length_, stopped_ahead);
     }
   } else if (law_ != Law::previous && leader_stopped) {
     damper = Damper::stopped;

@@ -44,7 +44,7 @@ std::string_view modeTwoName(ModeTwo mode);
 // What "inter-robot distance" the laws measure (modes 1-3 and the dampers' D).
 enum class InterRobotDistance {
   bumper,  // bumper to bumper, the sensed gap (the literal reading)
-  centre,  // centre to centre: the gap plus robot_length
+  centre,  // centre to centre: the gap plus the robot's length
 };
 bool parseInterRobotDistance(std::string_view name, InterRobotDistance& reading);
 std::string_view interRobotDistanceName(InterRobotDistance reading);
@@ -93,7 +93,6 @@ struct ControlParameters {
   double stopped_speed = 1e-3;       // [m/s]: a leader slower than this counts as stopped
   // Readings of the law; each default is the literal one.
   InterRobotDistance inter_robot_distance = InterRobotDistance::bumper;
-  double robot_length = 0.5;  // [m] front to back bumper; the centre reading adds it to the gap
   // [m] the farthest inter-robot distance at which a robot sees another, like a range
   // finder's range: a leader (or stopped robot ahead) farther away is not seen. inf: any.
   double sensing_range = std::numeric_limits<double>::infinity();
@@ -105,15 +104,18 @@ struct ControlParameters {
   double braking_deceleration = 1e-3;
 };
 
-// The distance the laws measure to a robot whose back bumper is `gap` m ahead of the front.
-inline double interRobotDistance(const ControlParameters& parameters, double gap) {
-  return parameters.inter_robot_distance == InterRobotDistance::centre ? gap + parameters.robot_length : gap;
+// The distance the laws measure to a robot whose back bumper is `gap` m ahead of the front of
+// a robot `robot_length` m long (front to back bumper), the centre reading adding the length.
+inline double interRobotDistance(const ControlParameters& parameters, double robot_length, double gap) {
+  return parameters.inter_robot_distance == InterRobotDistance::centre ? gap + robot_length : gap;
 }
 
 // The bumper gap as the laws see it: `gap` where its inter-robot distance lies within the
 // sensing range, +inf (nothing seen) beyond it.
-inline double seenGap(const ControlParameters& parameters, double gap) {
-  return interRobotDistance(parameters, gap) > parameters.sensing_range ? std::numeric_limits<double>::infinity() : gap;
+inline double seenGap(const ControlParameters& parameters, double robot_length, double gap) {
+  return interRobotDistance(parameters, robot_length, gap) > parameters.sensing_range
+             ? std::numeric_limits<double>::infinity()
+             : gap;
 }
 
 // Stopping distance v·t_r + v²/(2b) (section II) and the outer edge of the objective control
@@ -172,8 +174,10 @@ inline constexpr double kNoDestination = std::numeric_limits<double>::infinity()
 
 class ControlLaw {
  public:
-  // step is the sampling ("derivative") time Δt [s], the simulation step.
-  ControlLaw(Law law, ControlParameters parameters, double step);
+  // robot_length [m] is the robots' own, front to back bumper (the centre reading of the
+  // inter-robot distance adds it); step is the sampling ("derivative") time Δt [s], the
+  // simulation step.
+  ControlLaw(Law law, ControlParameters parameters, double robot_length, double step);
 
   // Stopping distance v·t_r + v²/(2b) (section II).
   double stoppingDistance(double speed) const;
@@ -191,6 +195,7 @@ class ControlLaw {
 
   Law law() const { return law_; }
   const ControlParameters& parameters() const { return parameters_; }
+  double robotLength() const { return robot_length_; }
   double step() const { return step_; }
 
  private:
@@ -205,6 +210,7 @@ class ControlLaw {
 
   Law law_;
   ControlParameters parameters_;
+  double robot_length_;  // m
   double step_;
 };
 

@@ -32,10 +32,11 @@ std::string_view protectiveStopName(ProtectiveStop stop) {
   return stop == ProtectiveStop::mode_one ? "mode_one" : "safety_modes";
 }
 
-RobotBehaviour::RobotBehaviour(RobotBehaviourParameters parameters, const ControlParameters& control, double step,
-                               std::uint64_t seed, Eigen::Index robots)
+RobotBehaviour::RobotBehaviour(RobotBehaviourParameters parameters, const ControlParameters& control,
+                               double robot_length, double step, std::uint64_t seed, Eigen::Index robots)
     : parameters_(parameters),
       control_(control),
+      robot_length_(robot_length),
       step_(step),
       restart_wait_steps_(wholeSteps(parameters.restart_wait, step)),
       release_delay_steps_(wholeSteps(parameters.release_delay, step)),
@@ -84,7 +85,7 @@ void RobotBehaviour::apply(double time, const Observations& observations, Decisi
     const double braking_draw = random ? uniform() : 1.0;
     const double restart_draw = random ? uniform() : 1.0;
 
-    const double distance = interRobotDistance(control_, observations.gap[i]);  // m, +inf without a leader
+    const double distance = interRobotDistance(control_, robot_length_, observations.gap[i]);  // m, +inf without a leader
     const bool in_range =
         (std::isinf(p.braking_range) || distance < p.braking_range) &&
         (std::isinf(p.braking_area_factor) || distance < p.braking_area_factor * objectiveAreaEnd(control_, v));

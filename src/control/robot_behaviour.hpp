@@ -73,10 +73,11 @@ struct RobotBehaviourParameters {
 
 class RobotBehaviour {
  public:
-  // control gives the stopped speed, the speed limit and the inter-robot distance reading;
-  // step is Δt [s]; seed seeds the behaviour's own generator.
-  RobotBehaviour(RobotBehaviourParameters parameters, const ControlParameters& control, double step,
-                 std::uint64_t seed, Eigen::Index robots);
+  // control gives the stopped speed, the speed limit and the inter-robot distance reading,
+  // robot_length [m] the robots' length it reads distances with; step is Δt [s]; seed seeds
+  // the behaviour's own generator.
+  RobotBehaviour(RobotBehaviourParameters parameters, const ControlParameters& control, double robot_length,
+                 double step, std::uint64_t seed, Eigen::Index robots);
 
   // Changes `decisions.command` of every robot at time [s], from what it senses
   // (speed, gap) and the law's mode.
@@ -94,6 +95,7 @@ class RobotBehaviour {
 
   RobotBehaviourParameters parameters_;
   ControlParameters control_;
+  double robot_length_;  // m
   double step_;  // Δt [s]
   int restart_wait_steps_;
   int release_delay_steps_;

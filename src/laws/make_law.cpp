@@ -11,7 +11,7 @@ namespace jamlab::laws {
 std::unique_ptr<control::SpeedLaw> makeLaw(const config::ResolvedLaw& choice, const config::LawContext& context) {
   switch (choice.kind) {
     case config::LawChoice::Kind::builtin:
-      return std::make_unique<control::BuiltinLaw>(control::ControlLaw(choice.law, context.parameters, context.step_length));
+      return std::make_unique<control::BuiltinLaw>(control::ControlLaw(choice.law, context.parameters, context.robot_length, context.step_length));
     case config::LawChoice::Kind::sumo: return nullptr;
     case config::LawChoice::Kind::plugin: return std::make_unique<PluginLaw>(choice, context);
     case config::LawChoice::Kind::python:

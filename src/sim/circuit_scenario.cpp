@@ -92,7 +92,7 @@ std::vector<std::string> CircuitResults::warnings(double step_length) const {
 
 CircuitScenario::CircuitScenario(const config::Experiment& experiment)
     : experiment_(experiment),
-      law_parameters_(config::lawContext(experiment).parameters),
+      law_context_(config::lawContext(experiment)),
       types_(vehicleTypes(experiment, experiment.robots)) {
   const auto n = static_cast<std::size_t>(experiment.robots);
   stopped_steps_of_.assign(n, 0);
@@ -193,7 +193,8 @@ void CircuitScenario::insertNext(double time) {
   Eigen::Index next = 0;
   while (next < ring_->size() && ring_->present(next)) ++next;
   if (next == ring_->size() || time < static_cast<double>(next) * c.insert_interval - 1e-9) return;
-  const double room = control::interRobotDistance(law_parameters_, ring_->roomAt(c.insert_position, types_.lengths[next]));
+  const double room = control::interRobotDistance(law_context_.parameters, law_context_.robot_length,
+                                                  ring_->roomAt(c.insert_position, types_.lengths[next]));
   if (room < config::insertGap(experiment_) - 1e-9) {
     failIfNeverEntering(next, time);
     return;

@@ -15,6 +15,7 @@
 #include "circuit/loop_tracker.hpp"
 #include "circuit/ring.hpp"
 #include "config/experiment.hpp"
+#include "config/law_context.hpp"
 #include "sim/law_groups.hpp"
 #include "sim/scenario.hpp"
 
@@ -89,9 +90,9 @@ class CircuitScenario final : public Scenario {
   void extendRoutes();
 
   const config::Experiment& experiment_;
-  // The experiment's car parameters as its law reads distances (robot_length set): the
-  // insert placement measures the room at the insert point so.
-  control::ControlParameters law_parameters_;
+  // The experiment's car parameters and robot length as its law reads distances: the insert
+  // placement measures the room at the insert point so.
+  config::LawContext law_context_;
   VehicleTypes types_;
   std::unique_ptr<sumo::Session> session_;
   std::optional<circuit::LoopTracker> loop_;

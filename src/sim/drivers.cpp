@@ -106,7 +106,8 @@ void Perturbation::apply(const LawGroups& groups, const std::vector<bool>& prese
 }
 
 Behaviour::Behaviour(const config::Experiment& e, Eigen::Index vehicles)
-    : behaviour_(e.behaviour, config::lawContext(e).parameters, e.run.step_length, e.run.seed, vehicles) {}
+    : behaviour_(e.behaviour, config::lawContext(e).parameters, config::lawContext(e).robot_length, e.run.step_length,
+                 e.run.seed, vehicles) {}
 
 void Behaviour::apply(const LawGroups& groups, const std::vector<bool>& present, StepContext& step) {
   control::Decisions& d = step.decisions;

@@ -7,6 +7,9 @@
 namespace jamlab::testing {
 
 inline constexpr double kTight = 1e-12;  // for values worked by hand exactly
+// m, front to back bumper: the paper's robots' (docs/model.md), which the centre reading of the
+// inter-robot distance adds to the gap.
+inline constexpr double kRobotLength = 0.5;
 
 // The law's outputs for the robot.
 struct One {

@@ -160,7 +160,8 @@ TEST_P(CircuitStoppedDamper, FollowsEquationOne) {
   run.run();
   run.finish();
   EXPECT_EQ(run.results().collisions, 0);
-  const control::ControlLaw law(e.run.control.law, config::lawContext(e).parameters, e.run.step_length);
+  const control::ControlLaw law(e.run.control.law, config::lawContext(e).parameters, config::lawContext(e).robot_length,
+                                e.run.step_length);
   int damped = 0;
   for (const Row& r : readTrajectory(dir / "trajectories.csv")) {
     if (r.damper != "stopped") continue;

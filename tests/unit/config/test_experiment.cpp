@@ -215,7 +215,7 @@ TEST(Experiment, LawReadingsAndRobotBehaviourDefaultToTheLiteralReading) {
   EXPECT_EQ(e.control.trigger, control::DamperTrigger::stopped_leader);
   EXPECT_EQ(e.control.stopped_reference, control::StoppedReference::gap);
   EXPECT_EQ(e.control.objective_area, control::ObjectiveArea::kept);
-  EXPECT_EQ(config::lawContext(e).parameters.robot_length, 0.5);
+  EXPECT_EQ(config::lawContext(e).robot_length, 0.5);
   EXPECT_EQ(e.behaviour.restart_wait, 0.0);
   EXPECT_EQ(e.behaviour.restart_probability, 0.0);
   EXPECT_FALSE(e.behaviour.restart_at_start);
@@ -261,7 +261,7 @@ TEST(Experiment, LawReadingsAndRobotBehaviourAreRead) {
             "braking_area_factor = 1.1\nbraking_from = 100\n");
   const Experiment e = loadExperiment(dir / "x.toml");
   EXPECT_EQ(e.control.inter_robot_distance, control::InterRobotDistance::centre);
-  EXPECT_EQ(config::lawContext(e).parameters.robot_length, 0.4);
+  EXPECT_EQ(config::lawContext(e).robot_length, 0.4);
   EXPECT_EQ(e.control.trigger, control::DamperTrigger::congested_leader);
   EXPECT_EQ(e.control.stopped_reference, control::StoppedReference::room);
   EXPECT_EQ(e.control.objective_area, control::ObjectiveArea::removed);

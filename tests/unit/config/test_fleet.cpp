@@ -50,8 +50,8 @@ TEST(Fleet, GroupsTakeTheirVehiclesInDeclarationOrderWithTheirOwnSettings) {
   EXPECT_EQ(av.human_model.sumo_model, "IDM");
   // The AV's own vehicle and law settings; the rest is the experiment's.
   EXPECT_EQ(av.robot.length, 5.0);
-  EXPECT_EQ(config::lawContext(e, av).parameters.robot_length, 5.0);
-  EXPECT_EQ(config::lawContext(e, human).parameters.robot_length, 4.5);
+  EXPECT_EQ(config::lawContext(e, av).robot_length, 5.0);
+  EXPECT_EQ(config::lawContext(e, human).robot_length, 4.5);
   EXPECT_EQ(av.parameters.speed_limit, 12.0);
   EXPECT_EQ(av.parameters.moving_damper, 0.5);
   EXPECT_EQ(av.parameters.braking_rate, 4.5);

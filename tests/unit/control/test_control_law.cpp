@@ -12,6 +12,7 @@
 namespace jamlab::control {
 namespace {
 
+using jamlab::testing::kRobotLength;
 using jamlab::testing::kTight;
 using jamlab::testing::One;
 
@@ -20,7 +21,7 @@ One decideOne(const ControlLaw& law, double speed, double gap, double leader_spe
   return jamlab::testing::decideOne(law, {speed, gap, leader_speed, kNoLeader, 0, 0.0, destination});
 }
 
-ControlLaw makeLaw(Law law, double step = 1.0, ControlParameters p = {}) { return ControlLaw(law, p, step); }
+ControlLaw makeLaw(Law law, double step = 1.0, ControlParameters p = {}) { return ControlLaw(law, p, kRobotLength, step); }
 
 TEST(ForwardControlArea, StoppingDistanceIsResponsePlusBraking) {
   const ControlLaw law = makeLaw(Law::previous);

@@ -11,12 +11,13 @@
 namespace jamlab::control {
 namespace {
 
+using jamlab::testing::kRobotLength;
 using jamlab::testing::kTight;
 using jamlab::testing::One;
 using jamlab::testing::Sensed;
 
 One decide(Law law, const ControlParameters& p, const Sensed& s) {
-  return jamlab::testing::decideOne(ControlLaw(law, p, 1.0), s);
+  return jamlab::testing::decideOne(ControlLaw(law, p, kRobotLength, 1.0), s);
 }
 
 ControlParameters centre() {

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "control/robot_behaviour.hpp"
+#include "support/one_robot.hpp"
 
 namespace jamlab::control {
 namespace {
@@ -20,7 +21,7 @@ class Robots {
  public:
   explicit Robots(RobotBehaviourParameters p, ControlParameters control = {}, std::uint64_t seed = 1,
                   Eigen::Index robots = 1)
-      : behaviour_(p, control, 1.0, seed, robots) {
+      : behaviour_(p, control, jamlab::testing::kRobotLength, 1.0, seed, robots) {
     in_.resize(robots);
     in_.gap.setConstant(kNoLeader);
     in_.destination.setConstant(kNoDestination);
@@ -89,7 +90,7 @@ TEST(RestartPenalty, ProbabilityUsesTheSecondDrawOfEachRobot) {
   p.restart_probability = 0.5;
   p.restart_at_start = true;
   Robots robots(p, {}, 7);
-  RobotBehaviour replica(p, {}, 1.0, 7, 1);
+  RobotBehaviour replica(p, {}, jamlab::testing::kRobotLength, 1.0, 7, 1);
   int held = 0;
   for (int k = 0; k < 200; ++k) {
     replica.uniform();
@@ -322,7 +323,7 @@ TEST(RandomDraws, SameSeedSameSequenceTwoUniformsPerRobotPerStep) {
       for (Eigen::Index i = 0; i < 3; ++i) out->push_back(robots.decisions().command[i]);
     }
     // 20 steps × 3 robots × 2 draws consumed: the next draw is the 121st of the seed.
-    RobotBehaviour fresh(p, {}, 1.0, 42, 3);
+    RobotBehaviour fresh(p, {}, jamlab::testing::kRobotLength, 1.0, 42, 3);
     for (int k = 0; k < 120; ++k) fresh.uniform();
     EXPECT_EQ(robots.behaviour().uniform(), fresh.uniform());
   }
@@ -330,14 +331,14 @@ TEST(RandomDraws, SameSeedSameSequenceTwoUniformsPerRobotPerStep) {
   EXPECT_NE(std::count(first.begin(), first.end(), 1.08), 0);
   EXPECT_NE(std::count(first.begin(), first.end(), 1.08), 60);
   // Another seed, another sequence; nothing random on: no draws at all.
-  RobotBehaviour a(p, {}, 1.0, 42, 1);
-  RobotBehaviour b(p, {}, 1.0, 43, 1);
+  RobotBehaviour a(p, {}, jamlab::testing::kRobotLength, 1.0, 42, 1);
+  RobotBehaviour b(p, {}, jamlab::testing::kRobotLength, 1.0, 43, 1);
   EXPECT_NE(a.uniform(), b.uniform());
   RobotBehaviourParameters quiet;
   quiet.restart_wait = 2.0;
   Robots deterministic(quiet, {}, 42);
   deterministic.step(0.0, 0.05);
-  RobotBehaviour untouched(quiet, {}, 1.0, 42, 1);
+  RobotBehaviour untouched(quiet, {}, jamlab::testing::kRobotLength, 1.0, 42, 1);
   EXPECT_EQ(deterministic.behaviour().uniform(), untouched.uniform());
 }
 

@@ -74,7 +74,7 @@ TEST(SpeedLaw, ANegativeCommandIsAnError) {
 }
 
 TEST(SpeedLaw, BuiltinLawDecidesAsControlLaw) {
-  const ControlLaw direct(Law::acc2, ControlParameters{}, 0.5);
+  const ControlLaw direct(Law::acc2, ControlParameters{}, 0.5, 0.5);  // 0.5 m robots, Δt = 0.5 s
   BuiltinLaw wrapped(direct);
   EXPECT_EQ(wrapped.name(), "acc2");
   Observations o = twoVehicles();
