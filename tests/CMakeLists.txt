@@ -138,6 +138,10 @@ foreach(suite units fields cli studies)
                        "SUMO_HOME=${SUMO_HOME};JAMLAB_BINARY=$<TARGET_FILE:jamlab>;PYTHONDONTWRITEBYTECODE=1")
 endforeach()
 set_tests_properties(fit_units PROPERTIES LABELS "fit;unit")
+# `jamlab fit` from an install prefix, with jamlab's one Python reader of its files installed beside it.
+add_test(NAME fit_install COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fit/run-pytest ${CMAKE_CURRENT_SOURCE_DIR}/fit/test_install.py)
+set_tests_properties(fit_install PROPERTIES LABELS "fit;unit" ENVIRONMENT
+                     "JAMLAB_BUILD_DIR=${PROJECT_BINARY_DIR};PYTHONDONTWRITEBYTECODE=1")
 # The shipped studies; the IDM recovery alone is 184 short runs (about 2 CPU-minutes).
 set_tests_properties(fit_studies PROPERTIES LABELS "fit;sumo;slow")
 add_test(NAME fit_slurm COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fit/run-pytest ${CMAKE_CURRENT_SOURCE_DIR}/fit/test_slurm.py)

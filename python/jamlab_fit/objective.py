@@ -8,14 +8,14 @@ A run's score is the weighted sum of its parts (docs/fit.md):
 Seeds are aggregated by mean, worst (largest) or a quantile of the run scores.
 """
 
-import csv
 import importlib.util
-import json
 import math
 import os
 import xml.etree.ElementTree as ElementTree
 
 import numpy
+
+import jamlab_files  # jamlab's one Python reader of its files (python/jamlab_files.py)
 
 # The results a run's summary.json may hold (docs/file-formats.md, summary.json), so that a
 # target naming none of them stops the fit before any run. tests/fit/test_fields.py checks
@@ -80,17 +80,17 @@ def _key(time, vehicle):
 def read_trajectory(path, quantity, sumo_ids=False):
     """(time in centiseconds, vehicle id) -> quantity from a jamlab trajectories.csv; with sumo_ids
     a robot index i is named as SUMO names it, r<i>."""
+    try:
+        header, rows = jamlab_files.read_trajectory(path)
+    except jamlab_files.FileProblem as problem:
+        raise TrialFailure(str(problem)) from None
+    if not {"time", "robot", quantity} <= set(header):
+        raise TrialFailure(f"{path}: needs the columns time, robot and {quantity}")
     values = {}
-    with open(path, newline="") as f:
-        rows = csv.reader(f)
-        header = next(rows, None)
-        if header is None or not {"time", "robot", quantity} <= set(header):
-            raise TrialFailure(f"{path}: needs the columns time, robot and {quantity}")
-        t, v, q = header.index("time"), header.index("robot"), header.index(quantity)
-        for row in rows:
-            if len(row) <= max(t, v, q) or row[q] == "":
-                continue
-            values[_key(row[t], f"r{row[v]}" if sumo_ids else row[v])] = float(row[q])
+    for row in rows:
+        if row["time"] is None or row["robot"] is None or row[quantity] in (None, ""):
+            continue  # a short row: the cells it lacks
+        values[_key(row["time"], f"r{row['robot']}" if sumo_ids else row["robot"])] = float(row[quantity])
     return values
 
 
@@ -135,6 +135,14 @@ class Reference:
         return float(numpy.sqrt(numpy.mean(difference * difference)))
 
 
+def read_summary(run_directory):
+    """The run's summary.json; TrialFailure, naming the file, when it is missing or not jamlab's."""
+    try:
+        return jamlab_files.read_summary(run_directory)
+    except jamlab_files.FileProblem as problem:
+        raise TrialFailure(str(problem)) from None
+
+
 def load_function(part):
     spec = importlib.util.spec_from_file_location(f"jamlab_fit_objective_{part.name}", part.script)
     module = importlib.util.module_from_spec(spec)
@@ -157,8 +165,7 @@ class Objective:
 
     def score_run(self, run_directory):
         """The parts of one completed run: part name -> value (unweighted)."""
-        with open(os.path.join(run_directory, "summary.json")) as f:
-            summary = json.load(f)
+        summary = read_summary(run_directory)
         results = summary.get("results", {})
         if results.get("status") != "completed":
             raise TrialFailure(f"{run_directory}: failed: {results.get('error', 'no error recorded')}")

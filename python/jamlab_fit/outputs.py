@@ -4,12 +4,13 @@ Each is written whole and renamed into place."""
 import csv
 import glob
 import io
-import json
 import math
 import os
 import statistics
 
 import numpy
+
+import jamlab_files  # jamlab's one Python reader of its files (python/jamlab_files.py)
 
 from . import objective as objective_module
 from . import runs
@@ -49,8 +50,7 @@ def seed_results(study, candidate):
     for seed in candidate.seeds:
         found = {t.field: [] for t in study.targets}
         for run in candidate.run_directories(seed):
-            with open(os.path.join(run, "summary.json")) as f:
-                summary = json.load(f)
+            summary = objective_module.read_summary(run)
             for t in study.targets:
                 found[t.field].append(objective_module.result_value(summary, t.field))
         values[str(seed)] = {name: _mean_of_known(found[name]) for name in found}
@@ -267,8 +267,7 @@ def fit_md(study, stored, out, budget, wall_time, drawn, holdout):
                   + ", ".join(f"{k} {v:.2f}" for k, v in found.items()) + "."]
     run_times = []
     for path in glob.glob(os.path.join(out, "trials", "*", "*", "runs", "*", "summary.json")):
-        with open(path) as f:
-            run_times.append(json.load(f).get("results", {}).get("wall_time", 0.0))
+        run_times.append(jamlab_files.read_summary(os.path.dirname(path))["results"].get("wall_time", 0.0))
     lines += ["", "## Budget", "",
               f"{len(trials)} of {budget} trials finished ({len(failed)} failed); {len(run_times)} runs"
               + (" of the candidates and their robust copies" if study.robust_fraction else "")

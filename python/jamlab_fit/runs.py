@@ -7,7 +7,6 @@ workers, and jamlab's start-up (loading libsumo, about 0.3 s) is paid once a bat
 candidate; with --slurm they are one job array (`jamlab sweep --slurm --wait`) over all their runs.
 """
 
-import csv
 import ctypes
 import json
 import math
@@ -15,6 +14,8 @@ import os
 import signal
 import subprocess
 import time
+
+import jamlab_files  # jamlab's one Python reader of its files (python/jamlab_files.py)
 
 PR_SET_PDEATHSIG = 1
 
@@ -79,8 +80,8 @@ class Candidate:
     def run_directories(self, seed):
         """The run directories of one seed, as the sweep's results.csv names them: one per point of the
         study's axes (one alone without axes)."""
-        with open(os.path.join(self.directory, "results.csv"), newline="") as f:
-            return [os.path.join(self.directory, row["run"]) for row in csv.DictReader(f) if int(row["seed"]) == seed]
+        _, rows = jamlab_files.read_results(os.path.join(self.directory, "results.csv"))
+        return [os.path.join(self.directory, row["run"]) for row in rows if int(row["seed"]) == seed]
 
     def prepare(self):
         os.makedirs(os.path.dirname(self.sweep_file), exist_ok=True)
@@ -95,10 +96,9 @@ class Candidate:
         if not os.path.isfile(path):
             return {s: f"the sweep wrote no results.csv ({self.log_line()})" for s in self.seeds}
         errors = {}
-        with open(path, newline="") as f:
-            for row in csv.DictReader(f):
-                if row["status"] != "completed":
-                    errors[int(row["seed"])] = f"{row['status']}: {row.get('error') or 'no error recorded'}"
+        for row in jamlab_files.read_results(path)[1]:
+            if row["status"] != "completed":
+                errors[int(row["seed"])] = f"{row['status']}: {row.get('error') or 'no error recorded'}"
         return errors
 
     def own_log(self):

@@ -15,6 +15,6 @@ set(JAMLAB_PYTHON_SOURCES __init__.py results.py session.py gap_guard.py ring_en
 foreach(source ${JAMLAB_PYTHON_SOURCES})
   configure_file(jamlab/${source} ${JAMLAB_PYTHON_PACKAGE}/${source} COPYONLY)
 endforeach()
-# The scripts' readers of jamlab's files (scripts/jamlab_files.py), one per format, are the
-# package's too: results.csv is read by that one reader, copied in, not by a second one.
-configure_file(${PROJECT_SOURCE_DIR}/scripts/jamlab_files.py ${JAMLAB_PYTHON_PACKAGE}/jamlab_files.py COPYONLY)
+# jamlab's one Python reader of its files (python/jamlab_files.py, which jamlab fit and the
+# scripts import too) is the package's as well: a link to it, not a copy that could drift.
+file(CREATE_LINK ${PROJECT_SOURCE_DIR}/python/jamlab_files.py ${JAMLAB_PYTHON_PACKAGE}/jamlab_files.py SYMBOLIC)

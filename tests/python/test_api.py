@@ -71,10 +71,12 @@ def test_trajectory_without_pandas(tmp_path, monkeypatch):
 
 
 def test_the_package_reads_a_trajectory_through_the_scripts_reader(tmp_path, monkeypatch):
-    # One reader of trajectories.csv for the package and the scripts: scripts/jamlab_files.py,
-    # the build's copy of it byte for byte, is what jamlab.read_trajectory parses the file with.
-    with open(jamlab.jamlab_files.__file__, "rb") as copied:
-        assert copied.read() == read(os.path.join(SOURCE, "scripts", "jamlab_files.py"))
+    # One reader of trajectories.csv for the package, the scripts and jamlab fit: python/jamlab_files.py
+    # itself (the build links it into the package, scripts/jamlab_files.py links to it), no copy, is
+    # what jamlab.read_trajectory parses the file with.
+    source = os.path.join(SOURCE, "python", "jamlab_files.py")
+    assert os.path.samefile(jamlab.jamlab_files.__file__, source)
+    assert os.path.samefile(os.path.join(SOURCE, "scripts", "jamlab_files.py"), source)
     result = jamlab.run(jamlab.load(RING, set={"duration": 5.0}), out=tmp_path / "run")
     header, rows = jamlab.jamlab_files.read_trajectory(result.trajectory_path)
     read_by_the_scripts_reader = []

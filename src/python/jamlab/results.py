@@ -18,7 +18,7 @@ def read_summary(run_directory):
 
 
 def read_trajectory(path):
-    """A trajectories.csv, read by the project's one reader of it (scripts/jamlab_files.py), as a
+    """A trajectories.csv, read by the project's one reader of it (python/jamlab_files.py), as a
     pandas DataFrame when pandas is installed (text columns as str; numbers as int64, or float64
     with NaN for empty cells, as pandas.read_csv would type them), else as a dict of numpy arrays
     (text columns as arrays of str, numbers as float64 with NaN for empty cells but robot and lap

@@ -34,7 +34,7 @@ def _column(name, cells):
 
 
 def read_results(path):
-    """A sweep's results.csv, read by the project's one reader of it (scripts/jamlab_files.py),
+    """A sweep's results.csv, read by the project's one reader of it (python/jamlab_files.py),
     as a pandas DataFrame when pandas is installed, else a dict of numpy arrays, one per column
     in the file's order (types as _column gives them)."""
     header, rows = _read_results_text(path)
