@@ -53,15 +53,8 @@ fs::path writeScenarioFiles(const config::Experiment& e, const std::vector<doubl
                                "xsi:noNamespaceSchemaLocation=\"http://sumo.dlr.de/xsd/routes_file.xsd\"";
     out.print("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<!-- Written by jamlab for experiment {} -->\n<routes{}>\n",
               e.name, schema);
-    // One vType per [[fleet]] group, named after it, with the SUMO model that drives it at the start.
-    std::vector<std::string_view> type(positions.size(), "robot");
-    if (e.fleets.empty()) out.print("{}", scenario::robotVType(e));
-    for (std::size_t k = 0; k < e.fleets.size(); ++k) {
-      const config::FleetSettings& fleet = e.fleets[k];
-      const config::LawChoice* model = fleet.sumoModelAtStart();
-      out.print("{}", scenario::robotVType(config::fleetExperiment(e, fleet), fleet.name, model ? *model : fleet.control));
-      for (int i : e.fleet_members[k]) type[static_cast<std::size_t>(i)] = fleet.name;
-    }
+    std::vector<std::string_view> type;
+    out.print("{}", scenario::robotVTypes(e, type));
     // Each robot enters the loop at its edge (departEdge, an index into the route). The route
     // repeats so that no robot reaches its end before the last one has done its laps: without
     // passing, odometers differ by less than one lap, and the start costs less than one more.

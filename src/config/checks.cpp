@@ -106,11 +106,13 @@ void validateCircuit(Experiment& e, const KeyFailure& fail) {
 // SUMO's models drive by themselves; the perturbation takes a robot over through libsumo
 // for its duration and hands it back. Speed noise belongs to jamlab's free-driving mode,
 // which SUMO's models do not have.
+// Why the plant takes no SUMO model, for the experiment's control or a fleet's.
+constexpr const char* kPlantNeedsJamlabLaws =
+    "the plant's merges are jamlab's own (its net has no junction logic), so SUMO's models would drive through them, "
+    "and its stations need a law that brakes to stop on them";
+
 void validateSumoModel(const Experiment& e, const KeyFailure& fail) {
-  if (e.run.scenario == ScenarioKind::plant) {
-    fail("control", "the plant's merges are jamlab's own (its net has no junction logic), so SUMO's models would drive "
-                    "through them, and its stations need a law that brakes to stop on them");
-  }
+  if (e.run.scenario == ScenarioKind::plant) fail("control", kPlantNeedsJamlabLaws);
   if (e.noise.sigma > 0.0) {
     fail("noise.sigma", "applies to jamlab's controls only (their free-driving mode 3); for SUMO's Krauss model use "
                         "sumo.sigma, or seed a jam in any model with [perturbation]");
@@ -133,8 +135,21 @@ void validatePlant(const Experiment& e, const KeyFailure& fail) {
     fail("circuit.placement", "insert is for the circuit; the plant's robots start queued at the initial station and "
                               "leave it one by one with their tasks");
   }
-  requireRobotsFit(e, fail, "plant.robots", e.plant.robots, plant::kMainLoopLength);
-  validatePerturbation(e, e.plant.robots, fail);
+  // [[fleet]] groups: jamlab's laws with the experiment's robot.length and d_min.
+  for (std::size_t k = 0; k < e.fleets.size(); ++k) {
+    const FleetSettings& f = e.fleets[k];
+    if (f.sumoModelAtStart() != nullptr) {
+      fail(fmt::format("fleet[{}].{}", k, f.human_until > 0.0 ? "human_model" : "control"), kPlantNeedsJamlabLaws);
+    }
+    if (f.robot.length != e.robot.length || f.parameters.min_safety_distance != e.control.min_safety_distance) {
+      fail(fmt::format("fleet[{}].{}", k, f.robot.length != e.robot.length ? "robot.length" : "robot.min_safety_distance"),
+           fmt::format("the plant's robots are of one size: its stations stop a robot of robot.length = {} m on them and "
+                       "its initial station queues them robot.min_safety_distance = {} m apart, so a fleet keeps both",
+                       e.robot.length, e.control.min_safety_distance));
+    }
+  }
+  requireRobotsFit(e, fail, "plant.robots", e.robots, plant::kMainLoopLength);
+  validatePerturbation(e, e.robots, fail);
   if (e.control.trigger == control::DamperTrigger::stopped_ahead) {
     fail("damper.trigger", "stopped_ahead is for the circuit only (the plant senses no path to the first stopped robot ahead)");
   }

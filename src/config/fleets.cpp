@@ -141,18 +141,17 @@ const LawChoice* FleetSettings::sumoModelAtStart() const {
 
 void assignFleetMembers(Experiment& e, const KeyFailure& fail) {
   if (e.fleets.empty()) return;
-  if (e.run.scenario == ScenarioKind::plant) {
-    fail("fleet", "the plant holds one type of robot: where a robot stands at a station, where the queue at the initial "
-                  "station starts and how far apart robots merge all follow robot.length and d_min of the experiment");
-  }
+  const bool plant = e.run.scenario == ScenarioKind::plant;
   int total = 0;
   for (const FleetSettings& f : e.fleets) total += f.count;
-  if (fail.wasSet("circuit.robots") && e.circuit.robots != total) {
-    fail("circuit.robots", fmt::format("is {}, but the fleets' counts sum to {} (leave circuit.robots out with [[fleet]])",
-                                       e.circuit.robots, total));
+  const std::string_view robots_key = plant ? "plant.robots" : "circuit.robots";
+  const int robots_written = plant ? e.plant.robots : e.circuit.robots;
+  if (fail.wasSet(robots_key) && robots_written != total) {
+    fail(robots_key, fmt::format("is {}, but the fleets' counts sum to {} (leave {} out with [[fleet]])", robots_written,
+                                 total, robots_key));
   }
   e.robots = total;
-  if (e.circuit.placement == Placement::queue) {
+  if (!plant && e.circuit.placement == Placement::queue) {
     fail("circuit.placement", "queue does not take [[fleet]] groups; place them even or as a list");
   }
   std::vector<int> owner(static_cast<std::size_t>(total), -1);

@@ -169,7 +169,7 @@ const std::vector<Binding>& bindings() {
       // Written as the vehicles the circuit holds: with [[fleet]] groups, their counts summed.
       Binding{"circuit.robots",
               [](const Value& v, ExperimentSpec& e) { e.circuit.robots = requireInt(v, v.integer(), 1); },
-              [](const Experiment& e) { return toJson(e.fleets.empty() ? e.circuit.robots : e.robots); }},
+              [](const Experiment& e) { return toJson(e.fleets.empty() || !onCircuit(e) ? e.circuit.robots : e.robots); }},
       bind("circuit.laps", JAMLAB_FIELD(circuit.laps), [](const Value& v) { return requireInt(v, v.integer(), 1); }),
       bind("circuit.net", JAMLAB_FIELD(circuit.net), [](const Value& v) { return v.path(); }),
       // Written as the loop's edges found in the net, in driving order (on the plant, which
@@ -208,7 +208,8 @@ const std::vector<Binding>& bindings() {
               [](const Experiment& e) { return toJson(insertGap(e)); }},
       bind("circuit.insert_position", JAMLAB_FIELD(circuit.insert_position), nonNegativeReal),
 
-      bind("plant.robots", JAMLAB_FIELD(plant.robots), [](const Value& v) { return requireInt(v, v.integer(), 1); }),
+      Binding{"plant.robots", [](const Value& v, ExperimentSpec& e) { e.plant.robots = requireInt(v, v.integer(), 1); },
+              [](const Experiment& e) { return toJson(e.fleets.empty() || onCircuit(e) ? e.plant.robots : e.robots); }},
       bind("plant.net", JAMLAB_FIELD(plant.net), [](const Value& v) { return v.path(); }),
       bind("plant.stations_file", JAMLAB_FIELD(plant.stations), [](const Value& v) { return v.path(); }),
       bind("plant.products", JAMLAB_FIELD(plant.tasks.products), [](const Value& v) { return requireInt(v, v.integer(), 1); }),

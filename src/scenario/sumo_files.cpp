@@ -30,6 +30,19 @@ std::string robotVType(const config::Experiment& e, std::string_view id, const c
       model);
 }
 
+std::string robotVTypes(const config::Experiment& e, std::vector<std::string_view>& type_of) {
+  type_of.assign(static_cast<std::size_t>(e.robots), "robot");
+  if (e.fleets.empty()) return robotVType(e);
+  std::string types;
+  for (std::size_t k = 0; k < e.fleets.size(); ++k) {
+    const config::FleetSettings& fleet = e.fleets[k];
+    const config::LawChoice* model = fleet.sumoModelAtStart();
+    types += robotVType(config::fleetExperiment(e, fleet), fleet.name, model ? *model : fleet.control);
+    for (int i : e.fleet_members[k]) type_of[static_cast<std::size_t>(i)] = fleet.name;
+  }
+  return types;
+}
+
 void writeGuiSettings(const std::filesystem::path& path, const config::Experiment& e) {
   const double limit = e.control.speed_limit;  // m/s
   auto out = fmt::output_file(path.string());

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "config/experiment.hpp"
 
@@ -17,6 +18,10 @@ std::string robotVType(const config::Experiment& experiment);
 // A vType `id` from the experiment's vehicle parameters, with `driver`'s carFollowModel,
 // sumo.sigma and sumo.parameters when it names a SUMO model (a [[fleet]] group's type).
 std::string robotVType(const config::Experiment& experiment, std::string_view id, const config::LawChoice& driver);
+// The vTypes of the run's vehicles: robotVType's "robot", or with [[fleet]] groups one per
+// group, named after it, with the SUMO model that drives it at the start. type_of[i] is
+// vehicle i's type (experiment.robots entries).
+std::string robotVTypes(const config::Experiment& experiment, std::vector<std::string_view>& type_of);
 
 struct SumoConfiguration {
   std::string net;         // file names inside the run directory

@@ -84,15 +84,16 @@ void writeScenarioFiles(const config::Experiment& e, const fs::path& directory, 
   out.print("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<!-- Written by jamlab for experiment {}: the robots "
             "queued behind the initial station. Tasks, routes and stops are given at run time. -->\n<routes>\n",
             e.name);
-  out.print("{}", scenario::robotVType(e));
-  for (std::size_t i = 0; i < static_cast<std::size_t>(e.plant.robots); ++i) {
+  std::vector<std::string_view> type;
+  out.print("{}", scenario::robotVTypes(e, type));
+  for (std::size_t i = 0; i < static_cast<std::size_t>(e.robots); ++i) {
     const double s = initialLoopPosition(e, i, initial_target);
     const auto side = static_cast<std::size_t>(s / kSideLength);
     std::string edges;
     for (const auto& edge : routeToInitial(s, initial_target)) edges += (edges.empty() ? "" : " ") + edge;
-    out.print("    <vehicle id=\"r{}\" type=\"robot\" depart=\"0\" departLane=\"0\" departPos=\"{:.6f}\" "
+    out.print("    <vehicle id=\"r{}\" type=\"{}\" depart=\"0\" departLane=\"0\" departPos=\"{:.6f}\" "
               "departSpeed=\"0\">\n        <route edges=\"{}\"/>\n    </vehicle>\n",
-              i, s - kSideLength * static_cast<double>(side), edges);
+              i, type[i], s - kSideLength * static_cast<double>(side), edges);
   }
   out.print("</routes>\n");
 }
@@ -138,7 +139,7 @@ void PlantScenario::open(const fs::path& directory, const sumo::LiveView& live_v
   // junction-blocking check, which only runs with internal links; merges are jamlab's own.
   scenario::writeSumoConfiguration(directory / "plant.sumocfg", experiment,
                                    {"plant.net.xml", "plant.rou.xml", "plant.add.xml", "stops.xml", false});
-  session_ = sumo::openSession({directory / "plant.sumocfg", directory / "sumo.log", robotIds(experiment.plant.robots),
+  session_ = sumo::openSession({directory / "plant.sumocfg", directory / "sumo.log", robotIds(experiment.robots),
                                 allEdgeIds(), take_control, live_view});
 
   for (const auto& e : plantEdges()) edge_length_.push_back(session_->laneLength(std::string(e.id)));
@@ -154,7 +155,7 @@ void PlantScenario::open(const fs::path& directory, const sumo::LiveView& live_v
   }
   for (const auto& [name, st] : places_) totals_.stations[name];
 
-  robots_.resize(static_cast<std::size_t>(experiment.plant.robots));
+  robots_.resize(static_cast<std::size_t>(experiment.robots));
   task_records_.resize(static_cast<std::size_t>(experiment.plant.tasks.products));
   readState();
   startRobots();

@@ -48,7 +48,7 @@ class PlantScenario final : public Scenario {
  public:
   explicit PlantScenario(const config::Experiment& experiment);
 
-  Eigen::Index vehicles() const override { return experiment_.plant.robots; }
+  Eigen::Index vehicles() const override { return experiment_.robots; }
   void open(const std::filesystem::path& directory, const sumo::LiveView& live_view, bool take_control) override;
   sumo::Session& session() override { return *session_; }
   void sense(const StepContext& step) override;

@@ -6,11 +6,15 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <optional>
 #include <regex>
 #include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "support/csv.hpp"
 #include "support/jamlab_binary.hpp"
@@ -200,10 +204,12 @@ std::vector<PlantRow> readPlantTrajectory(const std::filesystem::path& path) {
   return rows;
 }
 
-// A small plant run with `overrides`; asserts it completed safely with every product.
-std::filesystem::path runSmallPlant(const ScratchDirectory& dir, const std::string& name, const std::string& overrides) {
+// A small plant run with `overrides` (and `fleets`, [[fleet]] tables); asserts it completed
+// safely with every product.
+std::filesystem::path runSmallPlant(const ScratchDirectory& dir, const std::string& name, const std::string& overrides,
+                                    const std::string& fleets = "") {
   const auto file = dir / "plant.toml";
-  writeFile(file, "scenario = \"plant\"\n[plant]\nrobots = 4\nproducts = 6\n");
+  writeFile(file, "scenario = \"plant\"\n[plant]\nrobots = 4\nproducts = 6\n" + fleets);
   const auto out = dir / name;
   const auto run = runJamlab(dir, "run " + file.string() + " " + overrides + " --out " + out.string());
   EXPECT_EQ(run.status, 0) << run.stderr_text;
@@ -272,6 +278,54 @@ TEST(PlantKernel, TheLawSeesTheGapOfThreeStepsAgo) {
   }
   EXPECT_GT(checked, 20);
   EXPECT_GT(told_apart, 5);
+}
+
+// The trajectory's rows less their last column (a fleet run's `group`), and that column.
+std::pair<std::string, std::vector<std::string>> splitOffLastColumn(const std::string& csv) {
+  std::string rest;
+  std::vector<std::string> last;
+  std::istringstream in(csv);
+  for (std::string line; std::getline(in, line);) {
+    const auto comma = line.rfind(',');
+    rest += line.substr(0, comma) + "\n";
+    last.push_back(line.substr(comma + 1));
+  }
+  return {rest, last};
+}
+
+// [[fleet]] groups reach the plant through the kernel's law groups: one fleet of every robot
+// under the experiment's control runs the same plant, to the byte, as no fleet; two fleets each
+// drive by their own law and car parameters.
+TEST(PlantKernel, FleetsDriveTheirGroupsByTheirOwnLaws) {
+  ScratchDirectory dir;
+  const auto plain = runSmallPlant(dir, "plain", "");
+  const auto one = runSmallPlant(dir, "one", "", "[[fleet]]\nname = \"all\"\ncount = 4\ncontrol = \"acc1\"\n");
+  const auto [rows, groups] = splitOffLastColumn(readFile(one / "trajectories.csv"));
+  EXPECT_EQ(rows, readFile(plain / "trajectories.csv"));
+  EXPECT_EQ(readFile(one / "tasks.csv"), readFile(plain / "tasks.csv"));
+  ASSERT_GT(groups.size(), 100u);
+  EXPECT_EQ(groups.front(), "group");
+  EXPECT_EQ(std::count(groups.begin(), groups.end(), "all"), static_cast<long>(groups.size() - 1));
+
+  const auto two = runSmallPlant(dir, "two", "",
+                                 "[[fleet]]\nname = \"fast\"\ncount = 2\ncontrol = \"acc1\"\n"
+                                 "[[fleet]]\nname = \"slow\"\ncount = 2\ncontrol = \"acc2\"\n[fleet.robot]\nspeed_limit = 0.9\n"
+                                 "acceleration_band_speeds = [0.5]\naccelerations = [0.05, 0.08]\n");
+  const auto [two_rows, two_groups] = splitOffLastColumn(readFile(two / "trajectories.csv"));
+  const auto plant_rows = readPlantTrajectory(two / "trajectories.csv");
+  ASSERT_EQ(plant_rows.size() + 1, two_groups.size());
+  double fastest_fast = 0.0, fastest_slow = 0.0;
+  for (std::size_t k = 0; k < plant_rows.size(); ++k) {
+    const PlantRow& r = plant_rows[k];
+    EXPECT_EQ(two_groups[k + 1], r.robot < 2 ? "fast" : "slow") << r.robot;  // the next free vehicles, in order
+    (r.robot < 2 ? fastest_fast : fastest_slow) = std::max(r.robot < 2 ? fastest_fast : fastest_slow, r.command);
+  }
+  EXPECT_LE(fastest_slow, 0.9 + 1e-9);  // its own robot.speed_limit, reached
+  EXPECT_GT(fastest_slow, 0.85);
+  EXPECT_GT(fastest_fast, 2.0);  // the experiment's 2.1 m/s
+  const auto summary = nlohmann::json::parse(readFile(two / "summary.json"));
+  EXPECT_EQ(summary["configuration"]["plant"]["robots"], 4);
+  EXPECT_EQ(summary["configuration"]["fleet"][1]["control"], "acc2");
 }
 
 struct BadPlantInput {

@@ -123,7 +123,6 @@ TEST(Fleet, BadFleetsAreOneLineErrorsNamingTheKey) {
       {ring(human + "[[fleet]]\nname = \"av\"\ncount = 2\nindices = [5]\n"), "fleet[1].indices: lists 1 vehicles for count = 2"},
       {ring(human + "[[fleet]]\nname = \"av\"\ncount = 1\n[fleet.robot]\nspeed_limit = 60.0\n"),
        "fleet[1].robot.speed_limit = 60 m/s"},
-      {"scenario = \"plant\"\n" + human, "fleet: the plant holds one type of robot"},
       {ring("[fleet]\nname = \"av\"\n"), "fleet: expected [[fleet]] tables"},
   };
   for (const auto& [text, expected] : cases) {
@@ -134,6 +133,38 @@ TEST(Fleet, BadFleetsAreOneLineErrorsNamingTheKey) {
   EXPECT_NE(loadError(dir, ring(human + "[[fleet]]\nname = \"av\"\ncount = 1\n"), {"circuit.robots=30"})
                 .find("circuit.robots: is 30, but the fleets' counts sum to 22"),
             std::string::npos);
+}
+
+// The plant takes fleets driven by jamlab's laws, its robots of one size: the fleets' counts
+// are the robots, written as plant.robots in the resolved configuration.
+TEST(Fleet, ThePlantTakesFleetsOfJamlabLawsWithTheExperimentsSize) {
+  ScratchDirectory dir;
+  const std::string plant = "scenario = \"plant\"\n";
+  const std::string acc1 = "[[fleet]]\nname = \"a\"\ncount = 3\ncontrol = \"acc1\"\n";
+  const config::Experiment e = loadText(dir, plant + acc1 + "[[fleet]]\nname = \"b\"\ncount = 2\ncontrol = \"acc2\"\n"
+                                                            "[fleet.robot]\nspeed_limit = 1.5\n");
+  EXPECT_EQ(e.robots, 5);
+  EXPECT_EQ(e.plant.robots, 10);  // as written: the default, which the fleets' counts replace
+  EXPECT_EQ(e.fleet_members[1], (std::vector<int>{3, 4}));
+  EXPECT_EQ(config::resolvedConfiguration(e)["plant"]["robots"], 5);
+  EXPECT_EQ(config::resolvedConfiguration(e)["circuit"]["robots"], 20);
+  const std::string one_size = "the plant's robots are of one size: its stations stop a robot of robot.length = 0.5 m";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {plant + acc1 + "[[fleet]]\nname = \"b\"\ncount = 2\ncontrol = \"sumo:IDM\"\n",
+       "fleet[1].control: the plant's merges are jamlab's own (its net has no junction logic)"},
+      {plant + acc1 + "[[fleet]]\nname = \"b\"\ncount = 2\nhuman_until = 10.0\nhuman_model = \"sumo:IDM\"\n",
+       "fleet[1].human_model: the plant's merges are jamlab's own"},
+      {plant + "[[fleet]]\nname = \"b\"\ncount = 2\ncontrol = \"sumo:IDM\"\n", "control: the plant's merges are jamlab's own"},
+      {plant + acc1 + "[fleet.robot]\nlength = 0.6\n", "fleet[0].robot.length: " + one_size},
+      {plant + acc1 + "[fleet.robot]\nmin_safety_distance = 2.0\n", "fleet[0].robot.min_safety_distance: " + one_size},
+      {plant + "[plant]\nrobots = 4\n" + acc1, "plant.robots: is 4, but the fleets' counts sum to 3"},
+      {plant + "[[fleet]]\nname = \"a\"\ncount = 40\n", "plant.robots: 40 robots of 0.5 m do not fit"},
+  };
+  for (const auto& [text, expected] : cases) {
+    const std::string error = loadError(dir, text);
+    EXPECT_NE(error.find(expected), std::string::npos) << "expected '" << expected << "' in: " << error;
+    EXPECT_EQ(error.find('\n'), std::string::npos) << error;
+  }
 }
 
 }  // namespace
