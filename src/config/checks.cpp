@@ -103,14 +103,14 @@ void validateCircuit(Experiment& e, const KeyFailure& fail) {
   validatePerturbation(e, e.robots, fail);
 }
 
-// SUMO's models drive by themselves; the perturbation takes a robot over through libsumo
-// for its duration and hands it back. Speed noise belongs to jamlab's free-driving mode,
-// which SUMO's models do not have.
 // Why the plant takes no SUMO model, for the experiment's control or a fleet's.
 constexpr const char* kPlantNeedsJamlabLaws =
     "the plant's merges are jamlab's own (its net has no junction logic), so SUMO's models would drive through them, "
     "and its stations need a law that brakes to stop on them";
 
+// SUMO's models drive by themselves; the perturbation takes a robot over through libsumo
+// for its duration and hands it back. Speed noise belongs to jamlab's free-driving mode,
+// which SUMO's models do not have.
 void validateSumoModel(const Experiment& e, const KeyFailure& fail) {
   if (e.run.scenario == ScenarioKind::plant) fail("control", kPlantNeedsJamlabLaws);
   if (e.noise.sigma > 0.0) {

@@ -208,6 +208,7 @@ const std::vector<Binding>& bindings() {
               [](const Experiment& e) { return toJson(insertGap(e)); }},
       bind("circuit.insert_position", JAMLAB_FIELD(circuit.insert_position), nonNegativeReal),
 
+      // Written as the robots the plant holds: with [[fleet]] groups, their counts summed.
       Binding{"plant.robots", [](const Value& v, ExperimentSpec& e) { e.plant.robots = requireInt(v, v.integer(), 1); },
               [](const Experiment& e) { return toJson(e.fleets.empty() || onCircuit(e) ? e.plant.robots : e.robots); }},
       bind("plant.net", JAMLAB_FIELD(plant.net), [](const Value& v) { return v.path(); }),
