@@ -146,6 +146,13 @@ class Runner:
         """Runs every candidate's sweep; `stop()` returns a signal number once the fit is asked to stop."""
         for candidate in candidates:
             candidate.prepare()
+        submitted = [c for c in candidates if os.path.isfile(os.path.join(c.directory, "slurm", "job.json"))]
+        if self.slurm is not None and submitted:
+            # Resumed: the array of an interrupted fit may still be queued or running, and a new
+            # submission is refused while it is; follow it to its end first (its result is read below).
+            poll = [a for a in self.slurm if a.startswith("--poll=")]
+            log = os.path.join(os.path.dirname(candidates[0].directory), "collect.log")
+            self._request([c.sweep_file for c in submitted] + ["--collect", "--wait"] + poll, log, stop)
         self._sweep(candidates, stop)
         if len(candidates) > 1 and candidates[0].exit_status == 2:
             # A candidate jamlab refuses (bad input) stops the sweep of them all before any run:
@@ -164,6 +171,12 @@ class Runner:
         arguments, log = self.arguments(candidates)
         for candidate in candidates:
             candidate.log = log
+        status = self._request(arguments, log, stop)
+        for candidate in candidates:
+            candidate.exit_status = status
+
+    def _request(self, arguments, log, stop):
+        """The exit status of `jamlab sweep ARGUMENTS`, run by the server with its output on `log`."""
         if self.server is None:
             self.server = subprocess.Popen([self.jamlab, "sweep-server"], stdin=subprocess.PIPE, stdout=subprocess.PIPE,
                                            text=True, start_new_session=True, preexec_fn=_die_with_parent)
@@ -181,9 +194,8 @@ class Runner:
             self.close()
             raise
         answer = server.stdout.readline()
-        if not answer:  # the server died (a signal): the batch's sweep with it
+        if not answer:  # the server died (a signal): the request's sweep with it
             status = server.wait()
             self.server = None
-            answer = json.dumps({"status": 128 - status if status < 0 else status})
-        for candidate in candidates:
-            candidate.exit_status = json.loads(answer)["status"]
+            return 128 - status if status < 0 else status
+        return json.loads(answer)["status"]

@@ -1,12 +1,15 @@
 """`jamlab fit --slurm` on the single-node test cluster (tests/slurm/cluster, CTest fixture
 slurm_cluster): each batch's candidates, robust copies included, one job array, and the same
-trials as a local fit of the same study (the same sampler seed)."""
+trials as a local fit of the same study (the same sampler seed), also when the fit was stopped
+and resumed while its array ran."""
 
 import json
 import os
+import signal
+import subprocess
 
 from conftest import fit, write_study
-from test_cli import STUDY, read_trials
+from test_cli import STUDY, _wait_for, read_trials
 
 # Two batches of two trials, each trial a candidate and its four perturbed copies over two seeds:
 # 20 runs a batch.
@@ -49,3 +52,23 @@ def test_a_fit_on_slurm_runs_each_batch_as_one_array_and_equals_the_local_fit(ja
             assert "#SBATCH --array=0-6\n" in f.read()
         jobs.append(records[0]["job_id"])
     assert jobs[0] != jobs[1]
+
+
+def test_a_slurm_fit_resumed_while_its_array_runs_follows_it_and_ends_as_the_local_fit(jamlab, tmp_path):
+    study = write_study(tmp_path, ROBUST_STUDY.replace("trials = 4", "trials = 2"))
+    local = str(tmp_path / "local")
+    assert fit(jamlab, study, local, "-j", "2").returncode == 0
+    cluster = str(tmp_path / "slurm")
+    process = subprocess.Popen([jamlab, "fit", study, "--out", cluster, "--slurm", "--poll", "1"],
+                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    # Stopped once the batch's array is submitted: the array goes on running.
+    _wait_for(os.path.join(cluster, "trials", "0000", "base", "slurm", "job.json"))
+    process.send_signal(signal.SIGINT)
+    _, stderr = process.communicate()
+    assert process.returncode == 130, stderr
+    resumed = fit(jamlab, study, cluster, "--slurm", "--poll", "1")
+    assert resumed.returncode == 0, resumed.stderr
+    assert read_trials(cluster) == read_trials(local)
+    # The resumed fit followed the interrupted array before it submitted what was missing.
+    with open(os.path.join(cluster, "trials", "0000", "collect.log")) as f:
+        assert "sweep base and 9 more: " in f.read()
