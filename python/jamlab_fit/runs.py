@@ -8,7 +8,6 @@ Each such sweep is a request to the fit's one `jamlab sweep-server`, which forks
 start-up (the loader mapping libsumo, 0.2-0.3 s) is paid once a fit, not once a batch.
 """
 
-import csv
 import ctypes
 import json
 import math
@@ -16,6 +15,8 @@ import os
 import select
 import signal
 import subprocess
+
+import jamlab_files  # jamlab's one Python reader of its files (python/jamlab_files.py)
 
 PR_SET_PDEATHSIG = 1
 
@@ -80,8 +81,8 @@ class Candidate:
     def run_directories(self, seed):
         """The run directories of one seed, as the sweep's results.csv names them: one per point of the
         study's axes (one alone without axes)."""
-        with open(os.path.join(self.directory, "results.csv"), newline="") as f:
-            return [os.path.join(self.directory, row["run"]) for row in csv.DictReader(f) if int(row["seed"]) == seed]
+        _, rows = jamlab_files.read_results(os.path.join(self.directory, "results.csv"))
+        return [os.path.join(self.directory, row["run"]) for row in rows if int(row["seed"]) == seed]
 
     def prepare(self):
         os.makedirs(os.path.dirname(self.sweep_file), exist_ok=True)
@@ -96,10 +97,9 @@ class Candidate:
         if not os.path.isfile(path):
             return {s: f"the sweep wrote no results.csv ({self.log_line()})" for s in self.seeds}
         errors = {}
-        with open(path, newline="") as f:
-            for row in csv.DictReader(f):
-                if row["status"] != "completed":
-                    errors[int(row["seed"])] = f"{row['status']}: {row.get('error') or 'no error recorded'}"
+        for row in jamlab_files.read_results(path)[1]:
+            if row["status"] != "completed":
+                errors[int(row["seed"])] = f"{row['status']}: {row.get('error') or 'no error recorded'}"
         return errors
 
     def own_log(self):
@@ -146,6 +146,13 @@ class Runner:
         """Runs every candidate's sweep; `stop()` returns a signal number once the fit is asked to stop."""
         for candidate in candidates:
             candidate.prepare()
+        submitted = [c for c in candidates if os.path.isfile(os.path.join(c.directory, "slurm", "job.json"))]
+        if self.slurm is not None and submitted:
+            # Resumed: the array of an interrupted fit may still be queued or running, and a new
+            # submission is refused while it is; follow it to its end first (its result is read below).
+            poll = [a for a in self.slurm if a.startswith("--poll=")]
+            log = os.path.join(os.path.dirname(candidates[0].directory), "collect.log")
+            self._request([c.sweep_file for c in submitted] + ["--collect", "--wait"] + poll, log, stop)
         self._sweep(candidates, stop)
         if len(candidates) > 1 and candidates[0].exit_status == 2:
             # A candidate jamlab refuses (bad input) stops the sweep of them all before any run:
@@ -164,6 +171,12 @@ class Runner:
         arguments, log = self.arguments(candidates)
         for candidate in candidates:
             candidate.log = log
+        status = self._request(arguments, log, stop)
+        for candidate in candidates:
+            candidate.exit_status = status
+
+    def _request(self, arguments, log, stop):
+        """The exit status of `jamlab sweep ARGUMENTS`, run by the server with its output on `log`."""
         if self.server is None:
             self.server = subprocess.Popen([self.jamlab, "sweep-server"], stdin=subprocess.PIPE, stdout=subprocess.PIPE,
                                            text=True, start_new_session=True, preexec_fn=_die_with_parent)
@@ -181,9 +194,8 @@ class Runner:
             self.close()
             raise
         answer = server.stdout.readline()
-        if not answer:  # the server died (a signal): the batch's sweep with it
+        if not answer:  # the server died (a signal): the request's sweep with it
             status = server.wait()
             self.server = None
-            answer = json.dumps({"status": 128 - status if status < 0 else status})
-        for candidate in candidates:
-            candidate.exit_status = json.loads(answer)["status"]
+            return 128 - status if status < 0 else status
+        return json.loads(answer)["status"]
