@@ -12,12 +12,17 @@
 namespace jamlab::output {
 namespace fs = std::filesystem;
 
+fs::path RunDirectory::partialPath(const fs::path& final_path) {
+  fs::path partial = final_path;
+  partial += ".partial";
+  return partial;
+}
+
 RunDirectory::RunDirectory(fs::path final_path) : final_(std::move(final_path)) {
   if (fs::exists(final_) && !fs::is_directory(final_)) {
     throw InputError(fmt::format("{} is a file, not a run directory; choose another --out", final_.string()));
   }
-  partial_ = final_;
-  partial_ += ".partial";
+  partial_ = partialPath(final_);
   std::error_code ec;
   fs::remove_all(partial_, ec);
   if (!fs::create_directories(partial_, ec) || ec) {

@@ -16,6 +16,9 @@ class RunDirectory {
   RunDirectory(const RunDirectory&) = delete;
   RunDirectory& operator=(const RunDirectory&) = delete;
 
+  // Where a run bound for final_path is written until it completes: `<final>.partial`.
+  static std::filesystem::path partialPath(const std::filesystem::path& final_path);
+
   const std::filesystem::path& path() const { return partial_; }  // where to write now
   const std::filesystem::path& finalPath() const { return final_; }
 

@@ -28,6 +28,7 @@
 #include "config/experiment.hpp"
 #include "config/toml_input.hpp"
 #include "laws/law_check.hpp"
+#include "output/run_directory.hpp"
 #include "output/summary.hpp"
 #include "sweep/results_csv.hpp"
 #include "sweep/run_names.hpp"
@@ -191,9 +192,7 @@ std::string runLabel(std::span<const SweepPlan> plans, const PlannedRun& r) {
 std::string deathRecord(const SweepPlan& plan, std::size_t run) { return lastLine(markerOf(plan, run)); }
 
 fs::path partialDirectory(const SweepPlan& plan, std::size_t run) {
-  fs::path partial = plan.out / "runs" / plan.runs[run].name;
-  partial += ".partial";
-  return partial;
+  return output::RunDirectory::partialPath(plan.out / "runs" / plan.runs[run].name);
 }
 
 std::string failedText(const SweepPlan& plan, const WorkerOutcome& outcome) {
