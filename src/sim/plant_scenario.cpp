@@ -108,7 +108,7 @@ nlohmann::ordered_json PlantResults::toJson() const {
                          {"busy_time", st.busy_time},
                          {"queueing_time", st.queueing_time}};
   }
-  return {{"status", "completed"},
+  nlohmann::ordered_json json = {{"status", "completed"},
           {"operation_time", operation_time},
           {"mean_velocity", mean_velocity},
           {"products", products},
@@ -122,6 +122,15 @@ nlohmann::ordered_json PlantResults::toJson() const {
           {"units",
            {{"operation_time", "s"}, {"mean_velocity", "m/s"}, {"busy_time", "s"}, {"queueing_time", "s"},
             {"wall_time", "s"}}}};
+  if (groups.empty()) return json;
+  nlohmann::ordered_json by_group;
+  for (const Group& g : groups) {
+    by_group[g.name] = {{"vehicles", g.vehicles},       {"mean_velocity", g.mean_velocity},
+                        {"products", g.products},       {"stop_events", g.stop_events},
+                        {"congestion_stop_events", g.congestion_stop_events}};
+  }
+  json["groups"] = std::move(by_group);
+  return json;
 }
 
 PlantScenario::PlantScenario(const config::Experiment& experiment)
@@ -247,13 +256,18 @@ void PlantScenario::afterStep(const StepContext& step) {
     const bool standing = speeds_[i] < stopped_speed;
     if (standing && !r.was_standing) {
       ++totals_.stop_events;
-      if (r.standing_at.empty()) ++totals_.congestion_stop_events;
+      ++r.stop_events;
+      if (r.standing_at.empty()) {
+        ++totals_.congestion_stop_events;
+        ++r.congestion_stop_events;
+      }
     }
     if (standing && r.standing_at.empty() && !r.next_place.empty()) {
       totals_.stations[r.next_place].queueing_time += experiment_.run.step_length;
     }
     r.was_standing = standing;
     robot_time_ += experiment_.run.step_length;
+    ++r.steps_present;
   }
 }
 
@@ -439,6 +453,24 @@ PlantResults PlantScenario::plantResults(const StepContext& step) const {
   double distance = 0.0;
   for (std::size_t i = 0; i < robots_.size(); ++i) distance += route_states_[i].odometer;
   r.mean_velocity = robot_time_ > 0.0 ? distance / robot_time_ : 0.0;
+  for (std::size_t k = 0; k < experiment_.fleets.size(); ++k) {
+    PlantResults::Group g;
+    g.name = experiment_.fleets[k].name;
+    g.vehicles = experiment_.fleets[k].count;
+    double group_distance = 0.0;
+    long long steps_present = 0;
+    for (int member : experiment_.fleet_members[k]) {
+      const auto i = static_cast<std::size_t>(member);
+      group_distance += route_states_[i].odometer;
+      steps_present += robots_[i].steps_present;
+      g.products += robots_[i].products;
+      g.stop_events += robots_[i].stop_events;
+      g.congestion_stop_events += robots_[i].congestion_stop_events;
+    }
+    const double time_present = static_cast<double>(steps_present) * experiment_.run.step_length;  // s
+    g.mean_velocity = time_present > 0.0 ? group_distance / time_present : 0.0;
+    r.groups.push_back(std::move(g));
+  }
   return r;
 }
 

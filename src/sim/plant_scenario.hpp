@@ -40,6 +40,16 @@ struct PlantResults {
   long long teleports = 0;
   long long steps = 0;
   std::map<std::string, StationStatistics> stations;
+  // Per [[fleet]] group, in declaration order (empty without fleets).
+  struct Group {
+    std::string name;
+    int vehicles = 0;
+    double mean_velocity = 0.0;  // m/s, its robots' distance / their time in the plant
+    int products = 0;            // discharged by its robots
+    long long stop_events = 0;
+    long long congestion_stop_events = 0;
+  };
+  std::vector<Group> groups;
 
   nlohmann::ordered_json toJson() const;
 };
@@ -86,6 +96,9 @@ class PlantScenario final : public Scenario {
     int task = -1;  // id of the task it carries; -1 none
     int products = 0;
     bool was_standing = false;  // stood still last step (for stop events)
+    long long stop_events = 0;  // its share of the totals, for its [[fleet]] group's results
+    long long congestion_stop_events = 0;
+    long long steps_present = 0;  // steps it spent in the plant
   };
 
   void startRobots();

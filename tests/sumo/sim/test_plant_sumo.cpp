@@ -186,7 +186,7 @@ TEST(PlantDiverge, ARobotWhoseBackOverhangsTheDivergeIsSeenFromTheOtherBranch) {
 // One row of the plant's trajectory, the columns the kernel's checks need.
 struct PlantRow {
   double time, s, speed, gap, command;
-  int robot, mode, leader;
+  int robot, mode, leader, products;  // products: its `lap`, the products it has discharged
   std::string edge;
 };
 
@@ -199,7 +199,7 @@ std::vector<PlantRow> readPlantTrajectory(const std::filesystem::path& path) {
     const auto c = jamlab::csvCells(line);
     rows.push_back({std::stod(c[0]), std::stod(c[3]), std::stod(c[8]), c[13].empty() ? std::nan("") : std::stod(c[13]),
                     std::stod(c[16]), std::stoi(c[1]), c[10].empty() ? 0 : std::stoi(c[10]),
-                    c[14].empty() ? -1 : std::stoi(c[14]), c[7]});
+                    c[14].empty() ? -1 : std::stoi(c[14]), std::stoi(c[2]), c[7]});
   }
   return rows;
 }
@@ -326,6 +326,52 @@ TEST(PlantKernel, FleetsDriveTheirGroupsByTheirOwnLaws) {
   const auto summary = nlohmann::json::parse(readFile(two / "summary.json"));
   EXPECT_EQ(summary["configuration"]["plant"]["robots"], 4);
   EXPECT_EQ(summary["configuration"]["fleet"][1]["control"], "acc2");
+}
+
+// The plant's results per [[fleet]] group, as the circuit's: none without fleets; one group of
+// every robot has the whole run's results; two groups' products, stop events and congestion
+// stops add up to the whole's, each group's products are its robots' (the `lap` of their last
+// trajectory rows), and the whole's mean velocity, the groups' weighted by their time in the
+// plant, lies between theirs, the slow group's within its speed limit.
+TEST(PlantKernel, EachFleetHasItsOwnResultsAndTheyAddUpToTheWhole) {
+  ScratchDirectory dir;
+  const auto results = [](const std::filesystem::path& run) {
+    return nlohmann::json::parse(readFile(run / "summary.json"))["results"];
+  };
+  EXPECT_FALSE(results(runSmallPlant(dir, "plain", "")).contains("groups"));
+
+  const auto one = results(runSmallPlant(dir, "one", "", "[[fleet]]\nname = \"all\"\ncount = 4\ncontrol = \"acc1\"\n"));
+  ASSERT_EQ(one["groups"].size(), 1u);
+  const auto& all = one["groups"]["all"];
+  EXPECT_EQ(all["vehicles"], 4);
+  for (const char* field : {"mean_velocity", "products", "stop_events", "congestion_stop_events"}) {
+    EXPECT_EQ(all[field], one[field]) << field;
+  }
+
+  const auto two_run = runSmallPlant(dir, "two", "",
+                                     "[[fleet]]\nname = \"fast\"\ncount = 2\ncontrol = \"acc1\"\n"
+                                     "[[fleet]]\nname = \"slow\"\ncount = 2\ncontrol = \"acc2\"\n[fleet.robot]\n"
+                                     "speed_limit = 0.9\nacceleration_band_speeds = [0.5]\naccelerations = [0.05, 0.08]\n");
+  const auto two = results(two_run);
+  const auto& fast = two["groups"]["fast"];
+  const auto& slow = two["groups"]["slow"];
+  EXPECT_EQ(fast["vehicles"], 2);
+  EXPECT_EQ(slow["vehicles"], 2);
+  for (const char* field : {"products", "stop_events", "congestion_stop_events"}) {
+    EXPECT_EQ(fast[field].get<long long>() + slow[field].get<long long>(), two[field].get<long long>()) << field;
+  }
+  std::map<int, int> products_of;  // robot → products, from its last row
+  for (const PlantRow& r : readPlantTrajectory(two_run / "trajectories.csv")) products_of[r.robot] = r.products;
+  EXPECT_EQ(fast["products"], products_of[0] + products_of[1]);  // the fleets' vehicles in declaration order
+  EXPECT_EQ(slow["products"], products_of[2] + products_of[3]);
+  EXPECT_GT(fast["products"], 0);
+  EXPECT_GT(slow["products"], 0);
+  const double whole = two["mean_velocity"], of_fast = fast["mean_velocity"], of_slow = slow["mean_velocity"];
+  EXPECT_GT(of_slow, 0.0);
+  EXPECT_LE(of_slow, 0.9);
+  EXPECT_GT(of_fast, of_slow);
+  EXPECT_GT(whole, of_slow);
+  EXPECT_LT(whole, of_fast);
 }
 
 struct BadPlantInput {
