@@ -1,7 +1,7 @@
 #pragma once
 // One TOML value of an experiment file or a `--set`, read with everything an error message
 // needs: where it came from and the key it sits under. The checks on one value live here;
-// checks across keys are checks.hpp's. Internal to the loader.
+// checks across keys are checks.cpp's (declared in loading.hpp). Internal to the loader.
 
 #include <fmt/format.h>
 

@@ -1,7 +1,7 @@
 #pragma once
 // What a scenario adds to the stepping kernel (sim/run.hpp): its SUMO files and session, how
 // its vehicles see each other, where they are, when it is done and what it measured. The
-// circuit (circuit/circuit_scenario.hpp) and the plant (plant/plant_scenario.hpp) are the two;
+// circuit (sim/circuit_scenario.hpp) and the plant (sim/plant_scenario.hpp) are the two;
 // a third (an open road, a figure-eight) is one more class. Laws, noise, perturbations,
 // sensing delay and the robots' behaviour are the kernel's, the same for every scenario.
 
