@@ -1,15 +1,19 @@
 #pragma once
-// jamlab's CSV files in tests, read with the one cell reader (common/csv.hpp): columns by
-// their header names, results.csv without the column no two sweeps share, and splitting a
-// cell that holds a list.
+// jamlab's CSV files in tests, read with the one cell reader (common/csv.hpp): a whole file
+// as a table whose cells are found by their column's name (the tests' one reader of
+// trajectories.csv, results.csv and tasks.csv), results.csv without the column no two sweeps
+// share, and splitting a cell that holds a list.
 
 #include <cstddef>
+#include <filesystem>
 #include <map>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "common/csv.hpp"
+#include "support/files.hpp"
 
 namespace jamlab::testing {
 
@@ -30,6 +34,49 @@ inline std::map<std::string, std::size_t> columnsOf(const std::string& header) {
   for (std::size_t k = 0; k < names.size(); ++k) column[names[k]] = k;
   return column;
 }
+
+// A CSV file jamlab wrote: its header line and its rows of cells, each cell found by its
+// column's name, so that a test says which columns it checks rather than counting them.
+class CsvTable {
+ public:
+  explicit CsvTable(const std::filesystem::path& path) {
+    std::istringstream in(readFile(path));
+    std::getline(in, header_);
+    column_ = columnsOf(header_);
+    for (std::string line; std::getline(in, line);) rows_.push_back(jamlab::csvCells(line));
+  }
+
+  const std::string& header() const { return header_; }
+  std::size_t size() const { return rows_.size(); }
+  std::size_t columns() const { return column_.size(); }
+  bool hasColumn(const std::string& name) const { return column_.count(name) > 0; }
+  const std::vector<std::string>& cells(std::size_t row) const { return rows_.at(row); }
+
+  // The cell of `row` under column `name`; throws std::out_of_range (the test fails) for a
+  // column the file does not have or a row shorter than the header.
+  const std::string& text(std::size_t row, const std::string& name) const {
+    const auto column = column_.find(name);
+    if (column == column_.end()) throw std::out_of_range("no column '" + name + "' in: " + header_);
+    return rows_.at(row).at(column->second);
+  }
+  // The cell as a number; an empty cell throws std::invalid_argument, unless `empty` is given,
+  // which it then stands for.
+  double number(std::size_t row, const std::string& name) const { return std::stod(text(row, name)); }
+  double number(std::size_t row, const std::string& name, double empty) const {
+    const std::string& cell = text(row, name);
+    return cell.empty() ? empty : std::stod(cell);
+  }
+  int integer(std::size_t row, const std::string& name) const { return std::stoi(text(row, name)); }
+  int integer(std::size_t row, const std::string& name, int empty) const {
+    const std::string& cell = text(row, name);
+    return cell.empty() ? empty : std::stoi(cell);
+  }
+
+ private:
+  std::string header_;
+  std::map<std::string, std::size_t> column_;
+  std::vector<std::vector<std::string>> rows_;
+};
 
 // results.csv without its wall_time column, the one column that differs between two sweeps
 // of the same runs (the cells before it hold no commas). Unchanged without that column.

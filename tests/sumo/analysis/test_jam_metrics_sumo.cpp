@@ -8,7 +8,6 @@
 #include <cmath>
 #include <cstdlib>
 #include <map>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -25,12 +24,9 @@ using namespace jamlab::testing;
 // t + 20 s (cross-correlation over all t, no clusters and no thresholds), over 20 s.
 double waveSpeedByCorrelation(const std::filesystem::path& csv, double perimeter) {
   std::map<double, std::vector<std::pair<double, double>>> steps;  // time → (s, speed) per car
-  std::istringstream in(readFile(csv));
-  std::string line;
-  std::getline(in, line);
-  for (; std::getline(in, line);) {
-    const std::vector<std::string> cells = jamlab::csvCells(line);
-    steps[std::stod(cells[0])].emplace_back(std::stod(cells[3]), std::stod(cells[8]));  // s, speed
+  const CsvTable trajectory(csv);
+  for (std::size_t k = 0; k < trajectory.size(); ++k) {
+    steps[trajectory.number(k, "time")].emplace_back(trajectory.number(k, "s"), trajectory.number(k, "speed"));
   }
   // Each step's speed profile on 1 m bins, linear between consecutive cars, mean removed.
   const int bins = static_cast<int>(perimeter);

@@ -40,16 +40,13 @@ struct RunOutputs {
 
 RunOutputs readRun(const std::filesystem::path& out) {
   RunOutputs run;
-  std::istringstream in(readFile(out / "trajectories.csv"));
-  std::string line;
-  std::getline(in, line);
-  while (std::getline(in, line)) {
-    const std::vector<std::string> c = jamlab::csvCells(line);
+  const CsvTable table(out / "trajectories.csv");
+  for (std::size_t k = 0; k < table.size(); ++k) {
     // Empty cells (no D without a damper; no gap, leader or leader speed without a leader in the plant).
-    auto number = [](const std::string& cell, double empty) { return cell.empty() ? empty : std::stod(cell); };
-    run.rows.push_back({std::stod(c[0]), std::stod(c[8]), number(c[12], 0.0), number(c[13], std::nan("")),
-                        number(c[15], std::nan("")), std::stod(c[16]), std::stoi(c[1]), std::stoi(c[10]),
-                        c[14].empty() ? -1 : std::stoi(c[14]), c[11]});
+    run.rows.push_back({table.number(k, "time"), table.number(k, "speed"), table.number(k, "D", 0.0),
+                        table.number(k, "gap", std::nan("")), table.number(k, "leader_speed", std::nan("")),
+                        table.number(k, "command"), table.integer(k, "robot"), table.integer(k, "mode"),
+                        table.integer(k, "leader", -1), table.text(k, "damper")});
   }
   for (const Row& r : run.rows) run.by_robot[r.robot][std::lround(r.time)] = &r;
   run.results = nlohmann::json::parse(readFile(out / "summary.json"))["results"];

@@ -64,19 +64,13 @@ TEST_P(UserRing, RunsUnderTheControlWithTheLengthsOfTheNet) {
   // Robots drive the junction lanes: SUMO runs with internal links.
   EXPECT_EQ(readFile(out / "circuit.sumocfg").find("no-internal-links"), std::string::npos);
 
-  std::stringstream rows(readFile(out / "trajectories.csv"));
-  std::string line;
-  std::getline(rows, line);
-  const std::vector<std::string> header = csvCells(line);
-  ASSERT_EQ(header[3], "s");
-  ASSERT_EQ(header[7], "edge");
+  const CsvTable trajectory(out / "trajectories.csv");
   std::map<std::string, int> seen;
   double worst = 0.0;
-  while (std::getline(rows, line)) {
-    const std::vector<std::string> cells = csvCells(line);
-    const double s = std::stod(cells[3]);
-    const std::string& edge = cells[7];
-    ASSERT_TRUE(kOffsets.count(edge)) << line;
+  for (std::size_t k = 0; k < trajectory.size(); ++k) {
+    const double s = trajectory.number(k, "s");
+    const std::string& edge = trajectory.text(k, "edge");
+    ASSERT_TRUE(kOffsets.count(edge)) << "row " << k << ": " << edge;
     ++seen[edge];
     ASSERT_GE(s, 0.0);
     ASSERT_LT(s, kPerimeter);
@@ -106,16 +100,12 @@ TEST(UserRingPlacement, RobotsStartOnEdgesOnly) {
   writeFile(dir / "dense.toml", "[circuit]\nnet = \"ring.net.xml\"\nrobots = 90\nlaps = 1\n[output]\ntrajectory_until = 0\n");
   const Outcome dense = runJamlab(dir, "run " + (dir / "dense.toml").string() + " --out " + (dir / "dense").string());
   ASSERT_EQ(dense.status, 0) << dense.stderr_text;
-  std::stringstream rows(readFile(dir / "dense" / "trajectories.csv"));
-  std::string line;
-  std::getline(rows, line);
-  int robots = 0;
-  while (std::getline(rows, line)) {
-    ++robots;
-    EXPECT_NE(csvCells(line)[7][0], ':') << line;
-    EXPECT_GE(std::stod(csvCells(line)[13]), 3.0 - 1e-9) << line;  // gap at least d_min
+  const CsvTable trajectory(dir / "dense" / "trajectories.csv");
+  for (std::size_t k = 0; k < trajectory.size(); ++k) {
+    EXPECT_NE(trajectory.text(k, "edge")[0], ':') << "robot " << trajectory.text(k, "robot");
+    EXPECT_GE(trajectory.number(k, "gap"), 3.0 - 1e-9) << "robot " << trajectory.text(k, "robot");  // gap at least d_min
   }
-  EXPECT_EQ(robots, 90);
+  EXPECT_EQ(trajectory.size(), 90u);
 
   writeFile(dir / "list.toml",
             "[circuit]\nnet = \"ring.net.xml\"\nrobots = 2\nplacement = \"list\"\npositions = [0.0, 101.0]\n");
@@ -170,12 +160,9 @@ TEST(UserRingAgainstSumo, LoopPositionsMatchSumosFcdOutput) {
 
   // trajectory: (time, robot) -> s
   std::map<std::pair<std::string, int>, double> s_of;
-  std::stringstream rows(readFile(out / "trajectories.csv"));
-  std::string line;
-  std::getline(rows, line);
-  while (std::getline(rows, line)) {
-    const std::vector<std::string> cells = csvCells(line);
-    s_of[{cells[0], std::stoi(cells[1])}] = std::stod(cells[3]);
+  const CsvTable trajectory(out / "trajectories.csv");
+  for (std::size_t k = 0; k < trajectory.size(); ++k) {
+    s_of[{trajectory.text(k, "time"), trajectory.integer(k, "robot")}] = trajectory.number(k, "s");
   }
   // fcd: <timestep time="T"> then <vehicle id="rK" ... pos="P" lane="L" .../>, T our time.
   const std::regex timestep(R"re(<timestep time="([0-9.]+)")re");

@@ -51,21 +51,16 @@ struct Row {
   double stickiness, gap;  // NaN where the cell is empty
 };
 
-double cellOrNan(const std::string& cell) { return cell.empty() ? std::nan("") : std::stod(cell); }
-
 std::vector<Row> readTrajectory(const std::filesystem::path& path) {
-  std::istringstream in(readFile(path));
-  std::string line;
-  std::getline(in, line);
-  EXPECT_EQ(line + "\n", output::TrajectoryWriter::kHeader);
+  const CsvTable table(path);
+  EXPECT_EQ(table.header() + "\n", output::TrajectoryWriter::kHeader);
   std::vector<Row> rows;
-  while (std::getline(in, line)) {
-    const std::vector<std::string> cells = jamlab::csvCells(line);
-    EXPECT_EQ(cells.size(), 17u) << line;
-    rows.push_back({std::stod(cells[0]), std::stod(cells[3]), std::stod(cells[4]), std::stod(cells[8]),
-                    std::stod(cells[16]), std::stoi(cells[1]), std::stoi(cells[2]),
-                    cells[10].empty() ? 0 : std::stoi(cells[10]), cells[11], cellOrNan(cells[12]),
-                    cellOrNan(cells[13])});
+  for (std::size_t k = 0; k < table.size(); ++k) {
+    EXPECT_EQ(table.cells(k).size(), 17u) << k;
+    rows.push_back({table.number(k, "time"), table.number(k, "s"), table.number(k, "distance"),
+                    table.number(k, "speed"), table.number(k, "command"), table.integer(k, "robot"),
+                    table.integer(k, "lap"), table.integer(k, "mode", 0), table.text(k, "damper"),
+                    table.number(k, "D", std::nan("")), table.number(k, "gap", std::nan(""))});
   }
   return rows;
 }

@@ -7,7 +7,6 @@
 
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <set>
 #include <sstream>
@@ -35,17 +34,13 @@ struct Row {
 };
 
 std::vector<Row> readRows(const std::filesystem::path& csv, std::string& header) {
-  std::ifstream in(csv);
-  std::getline(in, header);
-  const std::map<std::string, std::size_t> column = jamlab::testing::columnsOf(header);
+  const CsvTable table(csv);
+  header = table.header();
   std::vector<Row> rows;
-  std::string line;
-  while (std::getline(in, line)) {
-    const auto c = jamlab::csvCells(line);
-    const std::string& gap = c.at(column.at("gap"));
-    rows.push_back({std::stod(c.at(column.at("time"))), std::stoi(c.at(column.at("robot"))),
-                    std::stod(c.at(column.at("speed"))), gap.empty() ? INFINITY : std::stod(gap),
-                    c.at(column.at("command")), c.at(column.at("mode")), c.at(column.at("group"))});
+  for (std::size_t k = 0; k < table.size(); ++k) {
+    rows.push_back({table.number(k, "time"), table.integer(k, "robot"), table.number(k, "speed"),
+                    table.number(k, "gap", INFINITY), table.text(k, "command"), table.text(k, "mode"),
+                    table.text(k, "group")});
   }
   return rows;
 }

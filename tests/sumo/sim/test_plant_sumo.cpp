@@ -53,19 +53,16 @@ struct TaskRecord {
 
 std::vector<TaskRecord> readTasks(const std::filesystem::path& path) {
   std::vector<TaskRecord> tasks;
-  std::istringstream in(readFile(path));
-  std::string line;
-  std::getline(in, line);
-  EXPECT_EQ(line, "task,robot,stations,station_dwells,discharge_dwell,initial_dwell,assigned_at,discharged_at");
-  while (std::getline(in, line)) {
-    const auto cells = jamlab::csvCells(line);
-    EXPECT_EQ(cells.size(), 8u) << line;
-    TaskRecord t{std::stoi(cells[0]), std::stoi(cells[1]), {}, {}, std::stod(cells[4]), std::stod(cells[5]),
-                 std::stod(cells[6]), std::stod(cells[7])};
-    for (const auto& s : splitOn(cells[2], ' ')) {
+  const CsvTable table(path);
+  EXPECT_EQ(table.header(), "task,robot,stations,station_dwells,discharge_dwell,initial_dwell,assigned_at,discharged_at");
+  for (std::size_t k = 0; k < table.size(); ++k) {
+    EXPECT_EQ(table.cells(k).size(), 8u) << k;
+    TaskRecord t{table.integer(k, "task"), table.integer(k, "robot"), {}, {}, table.number(k, "discharge_dwell"),
+                 table.number(k, "initial_dwell"), table.number(k, "assigned_at"), table.number(k, "discharged_at")};
+    for (const auto& s : splitOn(table.text(k, "stations"), ' ')) {
       if (!s.empty()) t.stations.push_back(std::stoi(s));
     }
-    for (const auto& s : splitOn(cells[3], ' ')) {
+    for (const auto& s : splitOn(table.text(k, "station_dwells"), ' ')) {
       if (!s.empty()) t.dwell.push_back(std::stod(s));
     }
     tasks.push_back(t);
@@ -123,12 +120,9 @@ TEST_P(PlantPerControl, EveryProductDischargedEveryStationVisitedWithItsFullDwel
 
   // Route choice: a task with no station on a side bypasses it on the passing lane.
   std::map<int, std::vector<std::pair<double, std::string>>> edges_by_robot;
-  std::istringstream in(readFile(out / "trajectories.csv"));
-  std::string line;
-  std::getline(in, line);
-  while (std::getline(in, line)) {
-    const auto cells = jamlab::csvCells(line);
-    edges_by_robot[std::stoi(cells[1])].emplace_back(std::stod(cells[0]), cells[7]);
+  const CsvTable trajectory(out / "trajectories.csv");
+  for (std::size_t k = 0; k < trajectory.size(); ++k) {
+    edges_by_robot[trajectory.integer(k, "robot")].emplace_back(trajectory.number(k, "time"), trajectory.text(k, "edge"));
   }
   int bypasses = 0;
   for (const TaskRecord& t : tasks) {
@@ -192,14 +186,12 @@ struct PlantRow {
 
 std::vector<PlantRow> readPlantTrajectory(const std::filesystem::path& path) {
   std::vector<PlantRow> rows;
-  std::istringstream in(readFile(path));
-  std::string line;
-  std::getline(in, line);
-  while (std::getline(in, line)) {
-    const auto c = jamlab::csvCells(line);
-    rows.push_back({std::stod(c[0]), std::stod(c[3]), std::stod(c[8]), c[13].empty() ? std::nan("") : std::stod(c[13]),
-                    std::stod(c[16]), std::stoi(c[1]), c[10].empty() ? 0 : std::stoi(c[10]),
-                    c[14].empty() ? -1 : std::stoi(c[14]), std::stoi(c[2]), c[7]});
+  const CsvTable table(path);
+  for (std::size_t k = 0; k < table.size(); ++k) {
+    rows.push_back({table.number(k, "time"), table.number(k, "s"), table.number(k, "speed"),
+                    table.number(k, "gap", std::nan("")), table.number(k, "command"), table.integer(k, "robot"),
+                    table.integer(k, "mode", 0),
+                    table.integer(k, "leader", -1), table.integer(k, "lap"), table.text(k, "edge")});
   }
   return rows;
 }

@@ -59,21 +59,21 @@ TEST_P(SumoModel, TrajectoryAgreesWithSumosFcdOutput) {
   EXPECT_NE(readFile(dir / "run" / "circuit.rou.xml").find("carFollowModel=\"" + GetParam() + "\""), std::string::npos);
 
   const auto fcd = readFcd(dir / "run" / "fcd.xml");
-  std::istringstream in(readFile(dir / "run" / "trajectories.csv"));
-  std::string line;
-  std::getline(in, line);
+  const CsvTable trajectory(dir / "run" / "trajectories.csv");
   std::size_t compared = 0;
   double worst_s = 0.0, worst_speed = 0.0;
-  while (std::getline(in, line)) {
-    const std::vector<std::string> cells = jamlab::csvCells(line);
-    ASSERT_EQ(cells.size(), 17u) << line;
-    EXPECT_EQ(cells[10] + cells[11] + cells[12] + cells[16], "") << "mode, damper, D and command are ours only: " << line;
-    const auto it = fcd.find({std::stod(cells[0]), std::stoi(cells[1])});
-    ASSERT_NE(it, fcd.end()) << line;
-    double ds = std::abs(std::stod(cells[3]) - it->second.s);
+  for (std::size_t k = 0; k < trajectory.size(); ++k) {
+    ASSERT_EQ(trajectory.cells(k).size(), 17u) << k;
+    EXPECT_EQ(trajectory.text(k, "mode") + trajectory.text(k, "damper") + trajectory.text(k, "D") +
+                  trajectory.text(k, "command"),
+              "")
+        << "mode, damper, D and command are ours only: row " << k;
+    const auto it = fcd.find({trajectory.number(k, "time"), trajectory.integer(k, "robot")});
+    ASSERT_NE(it, fcd.end()) << k;
+    double ds = std::abs(trajectory.number(k, "s") - it->second.s);
     ds = std::min(ds, 120.0 - ds);  // across the wrap
     worst_s = std::max(worst_s, ds);
-    worst_speed = std::max(worst_speed, std::abs(std::stod(cells[8]) - it->second.speed));
+    worst_speed = std::max(worst_speed, std::abs(trajectory.number(k, "speed") - it->second.speed));
     ++compared;
   }
   EXPECT_GT(compared, 20u * 100u);
@@ -129,14 +129,11 @@ TEST(SumoModelPerturbation, BrakesTheRobotThenHandsItBack) {
   ASSERT_EQ(run.status, 0) << run.stderr_text;
   std::map<double, double> speed;  // robot 0's, by time
   std::map<double, std::string> command;
-  std::istringstream in(readFile(dir / "run" / "trajectories.csv"));
-  std::string line;
-  std::getline(in, line);
-  for (; std::getline(in, line);) {
-    const std::vector<std::string> cells = jamlab::csvCells(line);
-    if (cells[1] != "0") continue;
-    speed[std::stod(cells[0])] = std::stod(cells[8]);
-    command[std::stod(cells[0])] = cells.size() > 16 ? cells[16] : "";
+  const CsvTable trajectory(dir / "run" / "trajectories.csv");
+  for (std::size_t k = 0; k < trajectory.size(); ++k) {
+    if (trajectory.text(k, "robot") != "0") continue;
+    speed[trajectory.number(k, "time")] = trajectory.number(k, "speed");
+    command[trajectory.number(k, "time")] = trajectory.text(k, "command");
   }
   ASSERT_GT(speed.at(60.0), 1.0);
   // Commanded at 60..69 s, driven a step later: at most b = 4.5 m/s² less each step, to a stop.

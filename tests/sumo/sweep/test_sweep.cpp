@@ -91,21 +91,19 @@ TEST(Sweep, ResultsCarryTheJamMetricsAndWallTime) {
   writeFile(dir / "sweep.toml",
             "experiment = \"base.toml\"\n[[vary]]\nkey = \"control\"\nvalues = [\"previous\", \"acc2\"]\n");
   ASSERT_EQ(runSweep(dir, "out"), 0);
-  const std::string csv = readFile(dir / "out" / "results.csv");
-  EXPECT_EQ(csv.substr(0, csv.find('\n')),
+  const CsvTable table(dir / "out" / "results.csv");
+  EXPECT_EQ(table.header(),
             "control,status,circulating_time,mean_velocity,stopped_fraction,stop_events,collisions,teleports,steps,"
             "jam_metrics.jam_present,jam_metrics.jam_front_speed,jam_metrics.jam_front_speed_kmh,"
             "jam_metrics.jammed_fraction,jam_metrics.speed_stddev,jam_metrics.mean_speed,jam_metrics.stop_events,"
             "jam_metrics.braking_events,jam_metrics.throughput,jam_metrics.density,jam_metrics.flow,wall_time,error,run");
-  const std::vector<std::string> header = csvCells(csv.substr(0, csv.find('\n')));
-  for (const std::string control : {"previous", "acc2"}) {
-    const auto row_start = csv.find("\n" + control + ",completed,") + 1;
-    ASSERT_NE(row_start, 0u) << csv;
-    const std::vector<std::string> row = csvCells(csv.substr(row_start, csv.find('\n', row_start) - row_start));
-    ASSERT_EQ(row.size(), header.size());
-    const auto cell = [&](const std::string& name) {
-      return row[static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin())];
-    };
+  ASSERT_EQ(table.size(), 2u);
+  for (std::size_t k = 0; k < table.size(); ++k) {
+    const std::string control = table.text(k, "control");
+    EXPECT_EQ(control, k == 0 ? "previous" : "acc2");  // the cross product's order
+    EXPECT_EQ(table.text(k, "status"), "completed");
+    ASSERT_EQ(table.cells(k).size(), table.columns());
+    const auto cell = [&](const std::string& name) { return table.text(k, name); };
     const auto results =
         nlohmann::json::parse(readFile(dir / "out" / "runs" / ("control=" + control) / "summary.json"))["results"];
     for (const std::string key : {"jam_present", "jam_front_speed", "jammed_fraction", "speed_stddev", "stop_events"}) {
@@ -277,14 +275,9 @@ TEST(Sweep, CollectCountsStaleRunsAsMissing) {
   const std::string err = readFile(dir / "collect.err");
   EXPECT_NE(err.find("4 runs missing: stale (configuration changed: circuit.laps); running the sweep redoes it\n"), std::string::npos) << err;
   EXPECT_NE(err.find("4 runs, 0 completed, 0 failed, 4 missing"), std::string::npos) << err;
-  const std::string results = readFile(dir / "out" / "results.csv");
-  std::size_t rows = 0;
-  for (std::size_t at = results.find('\n'); at + 1 < results.size(); at = results.find('\n', at + 1)) {
-    const std::string row = results.substr(at + 1, results.find('\n', at + 1) - at - 1);
-    EXPECT_EQ(csvCells(row)[2], "missing") << results;
-    ++rows;
-  }
-  EXPECT_EQ(rows, 4u) << results;
+  const CsvTable results(dir / "out" / "results.csv");
+  for (std::size_t k = 0; k < results.size(); ++k) EXPECT_EQ(results.text(k, "status"), "missing") << k;
+  EXPECT_EQ(results.size(), 4u);
   EXPECT_TRUE(std::filesystem::exists(dir / "out" / "runs" / "control=acc2_robots=5" / "summary.json"))
       << "collecting removes nothing";
 }
