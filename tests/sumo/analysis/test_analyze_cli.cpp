@@ -8,6 +8,7 @@
 #include <functional>
 
 #include "support/jamlab_binary.hpp"
+#include "support/summary.hpp"
 
 namespace jamlab {
 namespace {
@@ -25,7 +26,7 @@ TEST(AnalyzeCli, AJamSeededByADelayIsFoundMovingUpstream) {
             "[perturbation]\nrobot = 0\nstart = 100.0\nduration = 10.0\n[output]\ntrajectory_until = 1000.0\n");
   ASSERT_EQ(jamlab(dir, "run " + (dir / "exp.toml").string() + " --out " + (dir / "run").string()), 0)
       << readFile(dir / "stderr");
-  const auto summary = nlohmann::json::parse(readFile(dir / "run" / "summary.json"));
+  const auto summary = readRunSummary(dir / "run");
   const auto& jam = summary["results"]["jam_metrics"];
   EXPECT_TRUE(jam["jam_present"].get<bool>());
   EXPECT_LT(jam["jam_front_speed"].get<double>(), -0.1);
@@ -52,7 +53,7 @@ TEST(AnalyzeCli, TheRunsJamDefinitionHoldsUnlessTheCommandLineSaysOtherwise) {
             "[jam]\nmin_duration = 5000.0\n");
   ASSERT_EQ(jamlab(dir, "run " + (dir / "exp.toml").string() + " --out " + (dir / "run").string()), 0)
       << readFile(dir / "stderr");
-  const auto summary = nlohmann::json::parse(readFile(dir / "run" / "summary.json"));
+  const auto summary = readRunSummary(dir / "run");
   EXPECT_EQ(summary["configuration"]["jam"]["min_duration"], 5000.0);
   EXPECT_FALSE(summary["results"]["jam_metrics"]["jam_present"].get<bool>());
 

@@ -13,6 +13,7 @@
 
 #include "support/csv.hpp"
 #include "support/jamlab_binary.hpp"
+#include "support/summary.hpp"
 
 namespace jamlab {
 namespace {
@@ -79,7 +80,7 @@ TEST(JamMetricsOnSumo, KraussRingFrontSpeedAgreesWithTheSpeedProfilesShift) {
                                         " --set circuit.robots=25 --set duration=1000 --set seed=" + seed +
                                         " --out " + out.string());
     ASSERT_EQ(run.status, 0) << run.stderr_text;
-    const auto jam = nlohmann::json::parse(readFile(out / "summary.json"))["results"]["jam_metrics"];
+    const auto jam = readRunSummary(out)["results"]["jam_metrics"];
     ASSERT_TRUE(jam["jam_present"].get<bool>()) << seed;
     const double independent = waveSpeedByCorrelation(out / "trajectories.csv", 245.0);
     EXPECT_LT(independent, -3.0) << seed;

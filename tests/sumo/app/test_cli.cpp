@@ -9,6 +9,7 @@
 #include <cstdlib>
 
 #include "support/jamlab_binary.hpp"
+#include "support/summary.hpp"
 
 namespace jamlab {
 namespace {
@@ -45,7 +46,7 @@ TEST(Cli, RerunReplacesTheEarlierRunAndAFileAtOutIsBadInput) {
   ASSERT_EQ(runJamlab(dir, run + " --set circuit.laps=2").status, 0);
   EXPECT_FALSE(std::filesystem::exists(dir / "run" / "left-by-the-first-run"));
   EXPECT_FALSE(std::filesystem::exists(dir / "run.partial"));
-  EXPECT_EQ(nlohmann::json::parse(readFile(dir / "run" / "summary.json"))["results"]["laps"]["min"], 2);
+  EXPECT_EQ(readRunSummary(dir / "run")["results"]["laps"]["min"], 2);
 
   writeFile(dir / "a-file", "keep me\n");
   const Outcome o = runJamlab(dir, "run " + (dir / "exp.toml").string() + " --out " + (dir / "a-file").string());
@@ -66,7 +67,7 @@ TEST(Cli, RunWritesTrajectorySummaryAndSumoFiles) {
   for (const char* name : {"trajectories.csv", "summary.json", "circuit.sumocfg", "circuit.net.xml", "circuit.rou.xml"}) {
     EXPECT_TRUE(std::filesystem::exists(out / name)) << name;
   }
-  const auto summary = nlohmann::json::parse(readFile(out / "summary.json"));
+  const auto summary = readRunSummary(out);
   EXPECT_EQ(summary["configuration"]["control"], "acc2");
   EXPECT_EQ(summary["configuration"]["circuit"]["robots"], 6);
   EXPECT_EQ(summary["results"]["collisions"], 0);
@@ -88,7 +89,7 @@ TEST(Cli, ARunCutByItsDurationHasNoCirculatingTime) {
   const auto out = dir / "run";
   const Outcome o = runJamlab(dir, "run " + (dir / "exp.toml").string() + " --out " + out.string());
   ASSERT_EQ(o.status, 0) << o.stderr_text;
-  const auto results = nlohmann::json::parse(readFile(out / "summary.json"))["results"];
+  const auto results = readRunSummary(out)["results"];
   EXPECT_TRUE(results["circulating_time"].is_null()) << results.dump();
   EXPECT_EQ(results["cut_at"], 120.0);
   const int min_laps = results["laps"]["min"].get<int>();
@@ -121,7 +122,7 @@ TEST(Cli, SameSeedGivesTheSameOutputsBarWallTime) {
   auto run = [&](const std::string& name) {
     const Outcome o = runJamlab(dir, "run " + file.string() + " --out " + (dir / name).string());
     EXPECT_EQ(o.status, 0) << o.stderr_text;
-    auto summary = nlohmann::json::parse(readFile(dir / name / "summary.json"));
+    auto summary = readRunSummary(dir / name);
     EXPECT_GT(summary["results"]["wall_time"].get<double>(), 0.0);
     summary["results"].erase("wall_time");
     return std::make_pair(readFile(dir / name / "trajectories.csv"), summary.dump());

@@ -20,12 +20,14 @@
 #include <vector>
 
 #include "support/files.hpp"
+#include "support/summary.hpp"
 
 namespace jamlab {
 namespace {
 
 namespace fs = std::filesystem;
 using jamlab::testing::readFile;
+using jamlab::testing::readRunSummary;
 using jamlab::testing::ScratchDirectory;
 using jamlab::testing::writeFile;
 
@@ -147,7 +149,7 @@ TEST_P(RunCrashes, SayHowWhenAndInWhichLawAndTheNextRunReplacesThePartialDirecto
   EXPECT_EQ(WEXITSTATUS(clean.wait_status), 0) << clean.stderr_text;
   EXPECT_FALSE(fs::exists(dir / "run.partial"));
   EXPECT_FALSE(fs::exists(dir / "run" / "unfinished.txt"));
-  EXPECT_EQ(nlohmann::json::parse(readFile(dir / "run" / "summary.json"))["results"]["status"], "completed");
+  EXPECT_EQ(readRunSummary(dir / "run")["results"]["status"], "completed");
 }
 
 INSTANTIATE_TEST_SUITE_P(Faults, RunCrashes, ::testing::ValuesIn(kCrashes), caseName);

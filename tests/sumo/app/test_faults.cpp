@@ -20,6 +20,7 @@
 
 #include "app/run_experiment.hpp"
 #include "support/jamlab_binary.hpp"
+#include "support/summary.hpp"
 #include "config/experiment.hpp"
 
 extern char** environ;
@@ -31,7 +32,7 @@ namespace fs = std::filesystem;
 using namespace jamlab::testing;
 
 nlohmann::json summaryResults(const fs::path& run) {
-  return nlohmann::json::parse(readFile(run / "summary.json"))["results"];
+  return readRunSummary(run)["results"];
 }
 
 std::string lastLine(const std::string& text) {

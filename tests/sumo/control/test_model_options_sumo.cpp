@@ -16,6 +16,7 @@
 
 #include "support/csv.hpp"
 #include "support/jamlab_binary.hpp"
+#include "support/summary.hpp"
 
 namespace jamlab {
 namespace {
@@ -49,7 +50,7 @@ RunOutputs readRun(const std::filesystem::path& out) {
                         table.integer(k, "leader", -1), table.text(k, "damper")});
   }
   for (const Row& r : run.rows) run.by_robot[r.robot][std::lround(r.time)] = &r;
-  run.results = nlohmann::json::parse(readFile(out / "summary.json"))["results"];
+  run.results = readRunSummary(out)["results"];
   return run;
 }
 
@@ -321,7 +322,7 @@ TEST(ModelOptions, InsertPlacementFailsOnceTheOthersAreDoneIfARobotCannotEnter) 
             std::string::npos)
       << outcome.stderr_text;
   EXPECT_NE(outcome.stderr_text.find("circuit.insert_gap = 5.9 m was not free"), std::string::npos) << outcome.stderr_text;
-  const auto summary = nlohmann::json::parse(readFile(out / "summary.json"));
+  const auto summary = readRunSummary(out);
   EXPECT_EQ(summary["results"]["status"], "failed");
   EXPECT_LT(summary["results"]["steps"].get<long>(), 10000) << "failed once the others were done, not at max_time";
 }

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "support/jamlab_binary.hpp"
+#include "support/summary.hpp"
 
 namespace {
 
@@ -37,7 +38,7 @@ TEST_P(PythonLawRing, CompletesItsLapsWithoutCollisionAndRepeatsByteForByte) {
                                 std::to_string(c.laps) + " " + c.overrides + " --out ";
   const auto first = runJamlab(dir, arguments + (dir / "first").string());
   ASSERT_EQ(first.status, 0) << first.stderr_text;
-  const auto summary = nlohmann::json::parse(readFile(dir / "first" / "summary.json"));
+  const auto summary = readRunSummary(dir / "first");
   const auto& results = summary["results"];
   EXPECT_EQ(results["status"], "completed");
   EXPECT_EQ(results["collisions"], 0);
@@ -71,7 +72,7 @@ TEST(PythonLawRun, FollowerStopperDrivesTheRingAtItsTargetSpeed) {
                                       "follower_stopper.py:FollowerStopper --set law.v_des=6 --set sumo.sigma=0 "
                                       "--set circuit.laps=3 --out " + (dir / "run").string());
   ASSERT_EQ(run.status, 0) << run.stderr_text;
-  const auto results = nlohmann::json::parse(readFile(dir / "run" / "summary.json"))["results"];
+  const auto results = readRunSummary(dir / "run")["results"];
   EXPECT_LE(results["mean_velocity"].get<double>(), 6.0 + 1e-9);
   EXPECT_GT(results["mean_velocity"].get<double>(), 5.0);
 }
@@ -113,7 +114,7 @@ TEST(PythonLawRun, ADecisionThatRaisesMidRunFailsTheRunWithThePythonError) {
   const std::string error = "python law python:" + (dir / "law.py").string() +
                             ":Law: decide() at t = 5 s: raised KeyError: 'lost' (law.py, line 6, in decide)";
   EXPECT_NE(run.stderr_text.find("jamlab: run failed: " + error), std::string::npos) << run.stderr_text;
-  const auto summary = nlohmann::json::parse(readFile(dir / "run" / "summary.json"));
+  const auto summary = readRunSummary(dir / "run");
   EXPECT_EQ(summary["results"]["status"], "failed");
   EXPECT_EQ(summary["results"]["error"], error);
 }

@@ -22,6 +22,7 @@
 
 #include "support/csv.hpp"
 #include "support/jamlab_binary.hpp"
+#include "support/summary.hpp"
 
 namespace jamlab {
 namespace {
@@ -56,7 +57,7 @@ TEST_P(UserRing, RunsUnderTheControlWithTheLengthsOfTheNet) {
   const Outcome o = runJamlab(dir, "run " + (dir / "exp.toml").string() + " --out " + out.string());
   ASSERT_EQ(o.status, 0) << o.stderr_text;
   EXPECT_EQ(o.stderr_text, "");  // not a terminal: no progress line
-  const auto summary = nlohmann::json::parse(readFile(out / "summary.json"));
+  const auto summary = readRunSummary(out);
   EXPECT_EQ(summary["configuration"]["circuit"]["perimeter"].get<double>(), kPerimeter);
   EXPECT_EQ(summary["configuration"]["circuit"]["edges"], nlohmann::json({"ab", "bc", "cd", "de", "ea"}));
   EXPECT_EQ(summary["results"]["collisions"], 0);
@@ -144,7 +145,7 @@ TEST(UserRingSpeedRule, JunctionLanesSlowerThanTheSpeedLimitAreRefused) {
   ASSERT_EQ(std::system(unlimited.c_str()), 0) << readFile(dir / "netconvert.out");
   const Outcome runs = runJamlab(dir, "run " + (dir / "fast.toml").string() + " --out " + (dir / "fast").string());
   ASSERT_EQ(runs.status, 0) << runs.stderr_text;
-  EXPECT_EQ(nlohmann::json::parse(readFile(dir / "fast" / "summary.json"))["results"]["laps"]["min"], 1);
+  EXPECT_EQ(readRunSummary(dir / "fast")["results"]["laps"]["min"], 1);
 }
 
 // SUMO's own fcd output places every robot on the lane and position that jamlab's loop

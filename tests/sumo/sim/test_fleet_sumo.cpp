@@ -15,6 +15,7 @@
 
 #include "support/csv.hpp"
 #include "support/jamlab_binary.hpp"
+#include "support/summary.hpp"
 
 namespace jamlab {
 namespace {
@@ -68,7 +69,7 @@ TEST(FleetSumo, TheOneAvRingWavesBeforeTheSwitchAndTheAvTakesOverAfterIt) {
   ASSERT_EQ(outcome.status, 0) << outcome.stderr_text;
   EXPECT_NE(outcome.stdout_text.find("fleets human x21 sumo:EIDM, av x1 sumo:IDM then acc2"), std::string::npos)
       << outcome.stdout_text;
-  const auto summary = nlohmann::json::parse(readFile(run / "summary.json"));
+  const auto summary = readRunSummary(run);
   const auto& results = summary["results"];
   EXPECT_EQ(results["status"], "completed");
   EXPECT_EQ(results["collisions"], 0);
@@ -126,7 +127,7 @@ TEST(FleetSumo, FollowerStopperDissipatesTheWave) {
                                           "--set fleet.av.control=plugin:" + JAMLAB_FOLLOWER_STOPPER + " --out " +
                                           run.string());
   ASSERT_EQ(outcome.status, 0) << outcome.stderr_text;
-  const auto summary = nlohmann::json::parse(readFile(run / "summary.json"));
+  const auto summary = readRunSummary(run);
   EXPECT_EQ(summary["results"]["collisions"], 0);
   std::string header;
   const std::vector<Row> rows = readRows(run / "trajectories.csv", header);
@@ -160,7 +161,7 @@ TEST(FleetSumo, ALawBrakingHarderThanItsCarWarnsAndMaxDecelerationBoundsIt) {
   ASSERT_EQ(free.status, 0) << free.stderr_text;
   const std::string warning = "a law braked harder than robot.braking_rate in ";
   EXPECT_NE(free.stderr_text.find("jamlab: warning: " + warning), std::string::npos) << free.stderr_text;
-  const auto free_summary = nlohmann::json::parse(readFile(dir / "free" / "summary.json"));
+  const auto free_summary = readRunSummary(dir / "free");
   ASSERT_EQ(free_summary["results"]["warnings"].size(), 1u) << free_summary["results"]["warnings"].dump();
   EXPECT_EQ(free_summary["results"]["warnings"][0].get<std::string>().rfind(warning, 0), 0u);
   std::string header;
@@ -169,7 +170,7 @@ TEST(FleetSumo, ALawBrakingHarderThanItsCarWarnsAndMaxDecelerationBoundsIt) {
   const auto bounded = runJamlab(dir, run + (dir / "bounded").string() + " --set fleet.av.robot.max_deceleration=4.5");
   ASSERT_EQ(bounded.status, 0) << bounded.stderr_text;
   EXPECT_EQ(bounded.stderr_text.find(warning), std::string::npos) << bounded.stderr_text;
-  const auto summary = nlohmann::json::parse(readFile(dir / "bounded" / "summary.json"));
+  const auto summary = readRunSummary(dir / "bounded");
   EXPECT_TRUE(summary["results"]["warnings"].empty()) << summary["results"]["warnings"].dump();
   EXPECT_EQ(summary["configuration"]["fleet"][1]["robot"]["max_deceleration"], 4.5);
   EXPECT_EQ(summary["results"]["collisions"], 0);
@@ -199,7 +200,7 @@ TEST(FleetSumo, ALawGroupApartOnTheRingDrivesOnlyItsVehicles) {
       EXPECT_EQ(r.command.empty(), !robot) << "robot " << r.robot << " at " << r.time;
     }
   }
-  const auto summary = nlohmann::json::parse(readFile(run / "summary.json"));
+  const auto summary = readRunSummary(run);
   EXPECT_EQ(summary["results"]["collisions"], 0);
   EXPECT_EQ(summary["configuration"]["fleet"][1]["indices"], nlohmann::json::array({0, 11}));
 }
@@ -211,7 +212,7 @@ TEST(FleetSumo, TheConfigurationAndThePlotSayWhatDroveEachGroup) {
   const auto run = dir / "run";
   const auto outcome = runJamlab(dir, "run " + kPreset + " --set duration=20 --out " + run.string());
   ASSERT_EQ(outcome.status, 0) << outcome.stderr_text;
-  const auto configuration = nlohmann::json::parse(readFile(run / "summary.json"))["configuration"];
+  const auto configuration = readRunSummary(run)["configuration"];
   EXPECT_FALSE(configuration.contains("control")) << configuration.dump();
   EXPECT_FALSE(configuration.contains("law"));
   EXPECT_EQ(configuration["fleet"][0]["control"], "sumo:EIDM");
@@ -253,7 +254,7 @@ TEST(FleetSumo, ATopLevelLawTableWarnsThatItDoesNothingWithFleets) {
   ASSERT_EQ(outcome.status, 0) << outcome.stderr_text;
   EXPECT_EQ(outcome.stderr_text, "jamlab: warning: law.v_des does nothing: with [[fleet]] groups a [law] table is each "
                                  "fleet's own (fleet.<name>.law.*)\n");
-  const auto summary = nlohmann::json::parse(readFile(dir / "run" / "summary.json"));
+  const auto summary = readRunSummary(dir / "run");
   EXPECT_FALSE(summary["configuration"]["fleet"][1].contains("law")) << summary["configuration"]["fleet"][1].dump();
 }
 

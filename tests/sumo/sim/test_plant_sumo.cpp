@@ -18,6 +18,7 @@
 
 #include "support/csv.hpp"
 #include "support/jamlab_binary.hpp"
+#include "support/summary.hpp"
 #include "plant/layout.hpp"
 
 namespace jamlab::plant {
@@ -81,7 +82,7 @@ TEST_P(PlantPerControl, EveryProductDischargedEveryStationVisitedWithItsFullDwel
   const auto run = runJamlab(dir, "run " + file.string() + " --out " + out.string());
   ASSERT_EQ(run.status, 0) << run.stderr_text;
 
-  const auto summary = nlohmann::json::parse(readFile(out / "summary.json"));
+  const auto summary = readRunSummary(out);
   const auto& results = summary["results"];
   EXPECT_EQ(results["products"], 24);
   EXPECT_EQ(results["collisions"], 0);
@@ -152,7 +153,7 @@ TEST(PlantRouteChoice, LightTasksUseThePassingLanes) {
   for (const char* edge : {",pass_right,", ",pass_bottom,", ",pass_left,", ",link_nw_in,"}) {
     EXPECT_NE(trajectory.find(edge), std::string::npos) << edge;
   }
-  const auto summary = nlohmann::json::parse(readFile(dir / "run" / "summary.json"));
+  const auto summary = readRunSummary(dir / "run");
   EXPECT_EQ(summary["results"]["collisions"], 0);
   EXPECT_EQ(summary["results"]["products"], 12);
 }
@@ -171,7 +172,7 @@ TEST(PlantDiverge, ARobotWhoseBackOverhangsTheDivergeIsSeenFromTheOtherBranch) {
                                                    "--set output.trajectory=false --out {}",
                                                    preset, control, seed, out));
     ASSERT_EQ(result.status, 0) << control << " " << result.stderr_text;
-    const auto summary = nlohmann::json::parse(readFile(dir / "run" / "summary.json"));
+    const auto summary = readRunSummary(dir / "run");
     EXPECT_EQ(summary["results"]["collisions"], 0) << control << " seed " << seed;
     EXPECT_EQ(summary["results"]["products"], 200) << control << " seed " << seed;
   }
@@ -205,7 +206,7 @@ std::filesystem::path runSmallPlant(const ScratchDirectory& dir, const std::stri
   const auto out = dir / name;
   const auto run = runJamlab(dir, "run " + file.string() + " " + overrides + " --out " + out.string());
   EXPECT_EQ(run.status, 0) << run.stderr_text;
-  const auto summary = nlohmann::json::parse(readFile(out / "summary.json"));
+  const auto summary = readRunSummary(out);
   EXPECT_EQ(summary["results"]["collisions"], 0) << overrides;
   EXPECT_EQ(summary["results"]["products"], 6) << overrides;
   return out;
@@ -315,7 +316,7 @@ TEST(PlantKernel, FleetsDriveTheirGroupsByTheirOwnLaws) {
   EXPECT_LE(fastest_slow, 0.9 + 1e-9);  // its own robot.speed_limit, reached
   EXPECT_GT(fastest_slow, 0.85);
   EXPECT_GT(fastest_fast, 2.0);  // the experiment's 2.1 m/s
-  const auto summary = nlohmann::json::parse(readFile(two / "summary.json"));
+  const auto summary = readRunSummary(two);
   EXPECT_EQ(summary["configuration"]["plant"]["robots"], 4);
   EXPECT_EQ(summary["configuration"]["fleet"][1]["control"], "acc2");
 }
@@ -328,7 +329,7 @@ TEST(PlantKernel, FleetsDriveTheirGroupsByTheirOwnLaws) {
 TEST(PlantKernel, EachFleetHasItsOwnResultsAndTheyAddUpToTheWhole) {
   ScratchDirectory dir;
   const auto results = [](const std::filesystem::path& run) {
-    return nlohmann::json::parse(readFile(run / "summary.json"))["results"];
+    return readRunSummary(run)["results"];
   };
   EXPECT_FALSE(results(runSmallPlant(dir, "plain", "")).contains("groups"));
 

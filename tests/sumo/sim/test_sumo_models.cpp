@@ -13,6 +13,7 @@
 
 #include "support/csv.hpp"
 #include "support/jamlab_binary.hpp"
+#include "support/summary.hpp"
 
 namespace jamlab {
 namespace {
@@ -52,7 +53,7 @@ TEST_P(SumoModel, TrajectoryAgreesWithSumosFcdOutput) {
   const auto run = runJamlab(dir, "run " + (dir / "exp.toml").string() + " --out " + (dir / "run").string());
   ASSERT_EQ(run.status, 0) << run.stderr_text;
 
-  const auto summary = nlohmann::json::parse(readFile(dir / "run" / "summary.json"));
+  const auto summary = readRunSummary(dir / "run");
   EXPECT_EQ(summary["configuration"]["control"], "sumo:" + GetParam());
   EXPECT_EQ(summary["results"]["collisions"], 0);
   EXPECT_GE(summary["results"]["laps"]["min"].get<int>(), 3);
@@ -91,7 +92,7 @@ TEST_P(SugiyamaPreset, TwentyTwoCarsCirculateSafely) {
   const auto run = runJamlab(dir, "run " + std::string(JAMLAB_SOURCE_DIR) + "/experiments/sugiyama-ring.toml --set control=" +
                                       GetParam() + " --set circuit.laps=2 --out " + (dir / "run").string());
   ASSERT_EQ(run.status, 0) << run.stderr_text;
-  const auto summary = nlohmann::json::parse(readFile(dir / "run" / "summary.json"));
+  const auto summary = readRunSummary(dir / "run");
   EXPECT_EQ(summary["configuration"]["circuit"]["robots"], 22);
   EXPECT_EQ(summary["configuration"]["circuit"]["perimeter"], 230.0);
   EXPECT_EQ(summary["results"]["collisions"], 0);
@@ -106,7 +107,7 @@ TEST(SugiyamaJam, KraussFormsAJamThatMovesUpstreamAtAboutTwentyKmPerHour) {
   const auto run = runJamlab(dir, "run " + std::string(JAMLAB_SOURCE_DIR) + "/experiments/sugiyama-ring.toml --out " +
                                       (dir / "run").string());
   ASSERT_EQ(run.status, 0) << run.stderr_text;
-  const auto jam = nlohmann::json::parse(readFile(dir / "run" / "summary.json"))["results"]["jam_metrics"];
+  const auto jam = readRunSummary(dir / "run")["results"]["jam_metrics"];
   EXPECT_TRUE(jam["jam_present"].get<bool>());
   const double front = jam["jam_front_speed_kmh"].get<double>();
   EXPECT_LT(front, -15.0);
@@ -160,7 +161,7 @@ TEST(SumoModelSigma, WhereSigmaDoesNothingTheRunSaysSo) {
   const std::string warning = "sumo.sigma = 0.5 does nothing: SUMO's IDM model has no driver imperfection (only Krauss "
                               "uses sigma); the run is noise-free";
   EXPECT_NE(idm.stderr_text.find("jamlab: warning: " + warning + "\n"), std::string::npos) << idm.stderr_text;
-  EXPECT_EQ(nlohmann::json::parse(readFile(dir / "IDM0.5" / "summary.json"))["results"]["warnings"],
+  EXPECT_EQ(readRunSummary(dir / "IDM0.5")["results"]["warnings"],
             nlohmann::json::array({warning}));
   ASSERT_EQ(run("sumo:IDM", "0.0").status, 0);
   EXPECT_EQ(readFile(dir / "IDM0.5" / "trajectories.csv"), readFile(dir / "IDM0.0" / "trajectories.csv"));
@@ -173,7 +174,7 @@ TEST(SumoModelSigma, WhereSigmaDoesNothingTheRunSaysSo) {
   const auto krauss = run("sumo:Krauss", "0.5");
   ASSERT_EQ(krauss.status, 0) << krauss.stderr_text;
   EXPECT_EQ(krauss.stderr_text.find("warning"), std::string::npos) << krauss.stderr_text;
-  EXPECT_TRUE(nlohmann::json::parse(readFile(dir / "Krauss0.5" / "summary.json"))["results"]["warnings"].empty());
+  EXPECT_TRUE(readRunSummary(dir / "Krauss0.5")["results"]["warnings"].empty());
 }
 
 // Car parameters at Δt = 1 s make jamlab's laws alternate between two speeds each step: the
@@ -190,14 +191,14 @@ TEST(StepOscillation, ACoarseStepIsReportedAndAFineOneIsNot) {
   EXPECT_NE(coarse.stderr_text.find("jamlab: warning: speeds oscillate from step to step in "), std::string::npos)
       << coarse.stderr_text;
   EXPECT_NE(coarse.stderr_text.find("Δt = 1 s is too coarse"), std::string::npos) << coarse.stderr_text;
-  const auto coarse_results = nlohmann::json::parse(readFile(dir / "dt1.0" / "summary.json"))["results"];
+  const auto coarse_results = readRunSummary(dir / "dt1.0")["results"];
   EXPECT_GT(coarse_results["step_oscillation"]["fraction"].get<double>(), 0.5);
   EXPECT_EQ(coarse_results["warnings"].size(), 1u);
 
   const auto fine = run("0.2");
   ASSERT_EQ(fine.status, 0) << fine.stderr_text;
   EXPECT_EQ(fine.stderr_text, "");
-  const auto fine_results = nlohmann::json::parse(readFile(dir / "dt0.2" / "summary.json"))["results"];
+  const auto fine_results = readRunSummary(dir / "dt0.2")["results"];
   EXPECT_EQ(fine_results["step_oscillation"]["robot_steps"], 0);
   EXPECT_TRUE(fine_results["warnings"].empty());
 }

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "support/jamlab_binary.hpp"
+#include "support/summary.hpp"
 
 extern char** environ;
 
@@ -106,7 +107,7 @@ TEST(LiveView, ADisplayNobodyServesFailsTheRunWithSumoGuisReason) {
             std::string::npos)
       << o.stderr_text;
   // A run that fails before its first step still leaves its summary: the error, no results.
-  const auto results = nlohmann::json::parse(readFile(out / "summary.json"))["results"];
+  const auto results = readRunSummary(out)["results"];
   EXPECT_EQ(results["status"], "failed");
   EXPECT_EQ("jamlab: run failed: " + results["error"].get<std::string>() + " (see " + (out / "summary.json").string() +
                 ")\n",
@@ -133,11 +134,11 @@ void expectSameRunInSumoGui(const std::string& launcher, const std::string& expe
   EXPECT_NE(readFile(dir / "live" / "sumo-gui.view.xml").find("<colorScheme name=\"by speed\""), std::string::npos);
   EXPECT_EQ(readFile(dir / "live" / "sumo-gui.out").find("Error"), std::string::npos)
       << readFile(dir / "live" / "sumo-gui.out");
-  const auto summary = nlohmann::json::parse(readFile(dir / "live" / "summary.json"));
+  const auto summary = readRunSummary(dir / "live");
   EXPECT_EQ(summary["sumo_library"], "libtraci/sumo-gui");
   EXPECT_EQ(summary["results"]["status"], "completed");
   EXPECT_EQ(summary["results"]["collisions"], 0);
-  EXPECT_EQ(nlohmann::json::parse(readFile(dir / "in-process" / "summary.json"))["sumo_library"], "libsumo");
+  EXPECT_EQ(readRunSummary(dir / "in-process")["sumo_library"], "libsumo");
 }
 
 TEST_F(LiveViewOnXvfb, CircuitInSumoGuiGivesTheInProcessTrajectory) {
@@ -162,7 +163,7 @@ TEST_F(LiveViewOnXvfb, CollisionsAreCountedInSumoGuiToo) {
   const Outcome o = runJamlab(dir, "run " + (dir / "exp.toml").string() + " --gui --gui-delay 0 --out " +
                                        (dir / "run").string(), launcher());
   EXPECT_EQ(o.status, 1) << o.stderr_text;
-  const auto results = nlohmann::json::parse(readFile(dir / "run" / "summary.json"))["results"];
+  const auto results = readRunSummary(dir / "run")["results"];
   EXPECT_GT(results["collisions"].get<long long>(), 0);
 }
 

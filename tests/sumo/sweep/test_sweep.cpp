@@ -16,6 +16,7 @@
 
 #include "support/csv.hpp"
 #include "support/files.hpp"
+#include "support/summary.hpp"
 
 namespace jamlab {
 namespace {
@@ -58,7 +59,7 @@ TEST(Sweep, RelativePathsInSetResolveAgainstTheSweepFile) {
   const int raw = std::system(command.c_str());
   ASSERT_TRUE(WIFEXITED(raw));
   ASSERT_EQ(WEXITSTATUS(raw), 0) << readFile(dir / "sweep.err");
-  const auto summary = nlohmann::json::parse(readFile(dir / "out" / "runs" / "robots=3" / "summary.json"));
+  const auto summary = readRunSummary(dir / "out" / "runs" / "robots=3");
   EXPECT_EQ(summary["configuration"]["circuit"]["net"], (dir / "study" / "ring.net.xml").string());
   EXPECT_EQ(summary["results"]["status"], "completed");
 }
@@ -105,7 +106,7 @@ TEST(Sweep, ResultsCarryTheJamMetricsAndWallTime) {
     ASSERT_EQ(table.cells(k).size(), table.columns());
     const auto cell = [&](const std::string& name) { return table.text(k, name); };
     const auto results =
-        nlohmann::json::parse(readFile(dir / "out" / "runs" / ("control=" + control) / "summary.json"))["results"];
+        readRunSummary(dir / "out" / "runs" / ("control=" + control))["results"];
     for (const std::string key : {"jam_present", "jam_front_speed", "jammed_fraction", "speed_stddev", "stop_events"}) {
       const auto& value = results["jam_metrics"][key];
       EXPECT_EQ(cell("jam_metrics." + key), value.is_null() ? "" : value.dump()) << control << " " << key;  // null: empty
@@ -398,7 +399,7 @@ TEST(Sweep, AFleetsControlIsSweptBetweenAUserLawWithParametersAndAcc1) {
             "[[vary]]\nkey = \"control\"\nvalues = [\"acc1\"]\n"
             "[[vary]]\nkey = \"fleet.av.control\"\nvalues = [\"acc1\", \"" + law + "\"]\n");
   ASSERT_EQ(runSweep(dir, "out"), 0) << readFile(dir / "out.err");
-  const auto acc1 = nlohmann::json::parse(readFile(dir / "out" / "runs" / "control=acc1_av.control=acc1" / "summary.json"));
+  const auto acc1 = readRunSummary(dir / "out" / "runs" / "control=acc1_av.control=acc1");
   EXPECT_EQ(acc1["configuration"]["fleet"][1]["control"], "acc1");
   EXPECT_FALSE(acc1["configuration"]["fleet"][1].contains("law")) << acc1["configuration"]["fleet"][1].dump();
   ASSERT_EQ(acc1["results"]["warnings"].size(), 1u) << acc1["results"]["warnings"].dump();
@@ -427,13 +428,13 @@ TEST(Sweep, TheRunsControlIsSweptBetweenAUserLawWithParametersAndAcc1) {
             "/net/circuit.net.xml\"\nrobots = 4\n");
   writeFile(dir / "sweep.toml", "experiment = \"base.toml\"\n[[vary]]\nkey = \"control\"\nvalues = [\"acc1\", \"" + law + "\"]\n");
   ASSERT_EQ(runSweep(dir, "out"), 0) << readFile(dir / "out.err");
-  const auto acc1 = nlohmann::json::parse(readFile(dir / "out" / "runs" / "control=acc1" / "summary.json"));
+  const auto acc1 = readRunSummary(dir / "out" / "runs" / "control=acc1");
   EXPECT_EQ(acc1["configuration"]["control"], "acc1");
   EXPECT_FALSE(acc1["configuration"].contains("law")) << acc1["configuration"].dump();
   ASSERT_EQ(acc1["results"]["warnings"].size(), 1u) << acc1["results"]["warnings"].dump();
   EXPECT_EQ(acc1["results"]["warnings"][0], "law.v_des left out: control acc1, named by an override, takes no [law] "
                                             "parameters (the file's are for its own control)");
-  const auto user = nlohmann::json::parse(readFile(dir / "out" / "runs" / "control=plugin-follower-stopper" / "summary.json"));
+  const auto user = readRunSummary(dir / "out" / "runs" / "control=plugin-follower-stopper");
   EXPECT_EQ(user["configuration"]["law"]["v_des"], 1.5);
   EXPECT_EQ(user["results"]["warnings"].dump().find("left out"), std::string::npos) << user["results"]["warnings"].dump();
 }
