@@ -8,6 +8,7 @@ again with its values, its finished runs reused by the sweep) and a changed stud
 
 import argparse
 import fcntl
+import functools
 import os
 import signal
 import sqlite3
@@ -222,10 +223,11 @@ def score_candidate(objective, candidate):
     return objective.aggregate(list(totals.values())), parts, totals, per_seed
 
 
-def evaluate(optuna, study, objective, runner, out, trials, stop):
-    """Runs a batch of asked trials and tells Optuna each one's score, or that it failed and why."""
+def evaluate(optuna, study, objective, runner, out, trials, stop, meanwhile=None):
+    """Runs a batch of asked trials and tells Optuna each one's score, or that it failed and why;
+    `meanwhile()`, if given, while the batch's runs go."""
     batch = [TrialRuns(study, out, t) for t in trials]
-    runner.run([c for b in batch for c in b.candidates], stop)
+    runner.run([c for b in batch for c in b.candidates], stop, meanwhile)
     for b in batch:
         try:
             score, parts, totals, per_seed = score_candidate(objective, b.base)
@@ -249,6 +251,12 @@ def evaluate(optuna, study, objective, runner, out, trials, stop):
             b.trial.set_user_attr("result", {"reason": str(failure),
                                              "directory": os.path.relpath(b.base.directory, out)})
             b.trial.study.tell(b.trial, state=optuna.trial.TrialState.FAIL)
+
+
+def report_batch(study, stored, out, budget):
+    """What a fit shows once a batch: trials.csv and the progress line."""
+    outputs.write_trials(study, stored, out)
+    print(outputs.progress_line(study, stored, budget), file=sys.stderr, flush=True)
 
 
 def prepare(arguments):
@@ -294,8 +302,11 @@ def fit(arguments, study, objective, budget, optuna, started):
         orphans = [optuna.trial.Trial(stored, t._trial_id) for t in stored.get_trials(deepcopy=False, states=(State.RUNNING,))]
         for first in range(0, len(orphans), study.batch):
             evaluate(optuna, study, objective, runner, out, orphans[first:first + study.batch], stop)
+        done = len(stored.get_trials(deepcopy=False, states=(State.COMPLETE, State.FAIL)))
+        # trials.csv and the progress line of the batch told last, written while the next batch
+        # runs (they read the study, which nothing else touches meanwhile), not between its runs.
+        report = None
         while True:
-            done = len(stored.get_trials(deepcopy=False, states=(State.COMPLETE, State.FAIL)))
             if done >= budget or outputs.grid_exhausted(study, stored):
                 break
             # One sampler per batch, seeded by where the batch starts: the same study and seed ask
@@ -308,9 +319,11 @@ def fit(arguments, study, objective, budget, optuna, started):
                 for p in study.fitted:
                     suggest(trial, p)
                 asked.append(trial)
-            evaluate(optuna, study, objective, runner, out, asked, stop)
-            outputs.write_trials(study, stored, out)
-            print(outputs.progress_line(study, stored, budget), file=sys.stderr, flush=True)
+            evaluate(optuna, study, objective, runner, out, asked, stop, meanwhile=report)
+            done += count
+            report = functools.partial(report_batch, study, stored, out, budget)
+        if report is not None:
+            report()
         holdout = check_holdout(optuna, study, objective, runner, out, stored, stop)
     except runs.Interrupted as interrupted:
         outputs.write_trials(study, stored, out)

@@ -142,8 +142,9 @@ class Runner:
         log = first.own_log() if len(candidates) == 1 else os.path.join(os.path.dirname(first.directory), "batch.log")
         return files + where, log
 
-    def run(self, candidates, stop):
-        """Runs every candidate's sweep; `stop()` returns a signal number once the fit is asked to stop."""
+    def run(self, candidates, stop, meanwhile=None):
+        """Runs every candidate's sweep; `stop()` returns a signal number once the fit is asked to stop;
+        `meanwhile()`, if given, is called once while the first sweep runs."""
         for candidate in candidates:
             candidate.prepare()
         submitted = [c for c in candidates if os.path.isfile(os.path.join(c.directory, "slurm", "job.json"))]
@@ -152,8 +153,9 @@ class Runner:
             # submission is refused while it is; follow it to its end first (its result is read below).
             poll = [a for a in self.slurm if a.startswith("--poll=")]
             log = os.path.join(os.path.dirname(candidates[0].directory), "collect.log")
-            self._request([c.sweep_file for c in submitted] + ["--collect", "--wait"] + poll, log, stop)
-        self._sweep(candidates, stop)
+            self._request([c.sweep_file for c in submitted] + ["--collect", "--wait"] + poll, log, stop, meanwhile)
+            meanwhile = None
+        self._sweep(candidates, stop, meanwhile)
         if len(candidates) > 1 and candidates[0].exit_status == 2:
             # A candidate jamlab refuses (bad input) stops the sweep of them all before any run:
             # each alone then, so that only that one fails, with its reason.
@@ -167,16 +169,17 @@ class Runner:
             self.server.wait()
             self.server = None
 
-    def _sweep(self, candidates, stop):
+    def _sweep(self, candidates, stop, meanwhile=None):
         arguments, log = self.arguments(candidates)
         for candidate in candidates:
             candidate.log = log
-        status = self._request(arguments, log, stop)
+        status = self._request(arguments, log, stop, meanwhile)
         for candidate in candidates:
             candidate.exit_status = status
 
-    def _request(self, arguments, log, stop):
-        """The exit status of `jamlab sweep ARGUMENTS`, run by the server with its output on `log`."""
+    def _request(self, arguments, log, stop, meanwhile=None):
+        """The exit status of `jamlab sweep ARGUMENTS`, run by the server with its output on `log`;
+        `meanwhile()` is called while it runs."""
         if self.server is None:
             self.server = subprocess.Popen([self.jamlab, "sweep-server"], stdin=subprocess.PIPE, stdout=subprocess.PIPE,
                                            text=True, start_new_session=True, preexec_fn=_die_with_parent)
@@ -184,6 +187,8 @@ class Runner:
         server.stdin.write(json.dumps({"arguments": arguments, "log": log}) + "\n")
         server.stdin.flush()
         try:
+            if meanwhile is not None:
+                meanwhile()
             while not select.select([server.stdout], [], [], 0.05)[0]:
                 if (signal_number := stop()) is not None:
                     raise Interrupted(signal_number)

@@ -10,7 +10,6 @@
 #include <cerrno>
 #include <csignal>
 #include <cstdio>
-#include <cstdlib>
 #include <cstring>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -80,8 +79,13 @@ std::optional<std::string> nextLine(std::string& buffer) {
   close(log);
   std::vector<std::string> arguments{"jamlab", "sweep"};
   arguments.insert(arguments.end(), request.arguments.begin(), request.arguments.end());
-  // As `jamlab sweep` ends: flushed, static objects destroyed, no return into the server.
-  std::exit(run_command_line(arguments));
+  const int status = run_command_line(arguments);
+  // The sweep has closed what it opened (its lock, results.csv) by now; what is left is its
+  // output, flushed here, and the static objects of the 224 libraries libsumo brings, whose
+  // destructors (FOX, OpenSceneGraph, ...) took 60 ms of a 90 ms request touching pages
+  // copied from the server for nothing. So no std::exit: flushed, then gone.
+  std::fflush(nullptr);
+  _exit(status);
 }
 
 // Runs one request in a forked process and returns its exit status (128 + a signal that ended it).
