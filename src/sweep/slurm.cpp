@@ -53,6 +53,28 @@ std::vector<long> unfinishedTasks(std::span<const SweepPlan> plans, const std::v
   return tasks;
 }
 
+// Throws if an array of these tasks would need an index the cluster does not take (sbatch would
+// refuse it), naming the --runs-per-task that would fit.
+void refuseOverMaxArraySize(std::span<const SweepPlan> plans, const std::vector<std::size_t>& first,
+                            const std::vector<long>& tasks, int runs_per_task, long max_array_size) {
+  if (tasks.empty() || tasks.back() < max_array_size) return;
+  // The last unfinished run's place in the array: with R runs a task its index is place / R.
+  std::size_t last = 0;
+  for (std::size_t p = plans.size(); p-- > 0 && last == 0;) {
+    for (std::size_t k = plans[p].runs.size(); k-- > 0;) {
+      if (!runFinished(plans[p], k)) {
+        last = first[p] + k;
+        break;
+      }
+    }
+  }
+  const std::size_t fitting = last / static_cast<std::size_t>(max_array_size) + 1;
+  throw InputError(fmt::format(
+      "--slurm: with --runs-per-task {} the array's task indices go up to {}, but the cluster's MaxArraySize is {} "
+      "(indices 0 to {}); use --runs-per-task {} or more",
+      runs_per_task, tasks.back(), max_array_size, max_array_size - 1, fitting));
+}
+
 // Throws if the recorded array still has tasks with runs of this sweep queued or running; Slurm must answer.
 void refuseIfActive(const SweepPlan& plan, const JobRecord& job, const ArrayState& array) {
   const long first = taskOf(job, 0), last = taskOf(job, plan.runs.empty() ? 0 : plan.runs.size() - 1);
@@ -121,6 +143,7 @@ int submit(std::span<const SweepPlan> plans, const SlurmOptions& options, const 
   }
   const fs::path sbatch = requireProgram("sbatch");
   requireProgram("squeue");
+  refuseOverMaxArraySize(plans, first, tasks, options.runs_per_task, maxArraySize(requireProgram("scontrol")));
   std::vector<bool> existed;
   for (const SweepPlan& plan : plans) existed.push_back(fs::exists(plan.out));
   std::optional<JobRecord> job;

@@ -1,8 +1,12 @@
 #include "sweep/slurm_queue.hpp"
 
+#include <fmt/format.h>
+
 #include <cstdlib>
 #include <sstream>
+#include <string_view>
 
+#include "common/errors.hpp"
 #include "sweep/external_program.hpp"
 
 namespace jamlab::sweep::slurm {
@@ -56,6 +60,28 @@ ArrayState queryArray(const std::string& job_id) {
     }
   }
   return array;
+}
+
+long maxArraySize(const std::filesystem::path& scontrol) {
+  const ProgramResult config = runProgram(scontrol, {"show", "config"});
+  if (config.status != 0) {
+    throw InputError(fmt::format("--slurm: cannot read the cluster's MaxArraySize (scontrol show config): {}",
+                                 config.reason()));
+  }
+  // "MaxArraySize            = 1001"
+  constexpr std::string_view key = "MaxArraySize";
+  std::istringstream lines(config.out);
+  std::string line;
+  while (std::getline(lines, line)) {
+    const auto equals = line.find('=');
+    if (!line.starts_with(key) || equals == std::string::npos || line.find_first_not_of(' ', key.size()) != equals) {
+      continue;
+    }
+    char* end = nullptr;
+    const long value = std::strtol(line.c_str() + equals + 1, &end, 10);
+    if (end != line.c_str() + equals + 1 && value > 0) return value;
+  }
+  throw InputError("--slurm: `scontrol show config` names no MaxArraySize");
 }
 
 }  // namespace jamlab::sweep::slurm

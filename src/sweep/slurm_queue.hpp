@@ -1,7 +1,8 @@
 #pragma once
 // Where a Slurm job array's tasks stand, as squeue (and sacct, where the cluster keeps
-// accounting) reports them.
+// accounting) reports them, and how large an array the cluster takes.
 
+#include <filesystem>
 #include <map>
 #include <string>
 
@@ -27,5 +28,10 @@ bool isActive(const std::string& state);
 // for MinJobAge, 300 s by default); sacct, where the cluster keeps accounting, those that
 // ended before.
 ArrayState queryArray(const std::string& job_id);
+
+// The cluster's MaxArraySize as `scontrol show config` (the program at `scontrol`) reports
+// it: an array's task indices must be below it. Throws InputError naming why when scontrol
+// cannot tell (no controller answers).
+long maxArraySize(const std::filesystem::path& scontrol);
 
 }  // namespace jamlab::sweep::slurm

@@ -1,7 +1,8 @@
 // `jamlab sweep --slurm` on a real single-node Slurm cluster (tests/slurm/cluster, started by
 // the CTest fixture slurm_cluster): results.csv byte-identical to a local sweep, a cancelled
 // array task and the resubmission after it, the dry run's batch script, one submission at a
-// time, and the one-line errors when Slurm is missing or its controller does not answer.
+// time, an array beyond MaxArraySize refused, and the one-line errors when Slurm is missing or
+// its controller does not answer.
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
@@ -291,9 +292,32 @@ TEST(SlurmSweep, NoControllerReachableIsOneLineAndExitTwo) {
       runJamlab(dir, "sweep " + sweepArguments(dir, "out") + " --slurm", "env SLURM_CONF=" + (dir / "slurm.conf").string());
   EXPECT_EQ(outcome.status, 2);
   EXPECT_EQ(outcome.stderr_text,
-            "jamlab: error: --slurm: sbatch failed: Batch job submission failed: Unable to contact slurm controller "
-            "(connect failure)\n");
+            "jamlab: error: --slurm: cannot read the cluster's MaxArraySize (scontrol show config): slurm_load_ctl_conf "
+            "error: Unable to contact slurm controller (connect failure)\n");
   EXPECT_FALSE(fs::exists(dir / "out"));
+}
+
+// An array sbatch would refuse (an index at or above the cluster's MaxArraySize, Slurm's default
+// 1001 on the test cluster) is refused before anything is submitted or written, naming the
+// --runs-per-task that fits; with that, sbatch takes it.
+TEST(SlurmSweep, AnArrayBeyondMaxArraySizeIsRefusedNamingTheRunsPerTaskThatFits) {
+  ScratchDirectory dir;
+  writeFile(dir / "base.toml", "scenario = \"circuit\"\n");
+  writeFile(dir / "sweep.toml", "experiment = \"base.toml\"\n[set]\noutput.trajectory = false\ncircuit.laps = 1\n"
+                                "[[vary]]\nkey = \"seed\"\nfrom = 1\nto = 1002\n");
+  const Outcome refused = runJamlab(dir, "sweep " + sweepArguments(dir, "out") + " --slurm");
+  EXPECT_EQ(refused.status, 2);
+  EXPECT_EQ(refused.stderr_text,
+            "jamlab: error: --slurm: with --runs-per-task 1 the array's task indices go up to 1001, but the cluster's "
+            "MaxArraySize is 1001 (indices 0 to 1000); use --runs-per-task 2 or more\n");
+  EXPECT_FALSE(fs::exists(dir / "out"));
+  // Held, so that none of its tasks runs before it is cancelled.
+  const Outcome taken =
+      runJamlab(dir, "sweep " + sweepArguments(dir, "out") + " --slurm --runs-per-task 2 --sbatch-arg=--hold");
+  ASSERT_EQ(taken.status, 0) << taken.stderr_text;
+  EXPECT_NE(taken.stderr_text.find("1002 runs submitted as Slurm job"), std::string::npos) << taken.stderr_text;
+  EXPECT_NE(taken.stderr_text.find("(501 array tasks"), std::string::npos) << taken.stderr_text;
+  EXPECT_EQ(shell("scancel " + jobId(dir / "out")), 0);
 }
 
 // Two local sweeps into one directory: the second is refused while the first runs.
