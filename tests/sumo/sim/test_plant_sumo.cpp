@@ -53,19 +53,16 @@ struct TaskRecord {
 
 std::vector<TaskRecord> readTasks(const std::filesystem::path& path) {
   std::vector<TaskRecord> tasks;
-  std::istringstream in(readFile(path));
-  std::string line;
-  std::getline(in, line);
-  EXPECT_EQ(line, "task,robot,stations,station_dwells,discharge_dwell,initial_dwell,assigned_at,discharged_at");
-  while (std::getline(in, line)) {
-    const auto cells = jamlab::csvCells(line);
-    EXPECT_EQ(cells.size(), 8u) << line;
-    TaskRecord t{std::stoi(cells[0]), std::stoi(cells[1]), {}, {}, std::stod(cells[4]), std::stod(cells[5]),
-                 std::stod(cells[6]), std::stod(cells[7])};
-    for (const auto& s : splitOn(cells[2], ' ')) {
+  const CsvTable table(path);
+  EXPECT_EQ(table.header(), "task,robot,stations,station_dwells,discharge_dwell,initial_dwell,assigned_at,discharged_at");
+  for (std::size_t k = 0; k < table.size(); ++k) {
+    EXPECT_EQ(table.cells(k).size(), 8u) << k;
+    TaskRecord t{table.integer(k, "task"), table.integer(k, "robot"), {}, {}, table.number(k, "discharge_dwell"),
+                 table.number(k, "initial_dwell"), table.number(k, "assigned_at"), table.number(k, "discharged_at")};
+    for (const auto& s : splitOn(table.text(k, "stations"), ' ')) {
       if (!s.empty()) t.stations.push_back(std::stoi(s));
     }
-    for (const auto& s : splitOn(cells[3], ' ')) {
+    for (const auto& s : splitOn(table.text(k, "station_dwells"), ' ')) {
       if (!s.empty()) t.dwell.push_back(std::stod(s));
     }
     tasks.push_back(t);
@@ -123,12 +120,9 @@ TEST_P(PlantPerControl, EveryProductDischargedEveryStationVisitedWithItsFullDwel
 
   // Route choice: a task with no station on a side bypasses it on the passing lane.
   std::map<int, std::vector<std::pair<double, std::string>>> edges_by_robot;
-  std::istringstream in(readFile(out / "trajectories.csv"));
-  std::string line;
-  std::getline(in, line);
-  while (std::getline(in, line)) {
-    const auto cells = jamlab::csvCells(line);
-    edges_by_robot[std::stoi(cells[1])].emplace_back(std::stod(cells[0]), cells[7]);
+  const CsvTable trajectory(out / "trajectories.csv");
+  for (std::size_t k = 0; k < trajectory.size(); ++k) {
+    edges_by_robot[trajectory.integer(k, "robot")].emplace_back(trajectory.number(k, "time"), trajectory.text(k, "edge"));
   }
   int bypasses = 0;
   for (const TaskRecord& t : tasks) {
@@ -186,20 +180,18 @@ TEST(PlantDiverge, ARobotWhoseBackOverhangsTheDivergeIsSeenFromTheOtherBranch) {
 // One row of the plant's trajectory, the columns the kernel's checks need.
 struct PlantRow {
   double time, s, speed, gap, command;
-  int robot, mode, leader;
+  int robot, mode, leader, products;  // products: its `lap`, the products it has discharged
   std::string edge;
 };
 
 std::vector<PlantRow> readPlantTrajectory(const std::filesystem::path& path) {
   std::vector<PlantRow> rows;
-  std::istringstream in(readFile(path));
-  std::string line;
-  std::getline(in, line);
-  while (std::getline(in, line)) {
-    const auto c = jamlab::csvCells(line);
-    rows.push_back({std::stod(c[0]), std::stod(c[3]), std::stod(c[8]), c[13].empty() ? std::nan("") : std::stod(c[13]),
-                    std::stod(c[16]), std::stoi(c[1]), c[10].empty() ? 0 : std::stoi(c[10]),
-                    c[14].empty() ? -1 : std::stoi(c[14]), c[7]});
+  const CsvTable table(path);
+  for (std::size_t k = 0; k < table.size(); ++k) {
+    rows.push_back({table.number(k, "time"), table.number(k, "s"), table.number(k, "speed"),
+                    table.number(k, "gap", std::nan("")), table.number(k, "command"), table.integer(k, "robot"),
+                    table.integer(k, "mode", 0),
+                    table.integer(k, "leader", -1), table.integer(k, "lap"), table.text(k, "edge")});
   }
   return rows;
 }
@@ -326,6 +318,52 @@ TEST(PlantKernel, FleetsDriveTheirGroupsByTheirOwnLaws) {
   const auto summary = nlohmann::json::parse(readFile(two / "summary.json"));
   EXPECT_EQ(summary["configuration"]["plant"]["robots"], 4);
   EXPECT_EQ(summary["configuration"]["fleet"][1]["control"], "acc2");
+}
+
+// The plant's results per [[fleet]] group, as the circuit's: none without fleets; one group of
+// every robot has the whole run's results; two groups' products, stop events and congestion
+// stops add up to the whole's, each group's products are its robots' (the `lap` of their last
+// trajectory rows), and the whole's mean velocity, the groups' weighted by their time in the
+// plant, lies between theirs, the slow group's within its speed limit.
+TEST(PlantKernel, EachFleetHasItsOwnResultsAndTheyAddUpToTheWhole) {
+  ScratchDirectory dir;
+  const auto results = [](const std::filesystem::path& run) {
+    return nlohmann::json::parse(readFile(run / "summary.json"))["results"];
+  };
+  EXPECT_FALSE(results(runSmallPlant(dir, "plain", "")).contains("groups"));
+
+  const auto one = results(runSmallPlant(dir, "one", "", "[[fleet]]\nname = \"all\"\ncount = 4\ncontrol = \"acc1\"\n"));
+  ASSERT_EQ(one["groups"].size(), 1u);
+  const auto& all = one["groups"]["all"];
+  EXPECT_EQ(all["vehicles"], 4);
+  for (const char* field : {"mean_velocity", "products", "stop_events", "congestion_stop_events"}) {
+    EXPECT_EQ(all[field], one[field]) << field;
+  }
+
+  const auto two_run = runSmallPlant(dir, "two", "",
+                                     "[[fleet]]\nname = \"fast\"\ncount = 2\ncontrol = \"acc1\"\n"
+                                     "[[fleet]]\nname = \"slow\"\ncount = 2\ncontrol = \"acc2\"\n[fleet.robot]\n"
+                                     "speed_limit = 0.9\nacceleration_band_speeds = [0.5]\naccelerations = [0.05, 0.08]\n");
+  const auto two = results(two_run);
+  const auto& fast = two["groups"]["fast"];
+  const auto& slow = two["groups"]["slow"];
+  EXPECT_EQ(fast["vehicles"], 2);
+  EXPECT_EQ(slow["vehicles"], 2);
+  for (const char* field : {"products", "stop_events", "congestion_stop_events"}) {
+    EXPECT_EQ(fast[field].get<long long>() + slow[field].get<long long>(), two[field].get<long long>()) << field;
+  }
+  std::map<int, int> products_of;  // robot → products, from its last row
+  for (const PlantRow& r : readPlantTrajectory(two_run / "trajectories.csv")) products_of[r.robot] = r.products;
+  EXPECT_EQ(fast["products"], products_of[0] + products_of[1]);  // the fleets' vehicles in declaration order
+  EXPECT_EQ(slow["products"], products_of[2] + products_of[3]);
+  EXPECT_GT(fast["products"], 0);
+  EXPECT_GT(slow["products"], 0);
+  const double whole = two["mean_velocity"], of_fast = fast["mean_velocity"], of_slow = slow["mean_velocity"];
+  EXPECT_GT(of_slow, 0.0);
+  EXPECT_LE(of_slow, 0.9);
+  EXPECT_GT(of_fast, of_slow);
+  EXPECT_GT(whole, of_slow);
+  EXPECT_LT(whole, of_fast);
 }
 
 struct BadPlantInput {
