@@ -65,6 +65,9 @@ nlohmann::ordered_json toJson(control::StoppedReference reference) {
   return std::string(control::stoppedReferenceName(reference));
 }
 nlohmann::ordered_json toJson(control::ObjectiveArea area) { return std::string(control::objectiveAreaName(area)); }
+nlohmann::ordered_json toJson(control::MovingDamperModes modes) {
+  return std::string(control::movingDamperModesName(modes));
+}
 nlohmann::ordered_json toJson(control::ProtectiveStop stop) { return std::string(control::protectiveStopName(stop)); }
 nlohmann::ordered_json toJson(Placement p) { return std::string(placementName(p)); }
 nlohmann::ordered_json toJson(ScenarioKind kind) { return std::string(scenarioName(kind)); }
@@ -309,6 +312,8 @@ const std::vector<Binding>& bindings() {
       bind("damper.stopped_reference", JAMLAB_FIELD(control.stopped_reference),
            reading(control::parseStoppedReference, "gap, room")),
       bind("damper.objective_area", JAMLAB_FIELD(control.objective_area), reading(control::parseObjectiveArea, "kept, removed")),
+      bind("damper.moving_modes", JAMLAB_FIELD(control.moving_damper_modes),
+           reading(control::parseMovingDamperModes, "mode_three, modes_two_and_three")),
 
       bind("perturbation.robot", JAMLAB_FIELD(perturbation.robot), [](const Value& v) { return requireInt(v, v.integer(), 0); }),
       bind("perturbation.start", JAMLAB_FIELD(perturbation.start), nonNegativeReal),

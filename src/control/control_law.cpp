@@ -66,6 +66,7 @@ constexpr std::string_view kDistanceNames[] = {"bumper", "centre"};
 constexpr std::string_view kTriggerNames[] = {"stopped_leader", "stopped_ahead", "congested_leader", "braking_leader"};
 constexpr std::string_view kReferenceNames[] = {"gap", "room"};
 constexpr std::string_view kAreaNames[] = {"kept", "removed"};
+constexpr std::string_view kMovingModesNames[] = {"mode_three", "modes_two_and_three"};
 
 }  // namespace
 
@@ -87,6 +88,12 @@ std::string_view stoppedReferenceName(StoppedReference reference) {
 }
 bool parseObjectiveArea(std::string_view name, ObjectiveArea& area) { return parseReading(name, kAreaNames, area); }
 std::string_view objectiveAreaName(ObjectiveArea area) { return kAreaNames[static_cast<std::size_t>(area)]; }
+bool parseMovingDamperModes(std::string_view name, MovingDamperModes& modes) {
+  return parseReading(name, kMovingModesNames, modes);
+}
+std::string_view movingDamperModesName(MovingDamperModes modes) {
+  return kMovingModesNames[static_cast<std::size_t>(modes)];
+}
 
 std::string_view damperName(Damper damper) {
   switch (damper) {
@@ -201,10 +208,18 @@ ControlLaw::Decision ControlLaw::decideOne(const Observations& o, Eigen::Index i
     const double deceleration = room > 0.0 && p.mode_two == ModeTwo::stop_short
                                     ? std::min(p.braking_rate, v * v / (2.0 * room))
                                     : p.braking_rate;
-    return {std::max(0.0, v - deceleration * dt), 2, Damper::none, 0.0};
+    const double braked = std::max(0.0, v - deceleration * dt);
+    if (damper != Damper::moving || p.moving_damper_modes != MovingDamperModes::modes_two_and_three) {
+      return {braked, 2, Damper::none, 0.0};
+    }
+    // Eq. (2) with a = −deceleration, D fixed, bounded by (4) so the speed stays >= 0.
+    const double relative = v - leader_speed;
+    const double d = std::min(p.moving_damper, std::max(0.0, braked / (relative * dt)));
+    return {std::max(0.0, braked - d * relative * dt), 2, Damper::moving, d};
   }
 
-  // Mode 3: accelerate at a(v) up to the limit, or hold it; ACC adds its damper here only.
+  // Mode 3: accelerate at a(v) up to the limit, or hold it; ACC adds its damper here (and,
+  // with damper.moving_modes = modes_two_and_three, eq. (2) to mode 2's braking above).
   const double a = freeAcceleration(v);
   const double free_speed = v + a * dt;
   if (damper == Damper::none || v <= 0.0) {

@@ -81,6 +81,16 @@ enum class ObjectiveArea {
 bool parseObjectiveArea(std::string_view name, ObjectiveArea& area);
 std::string_view objectiveAreaName(ObjectiveArea area);
 
+// Which modes eq. (2)'s damper behind a slower moving robot acts in. III-B inserts it
+// "whenever a robot (R 2) exists in front", and eq. (2)'s a is "the acceleration of the
+// robot": in mode 2 that is mode 2's deceleration, so the damping adds to the braking.
+enum class MovingDamperModes {
+  mode_three,           // on top of mode 3's acceleration only (the literal reading)
+  modes_two_and_three,  // also on top of mode 2's braking, a = −deceleration, bounded by (4)
+};
+bool parseMovingDamperModes(std::string_view name, MovingDamperModes& modes);
+std::string_view movingDamperModesName(MovingDamperModes modes);
+
 struct ControlParameters {
   double min_safety_distance = 3.0;  // d_min [m] (IV-A)
   double response_time = 1.0;        // t_r [s] in the stopping distance (section II); docs/model.md
@@ -99,6 +109,7 @@ struct ControlParameters {
   DamperTrigger trigger = DamperTrigger::stopped_leader;
   StoppedReference stopped_reference = StoppedReference::gap;
   ObjectiveArea objective_area = ObjectiveArea::kept;
+  MovingDamperModes moving_damper_modes = MovingDamperModes::mode_three;
   // [m/s²] the deceleration of the leader from which damper.trigger = braking_leader counts it
   // as braking, i.e. as the first sign of congestion ahead
   double braking_deceleration = 1e-3;

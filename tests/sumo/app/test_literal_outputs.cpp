@@ -61,6 +61,9 @@ constexpr const char* kKeysAddedSinceTheRecord[] = {
     "/configuration/robot/max_deceleration",
     "/configuration/fleet/0/robot/max_deceleration",
     "/configuration/fleet/1/robot/max_deceleration",
+    "/configuration/damper/moving_modes",
+    "/configuration/fleet/0/damper/moving_modes",
+    "/configuration/fleet/1/damper/moving_modes",
 };
 
 // summary.json as two builds and two runs of the same experiment write it alike: without the

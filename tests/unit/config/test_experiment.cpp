@@ -215,6 +215,7 @@ TEST(Experiment, LawReadingsAndRobotBehaviourDefaultToTheLiteralReading) {
   EXPECT_EQ(e.control.trigger, control::DamperTrigger::stopped_leader);
   EXPECT_EQ(e.control.stopped_reference, control::StoppedReference::gap);
   EXPECT_EQ(e.control.objective_area, control::ObjectiveArea::kept);
+  EXPECT_EQ(e.control.moving_damper_modes, control::MovingDamperModes::mode_three);
   EXPECT_EQ(config::lawContext(e).robot_length, 0.5);
   EXPECT_EQ(e.behaviour.restart_wait, 0.0);
   EXPECT_EQ(e.behaviour.restart_probability, 0.0);
@@ -235,6 +236,7 @@ TEST(Experiment, LawReadingsAndRobotBehaviourDefaultToTheLiteralReading) {
   EXPECT_EQ(json["damper"]["trigger"], "stopped_leader");
   EXPECT_EQ(json["damper"]["stopped_reference"], "gap");
   EXPECT_EQ(json["damper"]["objective_area"], "kept");
+  EXPECT_EQ(json["damper"]["moving_modes"], "mode_three");
   EXPECT_EQ(json["noise"]["braking_range"], "inf");
   EXPECT_TRUE(std::isinf(e.control.sensing_range));
   EXPECT_EQ(json["robot"]["sensing_range"], "inf");

@@ -44,6 +44,11 @@ TEST(ReadingNames, RoundTrip) {
   ObjectiveArea area{};
   EXPECT_TRUE(parseObjectiveArea("removed", area));
   EXPECT_EQ(area, ObjectiveArea::removed);
+  for (auto r : {MovingDamperModes::mode_three, MovingDamperModes::modes_two_and_three}) {
+    MovingDamperModes back{};
+    ASSERT_TRUE(parseMovingDamperModes(movingDamperModesName(r), back));
+    EXPECT_EQ(back, r);
+  }
   DamperTrigger unknown{};
   EXPECT_FALSE(parseDamperTrigger("ahead", unknown));
 }
@@ -155,6 +160,33 @@ TEST(DamperTrigger, BrakingLeaderGivesEquationTwoFromTheLeadersSpeedDrop) {
   EXPECT_NEAR(removed.command, 0.58, kTight);
   p.objective_area = ObjectiveArea::kept;
   EXPECT_EQ(decide(Law::acc1, p, {1.0, 5.0, 0.5, kNoLeader, 0, 0.1}).mode, 2);
+}
+
+// Leader 5 m ahead at 0.5 m/s, the robot at 1 m/s: mode 2 brakes at min(b, 1/(2·2)) = 0.2 to
+// 0.8. With eq. (2) in mode 2 too, a = −0.2: 1 − 0.2 − 1·(1 − 0.5) = 0.3, D = 1. Behind a
+// leader at 0.1 m/s, bound (4) = (1 − 0.2)/(1 − 0.1) = 0.889 caps D, and the speed is exactly 0.
+TEST(MovingDamperModes, ModeTwoAddsEquationTwoToItsBraking) {
+  const One literal = decide(Law::acc2, {}, {1.0, 5.0, 0.5});
+  EXPECT_EQ(literal.mode, 2);
+  EXPECT_EQ(literal.damper, Damper::none);
+  EXPECT_NEAR(literal.command, 0.8, kTight);
+  ControlParameters p;
+  p.moving_damper_modes = MovingDamperModes::modes_two_and_three;
+  const One damped = decide(Law::acc2, p, {1.0, 5.0, 0.5});
+  EXPECT_EQ(damped.mode, 2);
+  EXPECT_EQ(damped.damper, Damper::moving);
+  EXPECT_NEAR(damped.stickiness, 1.0, kTight);
+  EXPECT_NEAR(damped.command, 0.3, kTight);
+  const One bounded = decide(Law::acc2, p, {1.0, 5.0, 0.1});
+  EXPECT_NEAR(bounded.stickiness, 0.8 / 0.9, kTight);
+  EXPECT_NEAR(bounded.command, 0.0, kTight);
+  // Not behind a faster leader, nor under the laws without eq. (2), nor in mode 1.
+  EXPECT_NEAR(decide(Law::acc2, p, {1.0, 5.0, 1.2}).command, 0.8, kTight);
+  EXPECT_NEAR(decide(Law::acc1, p, {1.0, 5.0, 0.5}).command, 0.8, kTight);
+  EXPECT_NEAR(decide(Law::previous, p, {1.0, 5.0, 0.5}).command, 0.8, kTight);
+  EXPECT_EQ(decide(Law::acc2, p, {1.0, 2.9, 0.5}).damper, Damper::none);
+  // Mode 3 is as before: 1.08 − 1·(1 − 0.5) = 0.58 with the leader 20 m ahead.
+  EXPECT_NEAR(decide(Law::acc2, p, {1.0, 20.0, 0.5}).command, 0.58, kTight);
 }
 
 // Stopped leader 8 m ahead: D = 1/(8 − 3) = 0.2 instead of 1/8; for ACC (II) too.
