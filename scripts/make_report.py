@@ -12,7 +12,9 @@ The configuration (paths relative to it) names the preset whose figures and valu
 shows (`figures`), the literal reading (`literal`), the result directories to compare
 (`[[compare]]`: name, results = a directory with claims.json of scripts/score_claims.py and
 optionally plant-claim.json of scripts/score_plant.py), how each value was chosen (`[chosen]`)
-and the directory of the scored +-20 % moves (`sensitivity`, scripts/run_sensitivity.py's output). Nothing in the report is typed in but
+the directory of the scored +-20 % moves (`sensitivity`, scripts/run_sensitivity.py's output) and
+the claims no setting was found to meet together, each with its argument and failed searches
+(`[[exclusion]]`, scripts/report_exclusions.py). Nothing in the report is typed in but
 the paper's sentences: every number is read from the results.
 """
 
@@ -25,6 +27,7 @@ import shutil
 import sys
 import tomllib
 
+import report_exclusions
 from jamlab_files import FileProblem, read_results, read_summary
 
 CONTROLS = ["previous", "acc1", "acc2"]
@@ -107,7 +110,8 @@ def load_config(path):
     return {"figures": directory(config.get("figures", "../results"), "figures"),
             "literal": directory(config.get("literal", "../results/literal"), "literal"),
             "preset_name": config.get("preset_name", "the preset"), "compare": compare, "chosen": chosen,
-            "sensitivity": sensitivity, "sensitivity_centre": config.get("sensitivity_centre")}
+            "sensitivity": sensitivity, "sensitivity_centre": config.get("sensitivity_centre"),
+            "exclusions": report_exclusions.load(config, path, directory, BadConfig)}
 
 
 # --- reading results ---------------------------------------------------------------------
@@ -425,6 +429,11 @@ def main():
     definitions_section(w, circuit_definitions, plant_definitions)
     scores_section(w, compared)
     values_section(w, config, configuration(config["figures"]), configuration(config["literal"]), figures_scores)
+    try:
+        report_exclusions.section(w, config["exclusions"], fmt)
+    except ValueError as error:
+        print(f"make_report: {error}", file=sys.stderr)
+        return 2
     preset_figures = copy_figures(config["figures"], args.docs / "figures")
     literal_figures = copy_figures(config["literal"], args.docs / "figures" / "literal")
     figures_section(w, config, preset_figures, literal_figures)

@@ -67,6 +67,12 @@ class Report(unittest.TestCase):
                      {"S1": 3, "S5": 1, "S6": 2, "S7": 3}, ("1", "2", "3"), {"robot.restart_wait": "8.0"})
         (root / "results" / "sensitivity" / "robot.restart_wait" / "moves.json").write_text(json.dumps(
             [{"factor": 0.8, "value": 8.0}, {"factor": 1.2, "value": 12.0, "refused": "must be at most 11 s"}]))
+        # A search scored in two combinations, of which the exclusion names one, and one not scored yet.
+        search = root / "results" / "searches" / "modes" / "claims.json"
+        search.parent.mkdir(parents=True)
+        search.write_text(json.dumps({"combinations": [
+            combination({"damper.moving_modes": "mode_three"}, {"S1": 3, "S7": 3}, ("1", "2", "3")),
+            combination({"damper.moving_modes": "modes_two_and_three"}, {"S1": 3, "S2": 3, "S7": 1}, ("1", "2", "3"))]}))
         (root / "experiments").mkdir()
         cls.config = root / "experiments" / "report.toml"
         cls.config.write_text('''preset_name = "the test preset"
@@ -82,6 +88,18 @@ results = "../results/preset"
 about = "A preset of two values."
 [chosen]
 "robot.restart_wait" = ["searched", "Against S5."]
+[[exclusion]]
+title = "A slow ACC (II) against a jam-free one"
+claims = ["S2", "S7"]
+argument = "Eq. (2) adds nothing to a uniform flow."
+[[exclusion.search]]
+name = "eq. (2) in mode 2 too"
+results = "../results/searches/modes"
+select = "damper.moving_modes=modes_two_and_three"
+[[exclusion.search]]
+name = "a noisier robot"
+results = "../results/searches/noise"
+how = "jamlab sweep noise.toml"
 ''')
         (root / "docs").mkdir()
         cls.done = subprocess.run([str(ROOT / "scripts" / "make_report.py"), "--config", str(cls.config), "--docs",
@@ -145,6 +163,25 @@ about = "A preset of two values."
             self.assertEqual(report.sensitivity_cells(moved, "circuit.insert_gap", 3.0, centre)[1],
                              "3.6: run in part and not scored (3 runs finished, 2 failed: a robot could not enter, "
                              "in b and 1 more)")
+
+    def test_claims_that_pull_against_each_other_with_the_searches_that_failed(self):
+        self.assertIn("### A slow ACC (II) against a jam-free one\n\nEq. (2) adds nothing to a uniform flow.\n", self.text)
+        self.assertIn("| search | claims met in most seeds | S2 | S7 | at 20 robots, prev / I / II [m/s] |", self.text)
+        self.assertIn("| eq. (2) in mode 2 too | 2 of 7 (S1, S2) | **3/3** | 1/3 | 0.20 / 0.90 / 0.70 |", self.text)
+        self.assertIn("| a noisier robot | not scored yet (`jamlab sweep noise.toml`) |", self.text)
+
+    def test_an_exclusion_without_a_search_or_naming_no_one_combination_is_bad_input(self):
+        for tail, message in (('[[exclusion]]\ntitle = "t"\nclaims = ["S2"]\nargument = "a"\n', "no search"),
+                              ('[[exclusion]]\ntitle = "t"\nclaims = ["S2"]\nargument = "a"\n[[exclusion.search]]\n'
+                               'name = "n"\nresults = "../results/searches/modes"\n', "2 combinations match")):
+            bad = self.root / "experiments" / "bad-exclusion.toml"
+            bad.write_text(self.config.read_text().split("[[exclusion]]")[0] + tail)
+            done = subprocess.run([str(ROOT / "scripts" / "make_report.py"), "--config", str(bad), "--docs",
+                                   str(self.root / "docs-bad")], capture_output=True, text=True)
+            self.assertEqual(done.returncode, 2, done.stderr)
+            self.assertEqual(len(done.stderr.splitlines()), 1)
+            self.assertIn(message, done.stderr)
+            self.assertFalse((self.root / "docs-bad" / "reproduction.md").exists())
 
     def test_the_claims_stand_beside_the_paper(self):
         self.assertIn("| **S6** | IV-B: \"In Fig. 6(b), on the other hand, the proposed ACC (I) solved the congestion",
