@@ -63,10 +63,10 @@ def section(w, exclusions, fmt):
     if not exclusions:
         return
     w("## Claims that pull against each other\n")
-    w("Where no setting was found that meets some claims together: the argument why, and the searches that "
-      "failed, each scored by the same scorer from its own results (the main job with the change named, seeds "
-      "meeting each claim; **bold**: most seeds). An argument plus a failed search is not a proof that no "
-      "setting exists; it says where we looked.\n")
+    w("Where no setting was found that meets some claims together, and keeps them with each of its values moved "
+      "by -20 % and +20 %: the argument why, and the searches that failed, each scored by the same scorer from "
+      "its own results (the main job with the change named; seeds meeting each claim, **bold**: most seeds). An "
+      "argument plus a failed search is not a proof that no setting exists; it says where we looked.\n")
     for exclusion in exclusions:
         claims = exclusion["claims"]
         w(f"### {exclusion['title']}\n")
