@@ -13,6 +13,7 @@
 
 #include "support/csv.hpp"
 #include "support/jamlab_binary.hpp"
+#include "support/summary.hpp"
 
 namespace jamlab {
 namespace {
@@ -52,28 +53,28 @@ TEST_P(SumoModel, TrajectoryAgreesWithSumosFcdOutput) {
   const auto run = runJamlab(dir, "run " + (dir / "exp.toml").string() + " --out " + (dir / "run").string());
   ASSERT_EQ(run.status, 0) << run.stderr_text;
 
-  const auto summary = nlohmann::json::parse(readFile(dir / "run" / "summary.json"));
+  const auto summary = readRunSummary(dir / "run");
   EXPECT_EQ(summary["configuration"]["control"], "sumo:" + GetParam());
   EXPECT_EQ(summary["results"]["collisions"], 0);
   EXPECT_GE(summary["results"]["laps"]["min"].get<int>(), 3);
   EXPECT_NE(readFile(dir / "run" / "circuit.rou.xml").find("carFollowModel=\"" + GetParam() + "\""), std::string::npos);
 
   const auto fcd = readFcd(dir / "run" / "fcd.xml");
-  std::istringstream in(readFile(dir / "run" / "trajectories.csv"));
-  std::string line;
-  std::getline(in, line);
+  const CsvTable trajectory(dir / "run" / "trajectories.csv");
   std::size_t compared = 0;
   double worst_s = 0.0, worst_speed = 0.0;
-  while (std::getline(in, line)) {
-    const std::vector<std::string> cells = jamlab::csvCells(line);
-    ASSERT_EQ(cells.size(), 17u) << line;
-    EXPECT_EQ(cells[10] + cells[11] + cells[12] + cells[16], "") << "mode, damper, D and command are ours only: " << line;
-    const auto it = fcd.find({std::stod(cells[0]), std::stoi(cells[1])});
-    ASSERT_NE(it, fcd.end()) << line;
-    double ds = std::abs(std::stod(cells[3]) - it->second.s);
+  for (std::size_t k = 0; k < trajectory.size(); ++k) {
+    ASSERT_EQ(trajectory.cells(k).size(), 17u) << k;
+    EXPECT_EQ(trajectory.text(k, "mode") + trajectory.text(k, "damper") + trajectory.text(k, "D") +
+                  trajectory.text(k, "command"),
+              "")
+        << "mode, damper, D and command are ours only: row " << k;
+    const auto it = fcd.find({trajectory.number(k, "time"), trajectory.integer(k, "robot")});
+    ASSERT_NE(it, fcd.end()) << k;
+    double ds = std::abs(trajectory.number(k, "s") - it->second.s);
     ds = std::min(ds, 120.0 - ds);  // across the wrap
     worst_s = std::max(worst_s, ds);
-    worst_speed = std::max(worst_speed, std::abs(std::stod(cells[8]) - it->second.speed));
+    worst_speed = std::max(worst_speed, std::abs(trajectory.number(k, "speed") - it->second.speed));
     ++compared;
   }
   EXPECT_GT(compared, 20u * 100u);
@@ -91,7 +92,7 @@ TEST_P(SugiyamaPreset, TwentyTwoCarsCirculateSafely) {
   const auto run = runJamlab(dir, "run " + std::string(JAMLAB_SOURCE_DIR) + "/experiments/sugiyama-ring.toml --set control=" +
                                       GetParam() + " --set circuit.laps=2 --out " + (dir / "run").string());
   ASSERT_EQ(run.status, 0) << run.stderr_text;
-  const auto summary = nlohmann::json::parse(readFile(dir / "run" / "summary.json"));
+  const auto summary = readRunSummary(dir / "run");
   EXPECT_EQ(summary["configuration"]["circuit"]["robots"], 22);
   EXPECT_EQ(summary["configuration"]["circuit"]["perimeter"], 230.0);
   EXPECT_EQ(summary["results"]["collisions"], 0);
@@ -106,7 +107,7 @@ TEST(SugiyamaJam, KraussFormsAJamThatMovesUpstreamAtAboutTwentyKmPerHour) {
   const auto run = runJamlab(dir, "run " + std::string(JAMLAB_SOURCE_DIR) + "/experiments/sugiyama-ring.toml --out " +
                                       (dir / "run").string());
   ASSERT_EQ(run.status, 0) << run.stderr_text;
-  const auto jam = nlohmann::json::parse(readFile(dir / "run" / "summary.json"))["results"]["jam_metrics"];
+  const auto jam = readRunSummary(dir / "run")["results"]["jam_metrics"];
   EXPECT_TRUE(jam["jam_present"].get<bool>());
   const double front = jam["jam_front_speed_kmh"].get<double>();
   EXPECT_LT(front, -15.0);
@@ -129,14 +130,11 @@ TEST(SumoModelPerturbation, BrakesTheRobotThenHandsItBack) {
   ASSERT_EQ(run.status, 0) << run.stderr_text;
   std::map<double, double> speed;  // robot 0's, by time
   std::map<double, std::string> command;
-  std::istringstream in(readFile(dir / "run" / "trajectories.csv"));
-  std::string line;
-  std::getline(in, line);
-  for (; std::getline(in, line);) {
-    const std::vector<std::string> cells = jamlab::csvCells(line);
-    if (cells[1] != "0") continue;
-    speed[std::stod(cells[0])] = std::stod(cells[8]);
-    command[std::stod(cells[0])] = cells.size() > 16 ? cells[16] : "";
+  const CsvTable trajectory(dir / "run" / "trajectories.csv");
+  for (std::size_t k = 0; k < trajectory.size(); ++k) {
+    if (trajectory.text(k, "robot") != "0") continue;
+    speed[trajectory.number(k, "time")] = trajectory.number(k, "speed");
+    command[trajectory.number(k, "time")] = trajectory.text(k, "command");
   }
   ASSERT_GT(speed.at(60.0), 1.0);
   // Commanded at 60..69 s, driven a step later: at most b = 4.5 m/s² less each step, to a stop.
@@ -163,7 +161,7 @@ TEST(SumoModelSigma, WhereSigmaDoesNothingTheRunSaysSo) {
   const std::string warning = "sumo.sigma = 0.5 does nothing: SUMO's IDM model has no driver imperfection (only Krauss "
                               "uses sigma); the run is noise-free";
   EXPECT_NE(idm.stderr_text.find("jamlab: warning: " + warning + "\n"), std::string::npos) << idm.stderr_text;
-  EXPECT_EQ(nlohmann::json::parse(readFile(dir / "IDM0.5" / "summary.json"))["results"]["warnings"],
+  EXPECT_EQ(readRunSummary(dir / "IDM0.5")["results"]["warnings"],
             nlohmann::json::array({warning}));
   ASSERT_EQ(run("sumo:IDM", "0.0").status, 0);
   EXPECT_EQ(readFile(dir / "IDM0.5" / "trajectories.csv"), readFile(dir / "IDM0.0" / "trajectories.csv"));
@@ -176,7 +174,7 @@ TEST(SumoModelSigma, WhereSigmaDoesNothingTheRunSaysSo) {
   const auto krauss = run("sumo:Krauss", "0.5");
   ASSERT_EQ(krauss.status, 0) << krauss.stderr_text;
   EXPECT_EQ(krauss.stderr_text.find("warning"), std::string::npos) << krauss.stderr_text;
-  EXPECT_TRUE(nlohmann::json::parse(readFile(dir / "Krauss0.5" / "summary.json"))["results"]["warnings"].empty());
+  EXPECT_TRUE(readRunSummary(dir / "Krauss0.5")["results"]["warnings"].empty());
 }
 
 // Car parameters at Δt = 1 s make jamlab's laws alternate between two speeds each step: the
@@ -193,14 +191,14 @@ TEST(StepOscillation, ACoarseStepIsReportedAndAFineOneIsNot) {
   EXPECT_NE(coarse.stderr_text.find("jamlab: warning: speeds oscillate from step to step in "), std::string::npos)
       << coarse.stderr_text;
   EXPECT_NE(coarse.stderr_text.find("Δt = 1 s is too coarse"), std::string::npos) << coarse.stderr_text;
-  const auto coarse_results = nlohmann::json::parse(readFile(dir / "dt1.0" / "summary.json"))["results"];
+  const auto coarse_results = readRunSummary(dir / "dt1.0")["results"];
   EXPECT_GT(coarse_results["step_oscillation"]["fraction"].get<double>(), 0.5);
   EXPECT_EQ(coarse_results["warnings"].size(), 1u);
 
   const auto fine = run("0.2");
   ASSERT_EQ(fine.status, 0) << fine.stderr_text;
   EXPECT_EQ(fine.stderr_text, "");
-  const auto fine_results = nlohmann::json::parse(readFile(dir / "dt0.2" / "summary.json"))["results"];
+  const auto fine_results = readRunSummary(dir / "dt0.2")["results"];
   EXPECT_EQ(fine_results["step_oscillation"]["robot_steps"], 0);
   EXPECT_TRUE(fine_results["warnings"].empty());
 }

@@ -16,6 +16,7 @@
 
 #include "support/csv.hpp"
 #include "support/files.hpp"
+#include "support/summary.hpp"
 
 namespace jamlab {
 namespace {
@@ -58,7 +59,7 @@ TEST(Sweep, RelativePathsInSetResolveAgainstTheSweepFile) {
   const int raw = std::system(command.c_str());
   ASSERT_TRUE(WIFEXITED(raw));
   ASSERT_EQ(WEXITSTATUS(raw), 0) << readFile(dir / "sweep.err");
-  const auto summary = nlohmann::json::parse(readFile(dir / "out" / "runs" / "robots=3" / "summary.json"));
+  const auto summary = readRunSummary(dir / "out" / "runs" / "robots=3");
   EXPECT_EQ(summary["configuration"]["circuit"]["net"], (dir / "study" / "ring.net.xml").string());
   EXPECT_EQ(summary["results"]["status"], "completed");
 }
@@ -91,23 +92,21 @@ TEST(Sweep, ResultsCarryTheJamMetricsAndWallTime) {
   writeFile(dir / "sweep.toml",
             "experiment = \"base.toml\"\n[[vary]]\nkey = \"control\"\nvalues = [\"previous\", \"acc2\"]\n");
   ASSERT_EQ(runSweep(dir, "out"), 0);
-  const std::string csv = readFile(dir / "out" / "results.csv");
-  EXPECT_EQ(csv.substr(0, csv.find('\n')),
+  const CsvTable table(dir / "out" / "results.csv");
+  EXPECT_EQ(table.header(),
             "control,status,circulating_time,mean_velocity,stopped_fraction,stop_events,collisions,teleports,steps,"
             "jam_metrics.jam_present,jam_metrics.jam_front_speed,jam_metrics.jam_front_speed_kmh,"
             "jam_metrics.jammed_fraction,jam_metrics.speed_stddev,jam_metrics.mean_speed,jam_metrics.stop_events,"
             "jam_metrics.braking_events,jam_metrics.throughput,jam_metrics.density,jam_metrics.flow,wall_time,error,run");
-  const std::vector<std::string> header = csvCells(csv.substr(0, csv.find('\n')));
-  for (const std::string control : {"previous", "acc2"}) {
-    const auto row_start = csv.find("\n" + control + ",completed,") + 1;
-    ASSERT_NE(row_start, 0u) << csv;
-    const std::vector<std::string> row = csvCells(csv.substr(row_start, csv.find('\n', row_start) - row_start));
-    ASSERT_EQ(row.size(), header.size());
-    const auto cell = [&](const std::string& name) {
-      return row[static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin())];
-    };
+  ASSERT_EQ(table.size(), 2u);
+  for (std::size_t k = 0; k < table.size(); ++k) {
+    const std::string control = table.text(k, "control");
+    EXPECT_EQ(control, k == 0 ? "previous" : "acc2");  // the cross product's order
+    EXPECT_EQ(table.text(k, "status"), "completed");
+    ASSERT_EQ(table.cells(k).size(), table.columns());
+    const auto cell = [&](const std::string& name) { return table.text(k, name); };
     const auto results =
-        nlohmann::json::parse(readFile(dir / "out" / "runs" / ("control=" + control) / "summary.json"))["results"];
+        readRunSummary(dir / "out" / "runs" / ("control=" + control))["results"];
     for (const std::string key : {"jam_present", "jam_front_speed", "jammed_fraction", "speed_stddev", "stop_events"}) {
       const auto& value = results["jam_metrics"][key];
       EXPECT_EQ(cell("jam_metrics." + key), value.is_null() ? "" : value.dump()) << control << " " << key;  // null: empty
@@ -277,14 +276,9 @@ TEST(Sweep, CollectCountsStaleRunsAsMissing) {
   const std::string err = readFile(dir / "collect.err");
   EXPECT_NE(err.find("4 runs missing: stale (configuration changed: circuit.laps); running the sweep redoes it\n"), std::string::npos) << err;
   EXPECT_NE(err.find("4 runs, 0 completed, 0 failed, 4 missing"), std::string::npos) << err;
-  const std::string results = readFile(dir / "out" / "results.csv");
-  std::size_t rows = 0;
-  for (std::size_t at = results.find('\n'); at + 1 < results.size(); at = results.find('\n', at + 1)) {
-    const std::string row = results.substr(at + 1, results.find('\n', at + 1) - at - 1);
-    EXPECT_EQ(csvCells(row)[2], "missing") << results;
-    ++rows;
-  }
-  EXPECT_EQ(rows, 4u) << results;
+  const CsvTable results(dir / "out" / "results.csv");
+  for (std::size_t k = 0; k < results.size(); ++k) EXPECT_EQ(results.text(k, "status"), "missing") << k;
+  EXPECT_EQ(results.size(), 4u);
   EXPECT_TRUE(std::filesystem::exists(dir / "out" / "runs" / "control=acc2_robots=5" / "summary.json"))
       << "collecting removes nothing";
 }
@@ -405,7 +399,7 @@ TEST(Sweep, AFleetsControlIsSweptBetweenAUserLawWithParametersAndAcc1) {
             "[[vary]]\nkey = \"control\"\nvalues = [\"acc1\"]\n"
             "[[vary]]\nkey = \"fleet.av.control\"\nvalues = [\"acc1\", \"" + law + "\"]\n");
   ASSERT_EQ(runSweep(dir, "out"), 0) << readFile(dir / "out.err");
-  const auto acc1 = nlohmann::json::parse(readFile(dir / "out" / "runs" / "control=acc1_av.control=acc1" / "summary.json"));
+  const auto acc1 = readRunSummary(dir / "out" / "runs" / "control=acc1_av.control=acc1");
   EXPECT_EQ(acc1["configuration"]["fleet"][1]["control"], "acc1");
   EXPECT_FALSE(acc1["configuration"]["fleet"][1].contains("law")) << acc1["configuration"]["fleet"][1].dump();
   ASSERT_EQ(acc1["results"]["warnings"].size(), 1u) << acc1["results"]["warnings"].dump();
@@ -434,13 +428,13 @@ TEST(Sweep, TheRunsControlIsSweptBetweenAUserLawWithParametersAndAcc1) {
             "/net/circuit.net.xml\"\nrobots = 4\n");
   writeFile(dir / "sweep.toml", "experiment = \"base.toml\"\n[[vary]]\nkey = \"control\"\nvalues = [\"acc1\", \"" + law + "\"]\n");
   ASSERT_EQ(runSweep(dir, "out"), 0) << readFile(dir / "out.err");
-  const auto acc1 = nlohmann::json::parse(readFile(dir / "out" / "runs" / "control=acc1" / "summary.json"));
+  const auto acc1 = readRunSummary(dir / "out" / "runs" / "control=acc1");
   EXPECT_EQ(acc1["configuration"]["control"], "acc1");
   EXPECT_FALSE(acc1["configuration"].contains("law")) << acc1["configuration"].dump();
   ASSERT_EQ(acc1["results"]["warnings"].size(), 1u) << acc1["results"]["warnings"].dump();
   EXPECT_EQ(acc1["results"]["warnings"][0], "law.v_des left out: control acc1, named by an override, takes no [law] "
                                             "parameters (the file's are for its own control)");
-  const auto user = nlohmann::json::parse(readFile(dir / "out" / "runs" / "control=plugin-follower-stopper" / "summary.json"));
+  const auto user = readRunSummary(dir / "out" / "runs" / "control=plugin-follower-stopper");
   EXPECT_EQ(user["configuration"]["law"]["v_des"], 1.5);
   EXPECT_EQ(user["results"]["warnings"].dump().find("left out"), std::string::npos) << user["results"]["warnings"].dump();
 }
