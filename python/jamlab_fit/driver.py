@@ -212,7 +212,8 @@ def score_candidate(objective, candidate):
         errors = {s: f"jamlab sweep exited {candidate.exit_status}: {candidate.log_line()}" for s in candidate.seeds}
     if errors:
         seed, reason = sorted(errors.items())[0]
-        raise objective_module.TrialFailure(f"{candidate.variant}, seed {seed}: {reason}")
+        failure = objective_module.ValuesFailed if candidate.values_failed() else objective_module.TrialFailure
+        raise failure(f"{candidate.variant}, seed {seed}: {reason}")
     per_seed = {seed: mean_parts([objective.score_run(run) for run in candidate.run_directories(seed)])
                 for seed in candidate.seeds}
     for seed, parts in objective.score_sweep(candidate.directory, candidate.seeds).items():
@@ -226,6 +227,7 @@ def score_candidate(objective, candidate):
 def evaluate(optuna, study, objective, runner, out, trials, stop, meanwhile=None):
     """Runs a batch of asked trials and tells Optuna each one's score, or that it failed and why;
     `meanwhile()`, if given, while the batch's runs go."""
+    State = optuna.trial.TrialState
     batch = [TrialRuns(study, out, t) for t in trials]
     runner.run([c for b in batch for c in b.candidates], stop, meanwhile)
     for b in batch:
@@ -250,7 +252,12 @@ def evaluate(optuna, study, objective, runner, out, trials, stop, meanwhile=None
         except objective_module.TrialFailure as failure:
             b.trial.set_user_attr("result", {"reason": str(failure),
                                              "directory": os.path.relpath(b.base.directory, out)})
-            b.trial.study.tell(b.trial, state=optuna.trial.TrialState.FAIL)
+            # Optuna's samplers leave failed trials out of their model, so TPE would keep proposing values that
+            # fail; told as pruned (with no intermediate value) TPE ranks the trial below every completed
+            # one and learns to avoid its values. CMA-ES, random and grid treat both alike. Either way the trial
+            # is a failed one in trials.csv and fit.md, never a candidate for the best.
+            state = State.PRUNED if isinstance(failure, objective_module.ValuesFailed) else State.FAIL
+            b.trial.study.tell(b.trial, state=state)
 
 
 def report_batch(study, stored, out, budget):
@@ -302,7 +309,7 @@ def fit(arguments, study, objective, budget, optuna, started):
         orphans = [optuna.trial.Trial(stored, t._trial_id) for t in stored.get_trials(deepcopy=False, states=(State.RUNNING,))]
         for first in range(0, len(orphans), study.batch):
             evaluate(optuna, study, objective, runner, out, orphans[first:first + study.batch], stop)
-        done = len(stored.get_trials(deepcopy=False, states=(State.COMPLETE, State.FAIL)))
+        done = len(outputs.finished(stored))
         # trials.csv and the progress line of the batch told last, written while the next batch
         # runs (they read the study, which nothing else touches meanwhile), not between its runs.
         report = None

@@ -37,6 +37,11 @@ class TrialFailure(Exception):
     """A trial that cannot be scored (a run failed, a part could not be computed): recorded failed, with this reason."""
 
 
+class ValuesFailed(TrialFailure):
+    """A trial whose values failed (jamlab refused them, or a run of theirs collided, deadlocked, ...): the values
+    are to blame, not the machinery, so the sampler is to steer away from them."""
+
+
 def check_field(name):
     """The reason a target field can never be in a summary, or None if it may be."""
     parts = name.split(".")

@@ -67,8 +67,15 @@ def _mean_of_known(values):
 def finished(stored):
     import optuna
 
-    states = (optuna.trial.TrialState.COMPLETE, optuna.trial.TrialState.FAIL)
+    states = (optuna.trial.TrialState.COMPLETE,) + failed_states()
     return [t for t in stored.get_trials(deepcopy=False) if t.state in states]
+
+
+def failed_states():
+    """How a failed trial is told to Optuna: FAIL, or PRUNED when its own runs failed (driver.evaluate)."""
+    import optuna
+
+    return (optuna.trial.TrialState.FAIL, optuna.trial.TrialState.PRUNED)
 
 
 def complete(stored):
@@ -128,7 +135,7 @@ def best_toml(study, trial, out):
 
 def progress_line(study, stored, budget):
     done = finished(stored)
-    failed = sum(1 for t in done if t.state.name == "FAIL")
+    failed = sum(1 for t in done if t.state in failed_states())
     best = best_trial(stored)
     best_text = f"best {best.value:.6g} (trial {best.number})" if best else "no trial completed yet"
     return f"jamlab fit {study.name}: {len(done)}/{budget} trials, {failed} failed, {best_text}"
@@ -184,7 +191,7 @@ def importances(stored, study):
 
 def fit_md(study, stored, out, budget, wall_time, drawn, holdout):
     trials = finished(stored)
-    failed = [t for t in trials if t.state.name == "FAIL"]
+    failed = [t for t in trials if t.state in failed_states()]
     best = best_trial(stored)
     lines = [f"# jamlab fit: {study.name}", "",
              f"Study `{study.path}` on the base experiment `{study.experiment}`; seeds "

@@ -102,6 +102,14 @@ class Candidate:
                 errors[int(row["seed"])] = f"{row['status']}: {row.get('error') or 'no error recorded'}"
         return errors
 
+    def values_failed(self):
+        """Whether its values are to blame, not the machinery: jamlab refused them (the sweep's exit status 2, bad
+        input) or one of its runs ended failed (a collision, a deadlock, a value a run refuses)."""
+        if self.exit_status == 2:
+            return True
+        path = os.path.join(self.directory, "results.csv")
+        return os.path.isfile(path) and any(row["status"] == "failed" for row in jamlab_files.read_results(path)[1])
+
     def own_log(self):
         return self.directory + ".log"
 

@@ -145,6 +145,20 @@ def test_a_failing_run_fails_its_trial_with_the_reason(jamlab, tmp_path):
     assert result.returncode == 0, result.stderr
     with open(os.path.join(out, "best.toml"), "rb") as f:
         assert tomllib.load(f)["max_time"] >= 30.0
+    # Their runs failed, so Optuna was told they were pruned, as for values jamlab refuses (below): TPE models a pruned trial as worse than every
+    # completed one (a failed one it would leave out, and keep proposing its values).
+    states = told_states(out)
+    assert {states[int(t["trial"])] for t in failed} == {"PRUNED"}, states
+    assert {states[int(t["trial"])] for t in completed} == {"COMPLETE"}, states
+
+
+def told_states(out):
+    """trial number -> the state the fit told Optuna, read from the fit's study database."""
+    import optuna
+
+    storage = f"sqlite:///{os.path.join(out, 'study.sqlite3')}"
+    (summary,) = optuna.get_all_study_summaries(storage)
+    return {t.number: t.state.name for t in optuna.load_study(study_name=summary.study_name, storage=storage).trials}
 
 
 def test_a_candidate_jamlab_refuses_fails_its_own_trial_not_its_batch(jamlab, tmp_path):
@@ -175,6 +189,7 @@ def test_a_candidate_jamlab_refuses_fails_its_own_trial_not_its_batch(jamlab, tm
     for delay, t in trials.items():
         if delay in (0.5, 1.5):
             assert t["status"] == "failed" and "robot.sensing_delay: must be a whole number of steps" in t["reason"], t
+            assert told_states(out)[int(t["trial"])] == "PRUNED", t
         else:
             assert t["status"] == "completed" and t["score"] != "", t
 
