@@ -223,34 +223,47 @@ def score_candidate(objective, candidate):
     return objective.aggregate(list(totals.values())), parts, totals, per_seed
 
 
+def tell(optuna, study, objective, out, b):
+    """Tells Optuna a trial's score (its objective over its candidates), or that it failed and why."""
+    try:
+        score, parts, totals, per_seed = score_candidate(objective, b.base)
+        robust = {}
+        for copy in b.copies:
+            robust[copy.variant] = score_candidate(objective, copy)[0]
+        value = score
+        if robust:
+            scores = [score] + list(robust.values())
+            value = max(scores) if study.robust_score == "worst" else sum(scores) / len(scores)
+        result = {"parts": parts, "score": score, "seed_scores": {str(s): v for s, v in totals.items()},
+                  "seed_parts": {str(s): v for s, v in per_seed.items()},
+                  "seed_results": outputs.seed_results(study, b.base),
+                  "directory": os.path.relpath(b.base.directory, out)}
+        if robust:
+            result["robust"] = robust
+        # One attribute, one SQLite transaction: each is a commit (an fsync).
+        b.trial.set_user_attr("result", result)
+        b.trial.study.tell(b.trial, value)
+    except objective_module.TrialFailure as failure:
+        b.trial.set_user_attr("result", {"reason": str(failure),
+                                         "directory": os.path.relpath(b.base.directory, out)})
+        b.trial.study.tell(b.trial, state=optuna.trial.TrialState.FAIL)
+
+
 def evaluate(optuna, study, objective, runner, out, trials, stop, meanwhile=None):
-    """Runs a batch of asked trials and tells Optuna each one's score, or that it failed and why;
-    `meanwhile()`, if given, while the batch's runs go."""
+    """Runs a batch of asked trials and tells Optuna each one's score, or that it failed and why: a trial
+    as soon as its candidates' sweeps are done, while the batch's other runs go on, so that the
+    loop's own work is not added to theirs; `meanwhile()`, if given, while the batch's runs go."""
     batch = [TrialRuns(study, out, t) for t in trials]
-    runner.run([c for b in batch for c in b.candidates], stop, meanwhile)
-    for b in batch:
-        try:
-            score, parts, totals, per_seed = score_candidate(objective, b.base)
-            robust = {}
-            for copy in b.copies:
-                robust[copy.variant] = score_candidate(objective, copy)[0]
-            value = score
-            if robust:
-                scores = [score] + list(robust.values())
-                value = max(scores) if study.robust_score == "worst" else sum(scores) / len(scores)
-            result = {"parts": parts, "score": score, "seed_scores": {str(s): v for s, v in totals.items()},
-                      "seed_parts": {str(s): v for s, v in per_seed.items()},
-                      "seed_results": outputs.seed_results(study, b.base),
-                      "directory": os.path.relpath(b.base.directory, out)}
-            if robust:
-                result["robust"] = robust
-            # One attribute, one SQLite transaction: each is a commit (an fsync).
-            b.trial.set_user_attr("result", result)
-            b.trial.study.tell(b.trial, value)
-        except objective_module.TrialFailure as failure:
-            b.trial.set_user_attr("result", {"reason": str(failure),
-                                             "directory": os.path.relpath(b.base.directory, out)})
-            b.trial.study.tell(b.trial, state=optuna.trial.TrialState.FAIL)
+    untold = list(batch)
+
+    def tell_finished(finished):
+        for b in [b for b in untold if all(c in finished for c in b.candidates)]:
+            untold.remove(b)
+            tell(optuna, study, objective, out, b)
+
+    runner.run([c for b in batch for c in b.candidates], stop, meanwhile, tell_finished)
+    for b in untold:
+        tell(optuna, study, objective, out, b)
 
 
 def report_batch(study, stored, out, budget):

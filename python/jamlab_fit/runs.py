@@ -102,6 +102,14 @@ class Candidate:
                 errors[int(row["seed"])] = f"{row['status']}: {row.get('error') or 'no error recorded'}"
         return errors
 
+    def results_stamp(self):
+        """Which results.csv the candidate has (none: None): a sweep writes a new file and renames it into place."""
+        try:
+            stat = os.stat(os.path.join(self.directory, "results.csv"))
+        except FileNotFoundError:
+            return None
+        return stat.st_ino, stat.st_mtime_ns
+
     def own_log(self):
         return self.directory + ".log"
 
@@ -142,9 +150,11 @@ class Runner:
         log = first.own_log() if len(candidates) == 1 else os.path.join(os.path.dirname(first.directory), "batch.log")
         return files + where, log
 
-    def run(self, candidates, stop, meanwhile=None):
+    def run(self, candidates, stop, meanwhile=None, finished=None):
         """Runs every candidate's sweep; `stop()` returns a signal number once the fit is asked to stop;
-        `meanwhile()`, if given, is called once while the first sweep runs."""
+        `meanwhile()`, if given, is called once while the first sweep runs; `finished(done)`, if given,
+        each time more of the candidates are done while their sweep goes on (locally: a sweep writes
+        each file's results.csv once its runs are done), `done` the set of them."""
         for candidate in candidates:
             candidate.prepare()
         submitted = [c for c in candidates if os.path.isfile(os.path.join(c.directory, "slurm", "job.json"))]
@@ -155,7 +165,8 @@ class Runner:
             log = os.path.join(os.path.dirname(candidates[0].directory), "collect.log")
             self._request([c.sweep_file for c in submitted] + ["--collect", "--wait"] + poll, log, stop, meanwhile)
             meanwhile = None
-        self._sweep(candidates, stop, meanwhile)
+        watch = self._watch(candidates, finished) if finished is not None and self.slurm is None else None
+        self._sweep(candidates, stop, meanwhile, watch)
         if len(candidates) > 1 and candidates[0].exit_status == 2:
             # A candidate jamlab refuses (bad input) stops the sweep of them all before any run:
             # each alone then, so that only that one fails, with its reason.
@@ -169,17 +180,35 @@ class Runner:
             self.server.wait()
             self.server = None
 
-    def _sweep(self, candidates, stop, meanwhile=None):
+    @staticmethod
+    def _watch(candidates, finished):
+        """A poll that hands `finished` the candidates whose results.csv their sweep has written since."""
+        before = {c: c.results_stamp() for c in candidates}
+        done = set()
+
+        def poll():
+            new = [c for c in candidates if c not in done and c.results_stamp() != before[c]]
+            if new:
+                for candidate in new:
+                    # Its sweep is done with it, whatever it exits with for the others (1 if some of
+                    # their runs fail, which their own results.csv say).
+                    candidate.exit_status = 0
+                done.update(new)
+                finished(done)
+
+        return poll
+
+    def _sweep(self, candidates, stop, meanwhile=None, watch=None):
         arguments, log = self.arguments(candidates)
         for candidate in candidates:
             candidate.log = log
-        status = self._request(arguments, log, stop, meanwhile)
+        status = self._request(arguments, log, stop, meanwhile, watch)
         for candidate in candidates:
             candidate.exit_status = status
 
-    def _request(self, arguments, log, stop, meanwhile=None):
+    def _request(self, arguments, log, stop, meanwhile=None, watch=None):
         """The exit status of `jamlab sweep ARGUMENTS`, run by the server with its output on `log`;
-        `meanwhile()` is called while it runs."""
+        `meanwhile()` is called once while it runs, `watch()` every 50 ms."""
         if self.server is None:
             self.server = subprocess.Popen([self.jamlab, "sweep-server"], stdin=subprocess.PIPE, stdout=subprocess.PIPE,
                                            text=True, start_new_session=True, preexec_fn=_die_with_parent)
@@ -192,9 +221,12 @@ class Runner:
             while not select.select([server.stdout], [], [], 0.05)[0]:
                 if (signal_number := stop()) is not None:
                     raise Interrupted(signal_number)
-        except Interrupted:
-            # The server passes the signal on to the sweep, which stops its runs (each removes its
-            # partial directory); then it answers and exits.
+                if watch is not None:
+                    watch()
+        except BaseException:
+            # Asked to stop, or the fit cannot go on (what it told meanwhile failed): the server
+            # passes SIGINT on to the sweep, which stops its runs (each removes its partial
+            # directory); then it answers and exits.
             server.send_signal(signal.SIGINT)
             self.close()
             raise

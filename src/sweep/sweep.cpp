@@ -379,8 +379,11 @@ std::string progressLine(const std::string& sweep_name, const Progress& p) {
 }
 
 std::vector<WorkerOutcome> runWorkers(std::span<const SweepPlan> plans, const std::vector<PlannedRun>& todo,
-                                      std::size_t skipped, std::size_t redone, int workers, const RunCommand& run_command) {
+                                      std::size_t skipped, std::size_t redone, int workers, const RunCommand& run_command,
+                                      const PlanDone& plan_done) {
   for (const SweepPlan& plan : plans) fs::create_directories(plan.out / "logs");
+  std::vector<std::size_t> plan_left(plans.size(), 0);  // each plan's runs not done yet
+  for (const PlannedRun& r : todo) ++plan_left[r.plan];
 
   interrupt::install(interrupt::SecondSignal::is_caught);
   const std::string name = sweepsName(plans);
@@ -424,6 +427,7 @@ std::vector<WorkerOutcome> runWorkers(std::span<const SweepPlan> plans, const st
     }
     running.erase(it);
     progress();
+    if (--plan_left[r.plan] == 0 && plan_done) plan_done(r.plan, outcomes[r.plan]);
   }
   if (interrupt::requested()) {
     stopWorkers(plans, running);
@@ -456,18 +460,26 @@ int runSweeps(std::span<const SweepPlan> plans, int workers, const RunCommand& r
       if (!runFinished(plan, k)) todo.push_back({p, k});
     }
   }
-  const std::vector<WorkerOutcome> outcomes = runWorkers(plans, todo, runs - todo.size(), redone, workers, run_command);
+  // A sweep's results.csv as soon as its last run is done, while the other sweeps' runs go on
+  // (a fit scores a candidate so), then those of the sweeps that had nothing to run.
+  std::vector<bool> written(plans.size(), false);
+  bool failed = false;
+  auto finish = [&](std::size_t p, const WorkerOutcome& outcome) {
+    const SweepPlan& plan = plans[p];
+    writeResults(plan, outcome.errors);
+    fmt::print(stderr, "sweep {}: {} runs, {} -> {}\n", plan.source.stem().string(), plan.runs.size(),
+               failedText(plan, outcome), (plan.out / "results.csv").string());
+    failed = failed || !outcome.errors.empty();
+    written[p] = true;
+  };
+  const std::vector<WorkerOutcome> outcomes =
+      runWorkers(plans, todo, runs - todo.size(), redone, workers, run_command, finish);
   if (outcomes.front().interrupted) {
     fmt::print(stderr, "sweep {}: interrupted; run it again to finish the remaining runs\n", sweepsName(plans));
     return 130;
   }
-  bool failed = false;
   for (std::size_t p = 0; p < plans.size(); ++p) {
-    const SweepPlan& plan = plans[p];
-    writeResults(plan, outcomes[p].errors);
-    fmt::print(stderr, "sweep {}: {} runs, {} -> {}\n", plan.source.stem().string(), plan.runs.size(),
-               failedText(plan, outcomes[p]), (plan.out / "results.csv").string());
-    failed = failed || !outcomes[p].errors.empty();
+    if (!written[p]) finish(p, outcomes[p]);
   }
   return failed ? 1 : 0;
 }

@@ -135,7 +135,8 @@ struct PlannedRun {
 };
 
 // The runs `todo` of `plans`, `workers` processes at once, each forked to run `run_command`;
-// a progress line on stderr after each, counting `skipped` runs (finished before) as done.
+// a progress line on stderr after each, counting `skipped` runs (finished before) as done,
+// then `plan_done(p, outcome)` if that was the last of plan p's runs in `todo`.
 // SIGINT or SIGTERM stop it: the runs under way are stopped (each removes its partial
 // directory) and `interrupted` is set. The outcomes are one per plan.
 struct WorkerOutcome {
@@ -145,8 +146,10 @@ struct WorkerOutcome {
   std::map<std::size_t, std::string> deaths;  // of those, the workers that died: how ("aborted (SIGABRT)")
   bool interrupted = false;
 };
+using PlanDone = std::function<void(std::size_t plan, const WorkerOutcome& outcome)>;
 std::vector<WorkerOutcome> runWorkers(std::span<const SweepPlan> plans, const std::vector<PlannedRun>& todo,
-                                      std::size_t skipped, std::size_t redone, int workers, const RunCommand& run_command);
+                                      std::size_t skipped, std::size_t redone, int workers, const RunCommand& run_command,
+                                      const PlanDone& plan_done = {});
 
 // "2 failed (robots=4: killed by signal 11 (SIGSEGV))": the failed runs of a summary line,
 // with how each worker that died did (three at most; results.csv has every record).
