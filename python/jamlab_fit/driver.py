@@ -224,40 +224,53 @@ def score_candidate(objective, candidate):
     return objective.aggregate(list(totals.values())), parts, totals, per_seed
 
 
+def tell(optuna, study, objective, out, b):
+    """Tells Optuna a trial's score (its objective over its candidates), or that it failed and why."""
+    try:
+        score, parts, totals, per_seed = score_candidate(objective, b.base)
+        robust = {}
+        for copy in b.copies:
+            robust[copy.variant] = score_candidate(objective, copy)[0]
+        value = score
+        if robust:
+            scores = [score] + list(robust.values())
+            value = max(scores) if study.robust_score == "worst" else sum(scores) / len(scores)
+        result = {"parts": parts, "score": score, "seed_scores": {str(s): v for s, v in totals.items()},
+                  "seed_parts": {str(s): v for s, v in per_seed.items()},
+                  "seed_results": outputs.seed_results(study, b.base),
+                  "directory": os.path.relpath(b.base.directory, out)}
+        if robust:
+            result["robust"] = robust
+        # One attribute, one SQLite transaction: each is a commit (an fsync).
+        b.trial.set_user_attr("result", result)
+        b.trial.study.tell(b.trial, value)
+    except objective_module.TrialFailure as failure:
+        b.trial.set_user_attr("result", {"reason": str(failure),
+                                         "directory": os.path.relpath(b.base.directory, out)})
+        # Optuna's samplers leave failed trials out of their model, so TPE would keep proposing values that
+        # fail; told as pruned (with no intermediate value) TPE ranks the trial below every completed one and
+        # learns to avoid its values. CMA-ES, random and grid treat both alike. Either way the trial is a failed
+        # one in trials.csv and fit.md, never a candidate for the best.
+        State = optuna.trial.TrialState
+        state = State.PRUNED if isinstance(failure, objective_module.ValuesFailed) else State.FAIL
+        b.trial.study.tell(b.trial, state=state)
+
+
 def evaluate(optuna, study, objective, runner, out, trials, stop, meanwhile=None):
-    """Runs a batch of asked trials and tells Optuna each one's score, or that it failed and why;
-    `meanwhile()`, if given, while the batch's runs go."""
-    State = optuna.trial.TrialState
+    """Runs a batch of asked trials and tells Optuna each one's score, or that it failed and why: a trial
+    as soon as its candidates' sweeps are done, while the batch's other runs go on, so that the
+    loop's own work is not added to theirs; `meanwhile()`, if given, while the batch's runs go."""
     batch = [TrialRuns(study, out, t) for t in trials]
-    runner.run([c for b in batch for c in b.candidates], stop, meanwhile)
-    for b in batch:
-        try:
-            score, parts, totals, per_seed = score_candidate(objective, b.base)
-            robust = {}
-            for copy in b.copies:
-                robust[copy.variant] = score_candidate(objective, copy)[0]
-            value = score
-            if robust:
-                scores = [score] + list(robust.values())
-                value = max(scores) if study.robust_score == "worst" else sum(scores) / len(scores)
-            result = {"parts": parts, "score": score, "seed_scores": {str(s): v for s, v in totals.items()},
-                      "seed_parts": {str(s): v for s, v in per_seed.items()},
-                      "seed_results": outputs.seed_results(study, b.base),
-                      "directory": os.path.relpath(b.base.directory, out)}
-            if robust:
-                result["robust"] = robust
-            # One attribute, one SQLite transaction: each is a commit (an fsync).
-            b.trial.set_user_attr("result", result)
-            b.trial.study.tell(b.trial, value)
-        except objective_module.TrialFailure as failure:
-            b.trial.set_user_attr("result", {"reason": str(failure),
-                                             "directory": os.path.relpath(b.base.directory, out)})
-            # Optuna's samplers leave failed trials out of their model, so TPE would keep proposing values that
-            # fail; told as pruned (with no intermediate value) TPE ranks the trial below every completed
-            # one and learns to avoid its values. CMA-ES, random and grid treat both alike. Either way the trial
-            # is a failed one in trials.csv and fit.md, never a candidate for the best.
-            state = State.PRUNED if isinstance(failure, objective_module.ValuesFailed) else State.FAIL
-            b.trial.study.tell(b.trial, state=state)
+    untold = list(batch)
+
+    def tell_finished(finished):
+        for b in [b for b in untold if all(c in finished for c in b.candidates)]:
+            untold.remove(b)
+            tell(optuna, study, objective, out, b)
+
+    runner.run([c for b in batch for c in b.candidates], stop, meanwhile, tell_finished)
+    for b in untold:
+        tell(optuna, study, objective, out, b)
 
 
 def report_batch(study, stored, out, budget):

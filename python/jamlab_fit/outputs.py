@@ -72,7 +72,7 @@ def finished(stored):
 
 
 def failed_states():
-    """How a failed trial is told to Optuna: FAIL, or PRUNED when its own runs failed (driver.evaluate)."""
+    """How a failed trial is told to Optuna: FAIL, or PRUNED when its values failed (driver.tell)."""
     import optuna
 
     return (optuna.trial.TrialState.FAIL, optuna.trial.TrialState.PRUNED)
