@@ -430,7 +430,7 @@ def main():
     scores_section(w, compared)
     values_section(w, config, configuration(config["figures"]), configuration(config["literal"]), figures_scores)
     try:
-        report_exclusions.section(w, config["exclusions"], fmt)
+        report_exclusions.section(w, config["exclusions"], fmt, CONTROLS, majority)
     except ValueError as error:
         print(f"make_report: {error}", file=sys.stderr)
         return 2

@@ -16,9 +16,6 @@ In the report configuration:
 """
 
 import json
-import pathlib
-
-VELOCITY_CONTROLS = ("previous", "acc1", "acc2")
 
 
 def load(config, path, directory, bad):
@@ -59,7 +56,9 @@ def scored_combination(search):
     return combinations[0]
 
 
-def section(w, exclusions, fmt):
+def section(w, exclusions, fmt, controls, majority):
+    """`fmt` formats a velocity, `controls` orders them, `majority(combination, claim)` says whether most seeds
+    meet the claim: make_report.py's own, so both sections read scores alike."""
     if not exclusions:
         return
     w("## Claims that pull against each other\n")
@@ -81,9 +80,9 @@ def section(w, exclusions, fmt):
                 continue
             seeds = len(combination["seeds"])
             met = combination["claims_met"]
-            majority = [c for c in met if 2 * met[c] > seeds]
-            cells = [f"**{met[c]}/{seeds}**" if 2 * met[c] > seeds else f"{met[c]}/{seeds}" for c in claims]
-            velocities = " / ".join(fmt(combination["mean_velocities"][c].get("20")) for c in VELOCITY_CONTROLS)
-            w(f"| {search['name']} | {len(majority)} of {len(met)} ({', '.join(majority) or 'none'}) | "
+            most = [c for c in met if majority(combination, c)]
+            cells = [f"**{met[c]}/{seeds}**" if majority(combination, c) else f"{met[c]}/{seeds}" for c in claims]
+            velocities = " / ".join(fmt(combination["mean_velocities"][c].get("20")) for c in controls)
+            w(f"| {search['name']} | {len(most)} of {len(met)} ({', '.join(most) or 'none'}) | "
               + " | ".join(cells) + f" | {velocities} |")
         w("")
