@@ -191,6 +191,9 @@ void validate(Experiment& e, const Origins& origins) {
     if (e.behaviour.protective_stop != control::ProtectiveStop::safety_modes) {
       fail("robot.protective_stop", "needs robot.protective_stop_dwell > 0 (there is no dwell to assign)");
     }
+    if (e.behaviour.protective_stop_dwell_from != control::DwellFrom::halt) {
+      fail("robot.protective_stop_dwell_from", "needs robot.protective_stop_dwell > 0 (there is no dwell to start)");
+    }
     if (e.behaviour.protective_stop_dwell_spread > 0.0) {
       fail("robot.protective_stop_dwell_spread", "needs robot.protective_stop_dwell > 0 (there is no dwell to spread)");
     }

@@ -69,6 +69,7 @@ nlohmann::ordered_json toJson(control::MovingDamperModes modes) {
   return std::string(control::movingDamperModesName(modes));
 }
 nlohmann::ordered_json toJson(control::ProtectiveStop stop) { return std::string(control::protectiveStopName(stop)); }
+nlohmann::ordered_json toJson(control::DwellFrom from) { return std::string(control::dwellFromName(from)); }
 nlohmann::ordered_json toJson(Placement p) { return std::string(placementName(p)); }
 nlohmann::ordered_json toJson(ScenarioKind kind) { return std::string(scenarioName(kind)); }
 nlohmann::ordered_json toJson(const plant::DwellRange& r) { return {r.min, r.max}; }
@@ -283,6 +284,8 @@ const std::vector<Binding>& bindings() {
       bind("robot.protective_stop_dwell", JAMLAB_FIELD(behaviour.protective_stop_dwell), nonNegativeReal),
       bind("robot.protective_stop", JAMLAB_FIELD(behaviour.protective_stop),
            reading(control::parseProtectiveStop, "safety_modes, mode_one")),
+      bind("robot.protective_stop_dwell_from", JAMLAB_FIELD(behaviour.protective_stop_dwell_from),
+           reading(control::parseDwellFrom, "halt, clear")),
       bind("robot.protective_stop_dwell_spread", JAMLAB_FIELD(behaviour.protective_stop_dwell_spread),
            [](const Value& v) {
              const double x = v.real();

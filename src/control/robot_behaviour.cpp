@@ -32,6 +32,18 @@ std::string_view protectiveStopName(ProtectiveStop stop) {
   return stop == ProtectiveStop::mode_one ? "mode_one" : "safety_modes";
 }
 
+bool parseDwellFrom(std::string_view name, DwellFrom& from) {
+  for (auto candidate : {DwellFrom::halt, DwellFrom::clear}) {
+    if (name == dwellFromName(candidate)) {
+      from = candidate;
+      return true;
+    }
+  }
+  return false;
+}
+
+std::string_view dwellFromName(DwellFrom from) { return from == DwellFrom::clear ? "clear" : "halt"; }
+
 RobotBehaviour::RobotBehaviour(RobotBehaviourParameters parameters, const ControlParameters& control,
                                double robot_length, double step, std::uint64_t seed, Eigen::Index robots)
     : parameters_(parameters),
@@ -46,6 +58,7 @@ RobotBehaviour::RobotBehaviour(RobotBehaviourParameters parameters, const Contro
       waited_(static_cast<std::size_t>(robots), 0),
       held_(static_cast<std::size_t>(robots), 0),
       dwelling_(static_cast<std::size_t>(robots), 0),
+      halted_(static_cast<std::size_t>(robots), false),
       increases_(static_cast<std::size_t>(actuation_delay_steps_), Eigen::ArrayXd(robots)) {
   std::seed_seq sequence{static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32), kStreamTag};
   source_.seed(sequence);
@@ -108,7 +121,9 @@ void RobotBehaviour::apply(double time, const Observations& observations, Decisi
       if (decisions.mode[i] == 1 || decisions.mode[i] == 2) held_[robot] = release_delay_steps_;
     }
     if (protective_stop_dwell_steps_ > 0) {
-      // Counted from the halt: the halt step itself drives its command, the next dwell steps 0.
+      // The halt step itself drives its command. Counted from the halt, the next dwell steps
+      // command 0; counted from the field clearing, the dwell steps from the first one whose
+      // command (the law's, at rest) reaches stopped_speed.
       // A robot sensed at >= stopped has moved (moved_), so "has moved" needs no test of its own.
       // A halt with no robot sensed ahead is mode 2 stopping at the robot's destination (a
       // station, a planned stop), not a safety field tripping: it costs nothing.
@@ -116,11 +131,19 @@ void RobotBehaviour::apply(double time, const Observations& observations, Decisi
       const bool protective = mode == 1 || (mode == 2 && p.protective_stop == ProtectiveStop::safety_modes);
       const bool for_a_robot = observations.gap[i] < kNoLeader;
       const bool safety_halt = v >= stopped && command < stopped && protective && for_a_robot;
+      if (halted_[robot] && command >= stopped) {
+        halted_[robot] = false;
+        dwelling_[robot] = dwellSteps();
+      }
       if (dwelling_[robot] > 0) {
         --dwelling_[robot];
         command = 0.0;
       } else if (safety_halt) {
-        dwelling_[robot] = dwellSteps();
+        if (p.protective_stop_dwell_from == DwellFrom::halt) {
+          dwelling_[robot] = dwellSteps();
+        } else {
+          halted_[robot] = true;
+        }
       }
     }
     if (actuation_delay_steps_ > 0) {

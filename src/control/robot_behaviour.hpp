@@ -25,6 +25,14 @@ enum class ProtectiveStop {
 bool parseProtectiveStop(std::string_view name, ProtectiveStop& stop);
 std::string_view protectiveStopName(ProtectiveStop stop);
 
+// When the protective-stop dwell starts.
+enum class DwellFrom {
+  halt,   // at the halt: a robot that has stood longer than the dwell restarts at once
+  clear,  // once the field is clear, the first step the law asks the halted robot to move
+};
+bool parseDwellFrom(std::string_view name, DwellFrom& from);
+std::string_view dwellFromName(DwellFrom from);
+
 struct RobotBehaviourParameters {
   // Restart penalty: a robot standing still (speed < stopped_speed) that is commanded to move
   // first waits restart_wait [s, whole steps], and each step such a robot stays standing with
@@ -59,6 +67,10 @@ struct RobotBehaviourParameters {
   // only mode 1, the robot's minimum safety distance breached (a safety scanner's protective
   // field proper; mode 2's planned stop d_min short then costs nothing).
   ProtectiveStop protective_stop = ProtectiveStop::safety_modes;
+  // Counted from the halt, or from the field clearing: a safety scanner can be reset only once
+  // its protective field is clear (its restart interlock), so a robot queued behind a stopped
+  // one pays the whole dwell after its leader leaves, not while it queues.
+  DwellFrom protective_stop_dwell_from = DwellFrom::halt;
   // Each dwell is drawn uniformly in protective_stop_dwell·(1 ± spread) (then whole steps), as
   // a real field's reset time varies; 0: every dwell the same, and nothing drawn. In [0, 1).
   double protective_stop_dwell_spread = 0.0;
@@ -108,6 +120,7 @@ class RobotBehaviour {
   std::vector<int> waited_;       // steps held by the restart wait since it last moved
   std::vector<int> held_;         // steps of release delay still to hold
   std::vector<int> dwelling_;     // steps of protective-stop dwell still to hold at 0
+  std::vector<bool> halted_;      // halted, the dwell to start once the law asks to move (DwellFrom::clear)
   // Increases [m/s] commanded over the last actuation_delay_steps_ steps, slot per step in turn.
   std::vector<Eigen::ArrayXd> increases_;
   long long steps_ = 0;

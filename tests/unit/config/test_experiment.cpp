@@ -230,6 +230,7 @@ TEST(Experiment, LawReadingsAndRobotBehaviourDefaultToTheLiteralReading) {
   EXPECT_EQ(e.behaviour.protective_stop_dwell, 0.0);
   EXPECT_EQ(e.behaviour.protective_stop, control::ProtectiveStop::safety_modes);
   EXPECT_EQ(e.behaviour.protective_stop_dwell_spread, 0.0);
+  EXPECT_EQ(e.behaviour.protective_stop_dwell_from, control::DwellFrom::halt);
   EXPECT_EQ(e.behaviour.actuation_delay, 0.0);
   const auto json = resolvedConfiguration(e);
   EXPECT_EQ(json["robot"]["inter_robot_distance"], "bumper");
@@ -242,6 +243,7 @@ TEST(Experiment, LawReadingsAndRobotBehaviourDefaultToTheLiteralReading) {
   EXPECT_EQ(json["robot"]["sensing_range"], "inf");
   EXPECT_EQ(json["noise"]["braking_area_factor"], "inf");
   EXPECT_EQ(json["robot"]["protective_stop"], "safety_modes");
+  EXPECT_EQ(json["robot"]["protective_stop_dwell_from"], "halt");
   for (const char* key : {"restart_wait", "restart_probability", "restart_at_start", "release_delay",
                           "protective_stop_dwell", "protective_stop_dwell_spread", "actuation_delay"}) {
     EXPECT_TRUE(json["robot"].contains(key)) << key;
@@ -256,7 +258,7 @@ TEST(Experiment, LawReadingsAndRobotBehaviourAreRead) {
   writeFile(dir / "x.toml",
             "[robot]\ninter_robot_distance = \"centre\"\nlength = 0.4\nrestart_wait = 18\nrestart_probability = 0.1\n"
             "restart_at_start = true\nrelease_delay = 6\nprotective_stop_dwell = 22\nactuation_delay = 2\n"
-            "protective_stop = \"mode_one\"\nprotective_stop_dwell_spread = 0.25\n"
+            "protective_stop = \"mode_one\"\nprotective_stop_dwell_spread = 0.25\nprotective_stop_dwell_from = \"clear\"\n"
             "sensing_range = 16\n"
             "[damper]\ntrigger = \"congested_leader\"\nstopped_reference = \"room\"\nobjective_area = \"removed\"\n"
             "[noise]\nbraking_probability = 0.03\nbraking_step = 0.25\nbraking_min_speed = 0.12\nbraking_range = 12\n"
@@ -274,6 +276,7 @@ TEST(Experiment, LawReadingsAndRobotBehaviourAreRead) {
   EXPECT_EQ(e.behaviour.protective_stop_dwell, 22.0);
   EXPECT_EQ(e.behaviour.protective_stop, control::ProtectiveStop::mode_one);
   EXPECT_EQ(e.behaviour.protective_stop_dwell_spread, 0.25);
+  EXPECT_EQ(e.behaviour.protective_stop_dwell_from, control::DwellFrom::clear);
   EXPECT_EQ(e.control.sensing_range, 16.0);
   EXPECT_EQ(e.behaviour.actuation_delay, 2.0);
   EXPECT_EQ(e.behaviour.braking_probability, 0.03);
@@ -337,6 +340,10 @@ TEST(ExperimentErrors, LawReadingsAndRobotBehaviourNameTheKey) {
   EXPECT_EQ(loadError(dir, "[robot]\nprotective_stop_dwell_spread = 0.2\n"),
             file + ": robot.protective_stop_dwell_spread: needs robot.protective_stop_dwell > 0 (there is no dwell to "
                    "spread)");
+  EXPECT_EQ(loadError(dir, "[robot]\nprotective_stop_dwell_from = \"clear\"\n"),
+            file + ": robot.protective_stop_dwell_from: needs robot.protective_stop_dwell > 0 (there is no dwell to start)");
+  EXPECT_EQ(loadError(dir, "[robot]\nprotective_stop_dwell = 20\nprotective_stop_dwell_from = \"leave\"\n"),
+            file + ": robot.protective_stop_dwell_from: unknown reading 'leave' (known: halt, clear)");
   EXPECT_EQ(loadError(dir, "[robot]\nprotective_stop_dwell = 20\nprotective_stop_dwell_spread = 1\n"),
             file + ": robot.protective_stop_dwell_spread: must lie in [0, 1) (a fraction of the dwell), got 1");
   EXPECT_EQ(loadError(dir, "[robot]\nsensing_range = 0\n"),

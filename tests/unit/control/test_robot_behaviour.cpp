@@ -275,6 +275,43 @@ TEST(ProtectiveStopDwell, ModeOneReadingHoldsOnlyModeOneHalts) {
   EXPECT_NEAR(robots.step(0.0, 0.05, 3, 5.0), 0.05, kTight);
 }
 
+// protective_stop_dwell_from = clear, dwell 3: a robot halted in mode 2 behind a stopped one
+// queues (the law keeps it at rest, 5 steps: nothing held, and a creep below stopped_speed
+// starts nothing); the first step the law asks it to move (0.05 m/s) starts the dwell, so it is
+// held for that step and the next two, and released on the fourth. Counted from the halt, the
+// same dwell ran out while it queued and the robot moves at once.
+TEST(ProtectiveStopDwell, CountedFromTheFieldClearingStartsWhenTheLawAsksToMove) {
+  RobotBehaviourParameters p;
+  p.protective_stop_dwell = 3.0;
+  p.protective_stop_dwell_from = DwellFrom::clear;
+  Robots robots(p);
+  EXPECT_NEAR(robots.step(0.15, 0.0, 2, 3.1), 0.0, kTight);  // the safety halt
+  for (int k = 0; k < 4; ++k) EXPECT_EQ(robots.step(0.0, 0.0, 2, 3.0), 0.0) << "queued " << k;
+  EXPECT_NEAR(robots.step(0.0, 0.0005, 3, 3.0), 0.0005, kTight);  // below stopped_speed: still at rest
+  for (int k = 0; k < 3; ++k) EXPECT_EQ(robots.step(0.0005, 0.05, 3, 5.0), 0.0) << "held step " << k;
+  EXPECT_NEAR(robots.step(0.0, 0.05, 3, 5.0), 0.05, kTight);  // released
+
+  RobotBehaviourParameters from_halt = p;
+  from_halt.protective_stop_dwell_from = DwellFrom::halt;
+  Robots queued(from_halt);
+  EXPECT_NEAR(queued.step(0.15, 0.0, 2, 3.1), 0.0, kTight);
+  for (int k = 0; k < 4; ++k) EXPECT_EQ(queued.step(0.0, 0.0, 2, 3.0), 0.0) << "queued " << k;
+  EXPECT_NEAR(queued.step(0.0, 0.05, 3, 5.0), 0.05, kTight);
+}
+
+// Counted from the field clearing, a robot whose field is clear at once (the law asks it to
+// move on the step after the halt) is held exactly as counted from the halt: 2 steps.
+TEST(ProtectiveStopDwell, CountedFromTheFieldClearingAtOnceEqualsFromTheHalt) {
+  RobotBehaviourParameters p;
+  p.protective_stop_dwell = 2.0;
+  p.protective_stop_dwell_from = DwellFrom::clear;
+  Robots robots(p);
+  EXPECT_NEAR(robots.step(0.1, 0.0, 1, 2.9), 0.0, kTight);
+  EXPECT_EQ(robots.step(0.0, 0.05, 3, 5.0), 0.0);
+  EXPECT_EQ(robots.step(0.0, 0.05, 3, 5.0), 0.0);
+  EXPECT_NEAR(robots.step(0.0, 0.05, 3, 5.0), 0.05, kTight);
+}
+
 // Steps robot 0 through a mode-1 halt and counts the steps it is then held at 0.
 int heldAfterHalt(Robots& robots) {
   robots.step(0.1, 0.0, 1, 2.9);
