@@ -46,12 +46,15 @@ double Ring::ahead(double from, double to) const {
   return d < 0.0 ? d + perimeter_ : d;
 }
 
-double Ring::roomAt(double at, double length) const {
-  double room = control::kNoLeader;
+Ring::Room Ring::roomAt(double at, double length) const {
+  Room room{control::kNoLeader, control::kNoLeader, -1};
   for (int j : order_) {
-    const double ahead_gap = ahead(at, position_[j]) - length_[j];  // its back ahead of our front
-    const double behind_gap = ahead(position_[j], at) - length;     // its front behind our back
-    room = std::min({room, ahead_gap, behind_gap});
+    room.ahead = std::min(room.ahead, ahead(at, position_[j]) - length_[j]);  // its back ahead of our front
+    const double behind_gap = ahead(position_[j], at) - length;               // its front behind our back
+    if (behind_gap < room.behind) {
+      room.behind = behind_gap;
+      room.follower = j;
+    }
   }
   return room;
 }

@@ -44,9 +44,15 @@ class Ring {
   const Eigen::ArrayXd& gap() const { return gap_; }
 
   // The room for a vehicle of `length` [m] to come onto the loop with its front at `at` [m]:
-  // the smaller of the bumper gaps it would have to the present vehicle ahead and the present
-  // vehicle behind would have to it (negative where they overlap); +inf with none present.
-  double roomAt(double at, double length) const;
+  // the bumper gaps it would have to the present vehicle ahead and the present vehicle behind
+  // would have to it (negative where they overlap; +inf with none present), and which vehicle
+  // that is behind (-1: none).
+  struct Room {
+    double ahead;
+    double behind;
+    int follower;
+  };
+  Room roomAt(double at, double length) const;
 
   // Forward distance from a to b along the loop, in [0, perimeter).
   double ahead(double from, double to) const;

@@ -33,6 +33,8 @@ std::string_view placementName(Placement p) {
   return "?";
 }
 
+std::string_view insertRoomBehindName(InsertRoomBehind r) { return r == InsertRoomBehind::braking ? "braking" : "gap"; }
+
 void recordUserLaw(const ResolvedLaw& law, nlohmann::ordered_json& json) {
   if (law.kind == LawChoice::Kind::plugin) {
     json["law_library"] = {{"path", law.library.string()}, {"sha256", law.sha256}};
@@ -71,6 +73,7 @@ nlohmann::ordered_json toJson(control::MovingDamperModes modes) {
 nlohmann::ordered_json toJson(control::ProtectiveStop stop) { return std::string(control::protectiveStopName(stop)); }
 nlohmann::ordered_json toJson(control::DwellFrom from) { return std::string(control::dwellFromName(from)); }
 nlohmann::ordered_json toJson(Placement p) { return std::string(placementName(p)); }
+nlohmann::ordered_json toJson(InsertRoomBehind r) { return std::string(insertRoomBehindName(r)); }
 nlohmann::ordered_json toJson(ScenarioKind kind) { return std::string(scenarioName(kind)); }
 nlohmann::ordered_json toJson(const plant::DwellRange& r) { return {r.min, r.max}; }
 std::string_view assignmentName(plant::AssignmentRule rule) {
@@ -211,6 +214,14 @@ const std::vector<Binding>& bindings() {
       Binding{"circuit.insert_gap", [](const Value& v, ExperimentSpec& e) { e.circuit.insert_gap = positiveReal(v); },
               [](const Experiment& e) { return toJson(insertGap(e)); }},
       bind("circuit.insert_position", JAMLAB_FIELD(circuit.insert_position), nonNegativeReal),
+      bind("circuit.insert_room_behind", JAMLAB_FIELD(circuit.insert_room_behind),
+           [](const Value& v) {
+             const std::string s = v.text();
+             for (InsertRoomBehind r : {InsertRoomBehind::gap, InsertRoomBehind::braking}) {
+               if (s == insertRoomBehindName(r)) return r;
+             }
+             v.fail(fmt::format("unknown room behind '{}' (known: gap, braking)", s));
+           }),
 
       // Written as the robots the plant holds: with [[fleet]] groups, their counts summed.
       Binding{"plant.robots", [](const Value& v, ExperimentSpec& e) { e.plant.robots = requireInt(v, v.integer(), 1); },

@@ -47,5 +47,6 @@ nlohmann::ordered_json toJson(double x);
 void recordUserLaw(const ResolvedLaw& law, nlohmann::ordered_json& json);
 
 std::string_view placementName(Placement p);
+std::string_view insertRoomBehindName(InsertRoomBehind r);
 
 }  // namespace jamlab::config

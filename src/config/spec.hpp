@@ -29,6 +29,12 @@ enum class Placement {
   insert,  // one after another at circuit.insert_position, as SUMO inserts a flow (issue 19)
 };
 
+// The insert placement's room behind the entry (CircuitSettings::insert_room_behind).
+enum class InsertRoomBehind {
+  gap,      // the insert gap
+  braking,  // the insert gap plus the braking distance of the robot behind
+};
+
 // What the vehicles do (sim/scenarios.hpp makes the class that runs it).
 enum class ScenarioKind {
   circuit,  // circulate a closed one-lane loop (IV-B)
@@ -79,6 +85,10 @@ struct CircuitSettings {
   double insert_interval = 8.0;
   std::optional<double> insert_gap;
   double insert_position = 0.0;
+  // The room behind: the insert gap whatever the robot behind does (a depot that releases a
+  // robot without looking upstream), or the gap plus the braking distance of the robot behind
+  // at its speed, v²/(2b), so that it can brake to rest the insert gap short of the robot entering.
+  InsertRoomBehind insert_room_behind = InsertRoomBehind::gap;
 };
 
 // The manufacturing-transportation plant (IV-A, IV-C; docs/plant.md).

@@ -185,17 +185,25 @@ void CircuitScenario::extendRoutes() {
 
 // The insert placement: the next robot enters at rest at circuit.insert_position once its
 // time has come (robot k at k × circuit.insert_interval at the earliest, after robot k − 1)
-// and the insert gap is free ahead of and behind that place, measured as the laws measure
-// distance; at most one a step.
+// and the insert gap is free ahead of that place and the room behind it (the gap, or the gap
+// plus the braking distance of the robot behind), measured as the laws measure distance; at
+// most one a step.
 void CircuitScenario::insertNext(double time) {
   const auto& c = experiment_.circuit;
   if (c.placement != config::Placement::insert) return;
   Eigen::Index next = 0;
   while (next < ring_->size() && ring_->present(next)) ++next;
   if (next == ring_->size() || time < static_cast<double>(next) * c.insert_interval - 1e-9) return;
-  const double room = control::interRobotDistance(law_context_.parameters, law_context_.robot_length,
-                                                  ring_->roomAt(c.insert_position, types_.lengths[next]));
-  if (room < config::insertGap(experiment_) - 1e-9) {
+  const circuit::Ring::Room room = ring_->roomAt(c.insert_position, types_.lengths[next]);
+  const control::ControlParameters& control = law_context_.parameters;
+  const auto distance = [&](double gap) { return control::interRobotDistance(control, law_context_.robot_length, gap); };
+  const double gap = config::insertGap(experiment_);
+  double behind = gap;  // m
+  if (c.insert_room_behind == config::InsertRoomBehind::braking && room.follower >= 0) {
+    const double v = speeds_[static_cast<std::size_t>(room.follower)];  // m/s
+    behind += v * v / (2.0 * control.braking_rate);
+  }
+  if (distance(room.ahead) < gap - 1e-9 || distance(room.behind) < behind - 1e-9) {
     failIfNeverEntering(next, time);
     return;
   }
@@ -225,10 +233,12 @@ void CircuitScenario::failIfNeverEntering(Eigen::Index waiting, double time) con
   }
   throw SimulationError(fmt::format(
       "robot {} of {} had not entered when every robot on the loop had driven its {} laps (t = {} s): "
-      "circuit.insert_gap = {} m was not free ahead of and behind circuit.insert_position = {} m in all that time "
+      "circuit.insert_gap = {} m was not free ahead of and behind circuit.insert_position = {} m{} in all that time "
       "(a smaller insert_gap, or fewer robots)",
       waiting, ring_->size(), c.laps, formatNumber(time), formatNumber(config::insertGap(experiment_)),
-      formatNumber(c.insert_position)));
+      formatNumber(c.insert_position),
+      c.insert_room_behind == config::InsertRoomBehind::braking ? " (behind, with the braking distance of the robot there)"
+                                                               : ""));
 }
 
 void CircuitScenario::sense(const StepContext& step) {

@@ -65,6 +65,7 @@ constexpr const char* kKeysAddedSinceTheRecord[] = {
     "/configuration/fleet/0/damper/moving_modes",
     "/configuration/fleet/1/damper/moving_modes",
     "/configuration/robot/protective_stop_dwell_from",
+    "/configuration/circuit/insert_room_behind",
 };
 
 // summary.json as two builds and two runs of the same experiment write it alike: without the

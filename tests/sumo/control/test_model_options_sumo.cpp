@@ -308,6 +308,33 @@ TEST(ModelOptions, InsertPlacementEntersRobotsOneAfterAnother) {
   EXPECT_EQ(readFile(dir / "acc1" / "trajectories.csv"), readFile(dir / "acc1-again" / "trajectories.csv"));
 }
 
+// circuit.insert_room_behind: with the room behind the insert gap alone, a robot can enter in
+// front of one coming round too fast to brake to rest d_min short of it, which then decides in
+// mode 1 (d_min breached: 8 robots under the previous control, as at 84-90 s of the mechanism
+// preset); with the braking distance of the robot behind added, v²/(2b), no robot ever comes
+// closer than d_min, and every robot still enters and drives its laps.
+TEST(ModelOptions, InsertRoomBehindWithTheBrakingDistanceNeverBreachesDMin) {
+  ScratchDirectory dir;
+  const std::string base = "control = \"previous\"\n[circuit]\nrobots = 8\nlaps = 3\nplacement = \"insert\"\n";
+  const auto closest = [](const RunOutputs& run) {
+    double gap = 1e9;  // m
+    int mode_one = 0;  // robot-steps
+    for (const Row& r : run.rows) {
+      if (r.leader >= 0) gap = std::min(gap, r.gap);
+      mode_one += r.mode == 1;
+    }
+    return std::pair{gap, mode_one};
+  };
+  const RunOutputs gap_only = runCircuit(dir, "gap", base, "");
+  const RunOutputs braking = runCircuit(dir, "braking", base, "--set circuit.insert_room_behind=braking");
+  EXPECT_LT(closest(gap_only).first, kDmin - 0.1);
+  EXPECT_GT(closest(gap_only).second, 0);
+  EXPECT_GE(closest(braking).first, kDmin - 1e-6);
+  EXPECT_EQ(closest(braking).second, 0);
+  ASSERT_EQ(braking.by_robot.size(), 8u);
+  EXPECT_GE(braking.results["laps"]["min"].get<int>(), 3);
+}
+
 // A robot that cannot enter fails the run as soon as every robot on the loop has driven its
 // laps, naming the robot and the gap, not after max_time: 20 robots 5.9 m apart centre to
 // centre need all but 2 m of the 120 m loop, and the robots on it never leave 5.9 m free on

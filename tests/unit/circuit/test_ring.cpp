@@ -74,10 +74,16 @@ TEST(Ring, ARobotNotPresentIsNobodysLeaderUntilItEnters) {
   EXPECT_TRUE(std::isinf(ring.gap()[2]));
   EXPECT_DOUBLE_EQ(ring.gap()[1], 59.5);  // 60 → 20 round the loop, less robot 0's length
   // Room at 0 m for a 0.5 m robot: 19.5 m to robot 0's back, 39.5 m from robot 1's front to its back.
-  EXPECT_DOUBLE_EQ(ring.roomAt(0.0, 0.5), 19.5);
-  EXPECT_DOUBLE_EQ(ring.roomAt(58.0, 0.5), 1.5);   // robot 1's back at 59.5 m
-  EXPECT_DOUBLE_EQ(ring.roomAt(21.0, 0.5), 0.5);   // robot 0's front at 20 m, our back at 20.5 m
-  EXPECT_DOUBLE_EQ(ring.roomAt(20.0, 0.5), -0.5);  // on top of robot 0
+  const auto expectRoom = [&](double at, double ahead, double behind, int follower) {
+    const Ring::Room room = ring.roomAt(at, 0.5);
+    EXPECT_DOUBLE_EQ(room.ahead, ahead) << "at " << at;
+    EXPECT_DOUBLE_EQ(room.behind, behind) << "at " << at;
+    EXPECT_EQ(room.follower, follower) << "at " << at;
+  };
+  expectRoom(0.0, 19.5, 39.5, 1);
+  expectRoom(58.0, 1.5, 37.5, 0);   // robot 1's back at 59.5 m; robot 0's front 38 m behind our back at 57.5 m
+  expectRoom(21.0, 38.5, 0.5, 0);   // robot 0's front at 20 m, our back at 20.5 m
+  expectRoom(20.0, -0.5, -0.5, 0);  // on top of robot 0
   ring.enter(2, 0.0);
   EXPECT_EQ(ring.leader(1), 2);
   EXPECT_EQ(ring.leader(2), 0);

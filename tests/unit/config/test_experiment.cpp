@@ -382,6 +382,10 @@ TEST(ExperimentErrors, InsertPlacement) {
   EXPECT_EQ(json["circuit"]["insert_interval"], 8.0);
   EXPECT_EQ(json["circuit"]["insert_gap"], 3.0);  // d_min when not given
   EXPECT_EQ(json["circuit"]["insert_position"], 30.0);
+  EXPECT_EQ(json["circuit"]["insert_room_behind"], "gap");
+  EXPECT_EQ(loadError(dir, insert + "insert_room_behind = \"braking\"\n"), "");
+  EXPECT_EQ(loadError(dir, insert + "insert_room_behind = \"stopping\"\n"),
+            file + ": circuit.insert_room_behind: unknown room behind 'stopping' (known: gap, braking)");
 }
 
 TEST(ExperimentErrors, TooManyRobotsToFitAtTheMinimumSafetyDistance) {
