@@ -228,11 +228,10 @@ def test_the_paper_mechanism_study_is_the_mechanism_presets_main_job_per_candida
         ("control", ["previous", "acc1", "acc2"]), ("circuit.robots", [1, 20])]
     assert s.seeds == [1, 2, 3, 4, 5]
     # Its start is the preset itself: every fitted value's start is the preset's value (the insertion
-    # interval and which halts cost the dwell are jamlab's defaults, 8 s and safety_modes, which its
-    # file does not write).
+    # interval and the dwell's spread are jamlab's defaults, 8 s and 0, which its file does not write).
     with open(os.path.join(shipped, "..", "mechanism", "circuit-acc1-20.toml"), "rb") as f:
         preset = tomllib.load(f)
-    defaults = {"circuit.insert_interval": 8, "robot.protective_stop": "safety_modes"}
+    defaults = {"circuit.insert_interval": 8, "robot.protective_stop_dwell_spread": 0.0}
     for p in s.fitted:
         section, name = p.key.split(".")
         assert preset[section].get(name, defaults.get(p.key)) == p.value, p.key
