@@ -1,14 +1,17 @@
-"""Helpers of the `jamlab fit` tests: the binary under test (JAMLAB_BINARY, set by CTest) and
-study files written into each test's own directory."""
+"""Helpers of the `jamlab fit` tests: the binary under test (JAMLAB_BINARY, set by CTest),
+study files written into each test's own directory, and python/ on the path for the fit package
+and jamlab_files (jamlab's one Python reader of its files, through which the tests read them)."""
 
 import os
 import subprocess
+import sys
 import textwrap
 
 import pytest
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 RING = os.path.join(HERE, "ring.toml")
+sys.path.insert(0, os.path.join(HERE, "..", "..", "python"))
 
 
 @pytest.fixture

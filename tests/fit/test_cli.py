@@ -1,7 +1,6 @@
 """`jamlab fit` end to end on a small ring: outputs, bad input, failed trials, resume and refusal."""
 
 import csv
-import json
 import os
 import signal
 import subprocess
@@ -10,6 +9,7 @@ import tomllib
 
 import pytest
 
+import jamlab_files
 from conftest import fit, write_study
 
 STUDY = """
@@ -61,8 +61,7 @@ def test_a_fit_writes_its_trials_and_a_runnable_best(jamlab, tmp_path):
         # The score is the target's distance, mean over the two seeds, from the runs' own summaries.
         distances = []
         for seed in (1, 2):
-            with open(os.path.join(out, t["directory"], "runs", f"seed={seed}", "summary.json")) as f:
-                summary = json.load(f)
+            summary = jamlab_files.read_summary(os.path.join(out, t["directory"], "runs", f"seed={seed}"))
             assert summary["configuration"]["circuit"]["robots"] == 5
             assert summary["configuration"]["robot"]["accelerations"] == [float(t["robot.accelerations[0]"])]
             distances.append(abs(summary["results"]["mean_velocity"] - 6.0) / 0.5)
@@ -259,11 +258,10 @@ def test_robust_mode_scores_the_worst_of_the_candidate_and_its_copies(jamlab, tm
         scores = {}
         for variant, factor in (("base", 1.0), ("robot.accelerations-0--minus", 0.9), ("robot.accelerations-0--plus", 1.1)):
             run = os.path.join(out, "trials", f"{int(t['trial']):04d}", variant, "runs", "seed=1")
-            with open(os.path.join(run, "summary.json")) as f:
-                summary = json.load(f)
+            summary = jamlab_files.read_summary(run)
             assert summary["configuration"]["robot"]["accelerations"][0] == pytest.approx(min(max(value * factor, 0.5), 2.5))
-            with open(os.path.join(run, "trajectories.csv")) as f:
-                speeds = [float(r["speed"]) for r in csv.DictReader(f)]
+            _, rows = jamlab_files.read_trajectory(os.path.join(run, "trajectories.csv"))
+            speeds = [float(r["speed"]) for r in rows]
             scores[variant] = abs(summary["results"]["mean_velocity"] - 6.0) / 0.5 + 0.5 * sum(speeds) / len(speeds)
         assert float(t["score"]) == pytest.approx(scores["base"], rel=1e-12)
         assert float(t["python:speed"]) == pytest.approx(2 * (scores["base"] - float(t["target:mean_velocity"])))
@@ -357,9 +355,8 @@ def test_a_study_with_axes_scores_each_seed_over_its_runs_and_its_whole_sweep(ja
         for seed in (1, 2):
             velocity = {}
             for robots in (4, 6):
-                run = os.path.join(out, t["directory"], "runs", f"robots={robots}_seed={seed}", "summary.json")
-                with open(run) as f:
-                    summary = json.load(f)
+                run = os.path.join(out, t["directory"], "runs", f"robots={robots}_seed={seed}")
+                summary = jamlab_files.read_summary(run)
                 assert summary["configuration"]["circuit"]["robots"] == robots
                 velocity[robots] = summary["results"]["mean_velocity"]
             # the target's distance, mean over the seed's two runs, plus 2 x the sweep objective's spread

@@ -1,18 +1,14 @@
 """The result fields the fit accepts as targets before any run (jamlab_fit.objective.RESULTS) are
 exactly those real circuit and plant runs write into summary.json."""
 
-import json
 import os
 import subprocess
-import sys
 
 import pytest
 
+import jamlab_files
 from conftest import HERE, RING
-
-sys.path.insert(0, os.path.join(HERE, "..", "..", "python"))
-
-from jamlab_fit import objective  # noqa: E402
+from jamlab_fit import objective
 
 PLANT = os.path.join(HERE, "..", "..", "experiments", "plant-acc1-10.toml")
 
@@ -36,8 +32,7 @@ def leaves(value, prefix=""):
 def test_the_known_results_are_what_a_run_writes(jamlab, tmp_path, scenario, experiment, settings):
     out = tmp_path / scenario
     subprocess.run([jamlab, "run", experiment, *settings, "--out", str(out)], check=True, capture_output=True)
-    with open(out / "summary.json") as f:
-        results = json.load(f)["results"]
+    results = jamlab_files.read_summary(out)["results"]
     assert leaves(results) == set(objective.RESULTS[scenario])
     if scenario == "plant":
         assert all(set(s) == set(objective.STATION_RESULTS) for s in results["stations"].values())

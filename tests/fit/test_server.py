@@ -3,11 +3,11 @@ what `jamlab sweep ARGUMENTS` runs, with the same output, log and exit status; b
 request is that request's exit status 2 and the server goes on; a line that is no request ends it
 with one line and exit 2; SIGINT stops the request under way as it stops a sweep."""
 
-import csv
 import json
 import os
 import subprocess
 
+import jamlab_files
 from conftest import RING
 from test_cli import _wait_for
 
@@ -35,8 +35,8 @@ def request(server, arguments, log):
 
 def results(path):
     """results.csv's rows without wall_time, which no two sweeps share."""
-    with open(path, newline="") as f:
-        return [{k: v for k, v in row.items() if k != "wall_time"} for row in csv.DictReader(f)]
+    _, rows = jamlab_files.read_results(path)
+    return [{k: v for k, v in row.items() if k != "wall_time"} for row in rows]
 
 
 def test_each_request_runs_what_jamlab_sweep_runs_and_bad_input_fails_only_its_request(jamlab, tmp_path):

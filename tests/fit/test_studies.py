@@ -1,10 +1,10 @@
 """The studies shipped in experiments/fit/, each run end to end on a shortened budget."""
 
-import csv
 import os
 import tomllib
 
 from conftest import HERE, fit
+from test_cli import read_trials
 
 STUDIES = os.path.join(HERE, "..", "..", "experiments", "fit")
 
@@ -13,8 +13,7 @@ def test_the_sugiyama_study_fits_and_reports_the_unseen_seeds(jamlab, tmp_path):
     out = str(tmp_path / "fit")
     result = fit(jamlab, os.path.join(STUDIES, "sugiyama-krauss.toml"), out, "--trials", "2", "-j", "2")
     assert result.returncode == 0, result.stderr
-    with open(os.path.join(out, "trials.csv"), newline="") as f:
-        trials = list(csv.DictReader(f))
+    trials = read_trials(out)
     assert len(trials) == 2
     with open(os.path.join(out, "best.toml"), "rb") as f:
         assert "sumo" in tomllib.load(f)

@@ -2,15 +2,12 @@
 
 import math
 import os
-import sys
 import textwrap
 import tomllib
 
 import pytest
 
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "python"))
-
-from jamlab_fit import driver, objective, runs, study  # noqa: E402
+from jamlab_fit import driver, objective, runs, study
 
 BASE = """
 experiment = "ring.toml"

@@ -9,6 +9,7 @@ import numpy
 import pytest
 
 import jamlab
+from jamlab.jamlab_files import read_summary
 from conftest import RING, SOURCE, cli, summary_without_run_facts
 
 SUGIYAMA = os.path.join(SOURCE, "experiments", "sugiyama-ring.toml")
@@ -20,11 +21,6 @@ def read(path):
         return file.read()
 
 
-def summary(directory):
-    with open(os.path.join(directory, "summary.json")) as file:
-        return json.load(file)
-
-
 @pytest.mark.parametrize("experiment, overrides", [(RING, {}), (SUGIYAMA, SHORT)])
 def test_run_writes_what_the_program_writes(tmp_path, experiment, overrides):
     by_program = tmp_path / "program"
@@ -33,7 +29,7 @@ def test_run_writes_what_the_program_writes(tmp_path, experiment, overrides):
     result = jamlab.run(jamlab.load(experiment, set=overrides), out=tmp_path / "module")
     assert result.status == "completed"
     assert read(result.trajectory_path) == read(by_program / "trajectories.csv")
-    assert summary_without_run_facts(result.summary) == summary_without_run_facts(summary(by_program))
+    assert summary_without_run_facts(result.summary) == summary_without_run_facts(read_summary(by_program))
     assert result.summary["jamlab_build"] == jamlab.version()["build"] != ""
 
 
@@ -47,8 +43,8 @@ def test_summary_and_trajectory_as_python_objects(tmp_path):
     assert result.summary["results"]["status"] == "completed"
     assert result.summary["configuration"]["circuit"]["robots"] == 8
     # Read through output::RunSummary, the summary is the file's, key for key and value for value.
-    assert result.summary == summary(result.directory)
-    assert list(result.summary) == list(summary(result.directory))
+    assert result.summary == read_summary(result.directory)
+    assert list(result.summary) == list(read_summary(result.directory))
 
 
 def test_a_directory_without_a_summary_jamlab_wrote_is_an_input_error(tmp_path):
