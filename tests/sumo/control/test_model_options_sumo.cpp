@@ -336,19 +336,20 @@ TEST(ModelOptions, InsertRoomBehindWithTheBrakingDistanceNeverBreachesDMin) {
 }
 
 // A robot that cannot enter fails the run as soon as every robot on the loop has driven its
-// laps, naming the robot and the gap, not after max_time: 20 robots 5.9 m apart centre to
-// centre need all but 2 m of the 120 m loop, and the robots on it never leave 5.9 m free on
-// both sides of s = 0 once about half have entered.
+// laps, naming the robot and the gap, not after max_time: under the literal reading, 20 robots
+// of 0.5 m entering 5.5 m apart bumper to bumper need all of the 120 m loop, and the robots on
+// it never leave 5.5 m free on both sides of s = 0 once about half have entered.
 TEST(ModelOptions, InsertPlacementFailsOnceTheOthersAreDoneIfARobotCannotEnter) {
   ScratchDirectory dir;
   const auto out = dir / "stuck";
-  const auto outcome = runJamlab(dir, "run " + std::string(JAMLAB_SOURCE_DIR) + "/experiments/mechanism/circuit-acc1-20.toml" +
-                                          " --set circuit.laps=3 --set circuit.insert_gap=5.9 --out " + out.string());
+  const auto outcome = runJamlab(dir, "run " + std::string(JAMLAB_SOURCE_DIR) + "/experiments/circuit-acc1-20.toml" +
+                                          " --set circuit.laps=3 --set circuit.placement=insert"
+                                          " --set circuit.insert_gap=5.5 --out " + out.string());
   EXPECT_EQ(outcome.status, 1) << outcome.stderr_text;
   EXPECT_NE(outcome.stderr_text.find(" of 20 had not entered when every robot on the loop had driven its 3 laps"),
             std::string::npos)
       << outcome.stderr_text;
-  EXPECT_NE(outcome.stderr_text.find("circuit.insert_gap = 5.9 m was not free"), std::string::npos) << outcome.stderr_text;
+  EXPECT_NE(outcome.stderr_text.find("circuit.insert_gap = 5.5 m was not free"), std::string::npos) << outcome.stderr_text;
   const auto summary = readRunSummary(out);
   EXPECT_EQ(summary["results"]["status"], "failed");
   EXPECT_LT(summary["results"]["steps"].get<long>(), 10000) << "failed once the others were done, not at max_time";
