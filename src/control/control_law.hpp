@@ -129,10 +129,14 @@ inline double seenGap(const ControlParameters& parameters, double robot_length, 
              : gap;
 }
 
-// Stopping distance v·t_r + v²/(2b) (section II) and the outer edge of the objective control
-// area, measured as a distance: d_min + stopping distance [m] at `speed` [m/s].
+// Braking distance v²/(2b) [m] at `speed` [m/s], stopping distance v·t_r + v²/(2b) (section II)
+// and the outer edge of the objective control area, measured as a distance: d_min + stopping
+// distance.
+inline double brakingDistance(const ControlParameters& parameters, double speed) {
+  return speed * speed / (2.0 * parameters.braking_rate);
+}
 inline double stoppingDistance(const ControlParameters& parameters, double speed) {
-  return speed * parameters.response_time + speed * speed / (2.0 * parameters.braking_rate);
+  return speed * parameters.response_time + brakingDistance(parameters, speed);
 }
 inline double objectiveAreaEnd(const ControlParameters& parameters, double speed) {
   return parameters.min_safety_distance + stoppingDistance(parameters, speed);

@@ -200,8 +200,7 @@ void CircuitScenario::insertNext(double time) {
   const double gap = config::insertGap(experiment_);
   double behind = gap;  // m
   if (c.insert_room_behind == config::InsertRoomBehind::braking && room.follower >= 0) {
-    const double v = speeds_[static_cast<std::size_t>(room.follower)];  // m/s
-    behind += v * v / (2.0 * control.braking_rate);
+    behind += control::brakingDistance(control, speeds_[static_cast<std::size_t>(room.follower)]);
   }
   if (distance(room.ahead) < gap - 1e-9 || distance(room.behind) < behind - 1e-9) {
     failIfNeverEntering(next, time);
